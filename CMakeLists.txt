@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(stereoguide VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SG_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(SG_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(sg_warnings INTERFACE)
+target_compile_options(sg_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${SG_WERROR}>:-Werror>)
+
+enable_testing()
+include(GoogleTest)
+include(cmake/modules.cmake)
+
+# Modules, lowest layer first (DESIGN.md "Layers"); a module may use only those listed before it.
+sg_module(core       DEPS opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+sg_module(camera     DEPS sg_core opencv_calib3d)
+sg_module(geometry   DEPS sg_camera)
+sg_module(robot      DEPS sg_geometry)
+sg_module(sim        DEPS sg_robot)
+sg_module(calib      DEPS sg_geometry)
+sg_module(features   DEPS sg_geometry)
+sg_module(obstacles  DEPS sg_features)
+sg_module(stairs     DEPS sg_features sg_obstacles)
+sg_module(ball       DEPS sg_features opencv_videoio)
+sg_module(navigation DEPS sg_stairs sg_robot)
+sg_module(handeye    DEPS sg_features sg_robot)
+sg_module(experiments DEPS sg_sim sg_calib sg_stairs sg_ball sg_navigation sg_handeye)
+
+add_subdirectory(apps/stereoguide)
+if(SG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+add_subdirectory(tests)

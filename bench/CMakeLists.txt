@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(bench_srcs)
+  add_executable(sg_bench ${bench_srcs})
+  target_link_libraries(sg_bench PRIVATE sg_experiments benchmark::benchmark_main sg_warnings)
+  target_compile_definitions(sg_bench PRIVATE SG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+endif()

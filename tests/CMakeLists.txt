@@ -1,0 +1,21 @@
+# Shared helpers for tests (test data paths, the simulator for ground truth, the CLI path).
+file(GLOB support_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/support/*.cpp)
+add_library(sg_test_support STATIC ${support_srcs})
+target_include_directories(sg_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(sg_test_support PUBLIC sg_core GTest::gtest)
+target_compile_definitions(sg_test_support PUBLIC
+  SG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  SG_CLI_PATH="${PROJECT_BINARY_DIR}/bin/stereoguide")
+
+get_property(modules GLOBAL PROPERTY SG_MODULES)
+foreach(m IN LISTS modules)
+  sg_module_tests(${m})
+endforeach()
+# CLI tests run the built binary (contract checks: names, exit codes, no partial output).
+file(GLOB cli_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/cli/*.cpp)
+if(cli_tests)
+  add_executable(test_cli ${cli_tests})
+  target_link_libraries(test_cli PRIVATE sg_test_support GTest::gtest_main sg_warnings)
+  add_dependencies(test_cli stereoguide)
+  gtest_discover_tests(test_cli DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
