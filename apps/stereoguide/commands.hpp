@@ -16,6 +16,11 @@ void add_stairs_command(CLI::App& app);
 void add_obstacles_command(CLI::App& app);
 void add_ball_command(CLI::App& app);
 void add_sim_command(CLI::App& app);
+// `sim` subcommands, one file each (cmd_sim_*.cpp), registered by add_sim_command.
+void add_sim_render_command(CLI::App& sim);
+void add_sim_stairs_command(CLI::App& sim);
+void add_sim_grasp_command(CLI::App& sim);
+void add_sim_handeye_command(CLI::App& sim);
 void add_demo_command(CLI::App& app);
 
 // Thrown by a subcommand whose capability has not landed yet: exit code 2, never a fake result.
