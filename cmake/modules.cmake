@@ -23,6 +23,7 @@ function(sg_module_tests name)
   if(tsrcs)
     add_executable(test_${name} ${tsrcs})
     target_link_libraries(test_${name} PRIVATE sg_${name} sg_sim sg_test_support GTest::gtest_main GTest::gmock sg_warnings)
+    target_precompile_headers(test_${name} PRIVATE <gtest/gtest.h> <opencv2/core.hpp> <Eigen/Geometry>)
     gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES ENVIRONMENT "SG_DATA_DIR=${PROJECT_SOURCE_DIR}/tests/data")
