@@ -1,18 +1,73 @@
 #include "stereoguide/camera/brown_camera.hpp"
 
+#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <Eigen/LU>
 
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide {
 
+namespace {
+
+// The coefficients the model actually uses: with 4 coefficients k3..k6 are 0, with 5 k4..k6 are 0,
+// whatever the unused trailing entries of `dist` hold (dist_coeffs() and num_params() agree).
+struct Coefficients {
+  double k1, k2, p1, p2, k3, k4, k5, k6;
+};
+
+Coefficients used_coefficients(const BrownCamera& camera) {
+  const int n = static_cast<int>(camera.model);
+  const auto& c = camera.dist;
+  return {c[0],
+          c[1],
+          c[2],
+          c[3],
+          n >= 5 ? c[4] : 0.0,
+          n == 8 ? c[5] : 0.0,
+          n == 8 ? c[6] : 0.0,
+          n == 8 ? c[7] : 0.0};
+}
+
+// Radial part only: g(r) = r · a(s)/b(s), s = r², a = 1 + k1 s + k2 s² + k3 s³,
+// b = 1 + k4 s + k5 s² + k6 s³, must increase on [0, r] for the distortion to be invertible there
+// (the lens does not fold back). dg/dr = P(s) / b(s)² with
+//   P(s) = a b + 2 s (a' b − a b') = Σ_ij a_i b_j (1 + 2i − 2j) s^(i+j)   (degree ≤ 6),
+// so the condition is P > 0 and b > 0 on [0, s_max]. Cheap sufficient test first: the constant
+// term plus every negative coefficient at s_max; if that is inconclusive (strong distortion near
+// the image corners), P and b are checked at 16 values of r evenly spaced in (0, r_max] — a fold
+// narrower than r_max/16 would be missed, which no physical lens has.
+bool radially_monotonic_up_to(const Coefficients& c, double s_max) {
+  const double a[4] = {1, c.k1, c.k2, c.k3}, b[4] = {1, c.k4, c.k5, c.k6};
+  double P[7] = {0, 0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) P[i + j] += a[i] * b[j] * (1 + 2 * (i - j));
+  double lower_P = P[0], lower_b = 1, s_pow = 1;
+  for (int k = 1; k < 7; ++k) {
+    s_pow *= s_max;
+    lower_P += std::min(0.0, P[k]) * s_pow;
+    if (k < 4) lower_b += std::min(0.0, b[k]) * s_pow;
+  }
+  if (lower_P > 0 && lower_b > 0) return true;
+  const double r_max = std::sqrt(s_max);
+  constexpr int kSamples = 16;
+  for (int n = 1; n <= kSamples; ++n) {
+    const double r = r_max * n / kSamples, s = r * r;
+    double p = P[6];
+    for (int k = 5; k >= 0; --k) p = p * s + P[k];
+    const double den = 1 + s * (b[1] + s * (b[2] + s * b[3]));
+    if (!(p > 0) || !(den > 0)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 Eigen::Vector2d BrownCamera::distort(const Eigen::Vector2d& xy_u, Eigen::Matrix2d* d_xd_d_xu,
                                      Eigen::Matrix<double, 2, 8>* d_xd_d_dist) const {
   const double x = xy_u.x(), y = xy_u.y();
-  const auto& [k1, k2, p1, p2, k3, k4, k5, k6] = dist;
+  const auto [k1, k2, p1, p2, k3, k4, k5, k6] = used_coefficients(*this);
   const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
   const double num = 1 + k1 * r2 + k2 * r4 + k3 * r6;
   const double den = 1 + k4 * r2 + k5 * r4 + k6 * r6;
@@ -31,14 +86,14 @@ Eigen::Vector2d BrownCamera::distort(const Eigen::Vector2d& xy_u, Eigen::Matrix2
   if (d_xd_d_dist) {
     const double inv_den = 1 / den, num_den2 = num / (den * den);
     auto& J = *d_xd_d_dist;
-    J.col(0) << x * r2 * inv_den, y * r2 * inv_den;           // k1
-    J.col(1) << x * r4 * inv_den, y * r4 * inv_den;           // k2
-    J.col(2) << 2 * x * y, r2 + 2 * y * y;                    // p1
-    J.col(3) << r2 + 2 * x * x, 2 * x * y;                    // p2
-    J.col(4) << x * r6 * inv_den, y * r6 * inv_den;           // k3
-    J.col(5) << -x * r2 * num_den2, -y * r2 * num_den2;       // k4
-    J.col(6) << -x * r4 * num_den2, -y * r4 * num_den2;       // k5
-    J.col(7) << -x * r6 * num_den2, -y * r6 * num_den2;       // k6
+    J.col(0) << x * r2 * inv_den, y * r2 * inv_den;      // k1
+    J.col(1) << x * r4 * inv_den, y * r4 * inv_den;      // k2
+    J.col(2) << 2 * x * y, r2 + 2 * y * y;               // p1
+    J.col(3) << r2 + 2 * x * x, 2 * x * y;               // p2
+    J.col(4) << x * r6 * inv_den, y * r6 * inv_den;      // k3
+    J.col(5) << -x * r2 * num_den2, -y * r2 * num_den2;  // k4
+    J.col(6) << -x * r4 * num_den2, -y * r4 * num_den2;  // k5
+    J.col(7) << -x * r6 * num_den2, -y * r6 * num_den2;  // k6
   }
   return xy_d;
 }
@@ -53,8 +108,16 @@ std::optional<Eigen::Vector2d> BrownCamera::undistort(const Eigen::Vector2d& xy_
   Eigen::Matrix2d J;
   Eigen::Vector2d f = distort(x, &J) - xy_d;
   double residual = f.norm();
-  const double tolerance = 4e-16 * (1 + xy_d.norm());
+  const double tolerance = 4e-16 * (1 + xy_d.norm());  // rounding floor: stop here
+  const double accept = 1e-13 * (1 + xy_d.norm());     // converged enough to return
+  bool polishing = false;
   for (int iteration = 0; iteration < 60 && residual > tolerance; ++iteration) {
+    // Newton converges quadratically: once below `accept`, one more step reaches the rounding
+    // floor; further steps only shuffle rounding noise.
+    if (residual < accept) {
+      if (polishing) break;
+      polishing = true;
+    }
     const double det = J.determinant();
     if (!(std::abs(det) > 1e-12)) return std::nullopt;
     Eigen::Vector2d step = J.inverse() * f;
@@ -66,6 +129,7 @@ std::optional<Eigen::Vector2d> BrownCamera::undistort(const Eigen::Vector2d& xy_
       trial_f = distort(trial, &trial_J) - xy_d;
       trial_residual = trial_f.norm();
       if (trial_residual < residual || trial_residual <= tolerance) break;
+      if (residual < accept) break;  // at the rounding floor no step improves: do not search
       step *= 0.5;
     }
     if (!(trial_residual < residual)) break;  // rounding floor reached
@@ -74,12 +138,16 @@ std::optional<Eigen::Vector2d> BrownCamera::undistort(const Eigen::Vector2d& xy_
     J = trial_J;
     residual = trial_residual;
   }
-  // Accept only a root inside the monotonic domain: det J > 0 (the lens does not fold back).
-  if (!(residual < 1e-11 * (1 + xy_d.norm())) || !(J.determinant() > 0)) return std::nullopt;
+  // Accept only a converged root (1e-13 normalised ≈ 1e-10 px for f ≤ 1000 px) inside the
+  // model's valid domain: det J > 0 there and the radial map increasing from the centre out to it,
+  // so this is the root a real lens images, not one beyond a fold.
+  if (!(residual < accept) || !(J.determinant() > 0)) return std::nullopt;
+  if (!radially_monotonic_up_to(used_coefficients(*this), x.squaredNorm())) return std::nullopt;
   return x;
 }
 
-Eigen::Vector2d BrownCamera::project(const Eigen::Vector3d& p_cam, Eigen::Matrix<double, 2, 3>* d_q_d_p,
+Eigen::Vector2d BrownCamera::project(const Eigen::Vector3d& p_cam,
+                                     Eigen::Matrix<double, 2, 3>* d_q_d_p,
                                      Eigen::MatrixXd* d_q_d_params) const {
   SG_EXPECTS(p_cam.z() > 0);
   const double inv_z = 1 / p_cam.z();
@@ -106,7 +174,8 @@ Eigen::Vector2d BrownCamera::project(const Eigen::Vector3d& p_cam, Eigen::Matrix
   return normalized_to_pixel(xy_d);
 }
 
-std::optional<Eigen::Vector2d> BrownCamera::project_if_in_front(const Eigen::Vector3d& p_cam) const {
+std::optional<Eigen::Vector2d> BrownCamera::project_if_in_front(
+    const Eigen::Vector3d& p_cam) const {
   if (!(p_cam.z() > 0) || !p_cam.allFinite()) return std::nullopt;
   return project(p_cam);
 }
@@ -118,8 +187,9 @@ std::optional<Eigen::Vector3d> BrownCamera::unproject(const Eigen::Vector2d& q_p
 }
 
 bool BrownCamera::has_distortion() const {
-  for (double c : dist)
-    if (c != 0) return true;
+  const int n = static_cast<int>(model);
+  for (int i = 0; i < n; ++i)
+    if (dist[static_cast<size_t>(i)] != 0) return true;
   return false;
 }
 
@@ -151,17 +221,20 @@ cv::Mat BrownCamera::dist_coeffs() const {
 BrownCamera BrownCamera::from_opencv(const cv::Mat& K, const cv::Mat& D, cv::Size image_size,
                                      const std::string& where) {
   if (K.rows != 3 || K.cols != 3 || K.channels() != 1) {
-    throw Error("camera matrix must be 3x3, got " + std::to_string(K.rows) + "x" + std::to_string(K.cols),
-                where);
+    throw Error(
+        "camera matrix must be 3x3, got " + std::to_string(K.rows) + "x" + std::to_string(K.cols),
+        where);
   }
   cv::Mat K64, D64;
   K.convertTo(K64, CV_64F);
   if (!cv::checkRange(K64)) throw Error("camera matrix has a non-finite value", where);
   const int n = static_cast<int>(D.total());
-  if (!D.empty() && (D.rows != 1 && D.cols != 1)) throw Error("distortion must be a 1xN vector", where);
-  if (n != 4 && n != 5 && n != 8 && n != 0) {
-    throw Error("distortion must have 4, 5 or 8 coefficients (OpenCV order), got " + std::to_string(n),
-                where);
+  if (!D.empty() && (D.rows != 1 && D.cols != 1))
+    throw Error("distortion must be a 1xN vector", where);
+  if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14 && n != 0) {
+    throw Error(
+        "distortion must have 4, 5 or 8 coefficients (OpenCV order), got " + std::to_string(n),
+        where);
   }
   BrownCamera cam;
   cam.fx = K64.at<double>(0, 0);
@@ -176,9 +249,21 @@ BrownCamera BrownCamera::from_opencv(const cv::Mat& K, const cv::Mat& D, cv::Siz
   if (n > 0) {
     D.reshape(1, 1).convertTo(D64, CV_64F);
     if (!cv::checkRange(D64)) throw Error("distortion has a non-finite value", where);
-    for (int i = 0; i < n; ++i) cam.dist[static_cast<size_t>(i)] = D64.at<double>(0, i);
+    // OpenCV's calibrateCamera/stereoCalibrate with CALIB_RATIONAL_MODEL return 14 coefficients
+    // (k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4 τx τy); the thin-prism and tilt terms are zero unless
+    // their flags were set. Accept them when zero, refuse them otherwise (not in this model).
+    for (int i = 8; i < n; ++i) {
+      if (D64.at<double>(0, i) != 0) {
+        throw Error(
+            "thin-prism/tilted distortion terms (coefficients 9-14) are not supported; got " +
+                std::to_string(D64.at<double>(0, i)) + " at index " + std::to_string(i),
+            where);
+      }
+    }
+    for (int i = 0; i < std::min(n, 8); ++i)
+      cam.dist[static_cast<size_t>(i)] = D64.at<double>(0, i);
   }
-  cam.model = n == 4 ? DistortionModel::k4 : n == 8 ? DistortionModel::k8 : DistortionModel::k5;
+  cam.model = n == 4 ? DistortionModel::k4 : n >= 8 ? DistortionModel::k8 : DistortionModel::k5;
   cam.width = image_size.width;
   cam.height = image_size.height;
   return cam;

@@ -13,11 +13,10 @@
 // (k1, k2, k3, k4, k5) are OpenCV's (k1, k2, p1, p2, k3). With 4 or 5 coefficients the rational
 // denominator is 1. The model is valid where the distortion map is monotonic in r (inside the
 // image for any real lens); unproject() reports failure outside that domain instead of guessing.
-#include <array>
-#include <optional>
-
 #include <Eigen/Core>
+#include <array>
 #include <opencv2/core.hpp>
+#include <optional>
 
 namespace stereoguide {
 
@@ -34,18 +33,25 @@ struct BrownCamera {
   // distortion coefficients in OpenCV order (4 + 4, 5 or 8 columns).
   int num_params() const { return 4 + static_cast<int>(model); }
 
-  // Normalised undistorted → normalised distorted image coordinates.
-  // d_xd_d_xu: 2×2 Jacobian w.r.t. (x, y); d_xd_d_dist: 2×8, columns in OpenCV order.
+  // Normalised undistorted → normalised distorted image coordinates. Only the first `model`
+  // coefficients are used (with k4, entries 4..7 of `dist` are ignored; with k5, entries 5..7).
+  // d_xd_d_xu: 2×2 Jacobian w.r.t. (x, y); d_xd_d_dist: 2×8, columns k1 k2 p1 p2 k3 k4 k5 k6
+  // (OpenCV order), each the derivative as if that coefficient were part of the model; a k4/k5
+  // camera uses the leading 4/5 columns.
   Eigen::Vector2d distort(const Eigen::Vector2d& xy_u, Eigen::Matrix2d* d_xd_d_xu = nullptr,
                           Eigen::Matrix<double, 2, 8>* d_xd_d_dist = nullptr) const;
 
-  // Inverse of distort() by Newton iteration to |distort(x) - xy_d| < 1e-14 (normalised units,
-  // i.e. ≈1e-11 px). nullopt if it does not converge (point outside the model's valid domain).
+  // Inverse of distort() by damped Newton iteration, down to the rounding floor (typically
+  // |distort(x) - xy_d| ≈ 1e-16 normalised, ≈1e-13 px); accepted when below 1e-13·(1 + |xy_d|).
+  // nullopt for non-finite input, no convergence, or a root outside the model's valid domain
+  // (det ∂x_d/∂x_u ≤ 0 at the root, or the radial map not increasing from the centre out to it,
+  // i.e. the root lies beyond the lens' fold).
   std::optional<Eigen::Vector2d> undistort(const Eigen::Vector2d& xy_d) const;
 
   // Camera-frame point → pixel. Precondition: p_cam.z() > 0.
   // d_q_d_p: 2×3 w.r.t. the point; d_q_d_params: 2×num_params() (fx fy cx cy dist…).
-  Eigen::Vector2d project(const Eigen::Vector3d& p_cam, Eigen::Matrix<double, 2, 3>* d_q_d_p = nullptr,
+  Eigen::Vector2d project(const Eigen::Vector3d& p_cam,
+                          Eigen::Matrix<double, 2, 3>* d_q_d_p = nullptr,
                           Eigen::MatrixXd* d_q_d_params = nullptr) const;
 
   // project() that returns nullopt instead of requiring Z > 0.
@@ -75,7 +81,10 @@ struct BrownCamera {
   // OpenCV interop: K (3×3 CV_64F), D (1×4, 1×5 or 1×8 CV_64F).
   cv::Mat camera_matrix() const;
   cv::Mat dist_coeffs() const;
-  // Throws Error if K/D have the wrong shape or non-finite entries (`where` names the source).
+  // Throws Error if K/D have the wrong shape or non-finite entries, K has skew or a non-positive
+  // focal length (`where` names the source). D may have 4, 5, 8 coefficients, or OpenCV's 12/14
+  // when the thin-prism/tilt terms beyond the 8th are zero (as stereoCalibrate returns with
+  // CALIB_RATIONAL_MODEL); an empty D means no distortion (5 zeros).
   static BrownCamera from_opencv(const cv::Mat& K, const cv::Mat& D, cv::Size image_size,
                                  const std::string& where = {});
 };

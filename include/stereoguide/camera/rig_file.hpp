@@ -3,25 +3,39 @@
 // M2, D2, R, T and optional ground_plane [nx ny nz d]. OpenCV's stereo_calib sample writes the same
 // keys split over intrinsics.yml (M1 D1 M2 D2) and extrinsics.yml (R T ...); both are accepted.
 #include <filesystem>
+#include <string>
 
 #include "stereoguide/camera/stereo_rig.hpp"
 
 namespace stereoguide {
 
-// Reads and validates a rig file. Throws Error naming the file and key on: missing key, wrong
-// matrix shape, non-finite value, R not a rotation (orthonormal within 1e-6, det +1), zero
-// baseline, non-positive focal length, ground normal not unit.
-// If `path` is an OpenCV intrinsics.yml without R/T, its sibling extrinsics.yml is read too.
+// Reads and validates a rig file (format: docs/rig-file.md). Throws Error whose where() is
+// "<file>:<key>" on: missing key, wrong matrix shape, non-finite value, R not a rotation
+// (‖RᵀR − I‖∞ ≤ 1e-6, |det R − 1| ≤ 1e-6), zero baseline (|T| ≤ 1e-9), non-positive focal
+// length, camera matrix with skew, ground normal not unit (| |n| − 1 | ≤ 1e-6), ground d ≤ 0,
+// image size not a positive integer; and naming the file on a missing or unparsable file.
+// A file without image size and R/T but with M1 is OpenCV stereo_calib's intrinsics.yml: its
+// sibling extrinsics.yml (same folder; "intrinsics" → "extrinsics" in the name) is read too, and
+// the other way round for an extrinsics.yml.
 StereoRig read_rig_file(const std::filesystem::path& path);
 
-// OpenCV stereo_calib's pair of files.
+// OpenCV stereo_calib's pair of files, accepted as the sample writes them: intrinsics.yml with
+// M1 D1 M2 D2 (D with 14 coefficients under CALIB_RATIONAL_MODEL: the zero thin-prism/tilt tail
+// is dropped), extrinsics.yml with R T R1 R2 P1 P2 Q (only R and T are used). stereo_calib writes
+// no image size: unless image_width/image_height were added to intrinsics.yml, both cameras get
+// width = height = 0 ("unknown"; BrownCamera::contains is then false everywhere). T is in the
+// unit of the square size given to stereo_calib (its -s option): give it in metres.
 StereoRig read_opencv_stereo_calib(const std::filesystem::path& intrinsics,
                                    const std::filesystem::path& extrinsics);
 
-// Writes atomically (temporary file, then rename).
+// Validates, then writes atomically (temporary file, then rename) with cv::FileStorage; the
+// extension picks the format (.yaml/.yml YAML). Throws Error if the rig is invalid or has no
+// image size (a rig file always carries one).
 void write_rig_file(const std::filesystem::path& path, const StereoRig& rig);
 
-// The checks read_rig_file applies, for rigs built in code; `where` prefixes the key in errors.
+// The checks read_rig_file applies, for rigs built in code; errors' where() is "<where>:<key>"
+// with the rig-file key (M1, D1, M2, D2, R, T, ground_plane, image_width). An image size of 0x0
+// (unknown) is allowed here.
 void validate_rig(const StereoRig& rig, const std::string& where);
 
 }  // namespace stereoguide
