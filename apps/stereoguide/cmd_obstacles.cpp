@@ -1,11 +1,58 @@
+// `stereoguide obstacles`: off-floor regions from the floor homography (issue 4, METHODS A3).
 #include "commands.hpp"
+#include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/core/atomic_file.hpp"
+#include "stereoguide/core/error.hpp"
+#include "stereoguide/obstacles/off_plane_segmentation.hpp"
 
 namespace stereoguide::cli {
 
 void add_obstacles_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("obstacles", "Segment off-floor structure with the floor homography");
-  cmd->allow_extras();
-  cmd->callback([] { not_yet_available("obstacles", 4); });
+  struct Args {
+    std::string rig, left, right, json, overlay;
+    int min_area_px = 150;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("--rig", args->rig, "Rig file (with ground_plane; see `stereoguide ground`)")->required();
+  cmd->add_option("--left", args->left, "Left image")->required();
+  cmd->add_option("--right", args->right, "Right image")->required();
+  cmd->add_option("--json", args->json, "Write the JSON here instead of stdout");
+  cmd->add_option("--overlay", args->overlay, "Write an overlay PNG of the off-floor regions");
+  cmd->add_option("--min-area", args->min_area_px, "Smallest region kept (pixels)");
+  cmd->callback([args] {
+    const StereoRig rig = read_rig_file(args->rig);
+    const cv::Mat left = read_image(args->left), right = read_image(args->right);
+    if (!rig.ground)
+      throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + args->rig +
+                      " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " + args->rig + "`",
+                  args->rig + ":ground_plane");
+    if (left.size() != right.size() || left.size() != rig.image_size())
+      throw Error("image sizes (" + std::to_string(left.cols) + "x" + std::to_string(left.rows) + ", " +
+                      std::to_string(right.cols) + "x" + std::to_string(right.rows) + ") must both equal the rig's " +
+                      std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
+                  args->right);
+    obstacles::OffPlaneOptions o;
+    o.min_area_px = args->min_area_px;
+    const auto res = obstacles::segment_off_plane(rig, left, right, o);
+    nlohmann::json regions = nlohmann::json::array();
+    for (const auto& r : res.regions) {
+      nlohmann::json fp = nlohmann::json::array();
+      const std::size_t step = std::max<std::size_t>(1, r.footprint_left_m.size() / 32);
+      for (std::size_t k = 0; k < r.footprint_left_m.size(); k += step) {
+        const auto& p = r.footprint_left_m[k];
+        fp.push_back({p.x(), p.y(), p.z()});
+      }
+      regions.push_back({{"bbox_px", {r.bbox_px.x, r.bbox_px.y, r.bbox_px.width, r.bbox_px.height}},
+                         {"area_px", r.area_px},
+                         {"footprint_m", fp},
+                         {"nearest_m", {r.nearest_left_m.x(), r.nearest_left_m.y(), r.nearest_left_m.z()}},
+                         {"nearest_distance_m", r.nearest_distance_m}});
+    }
+    nlohmann::json j{{"count", res.regions.size()}, {"threshold", res.threshold}, {"regions", regions}};
+    if (!args->overlay.empty()) write_image_atomically(args->overlay, obstacles::draw_off_plane_overlay(left, res));
+    emit_json(j, args->json);
+  });
 }
 
 }  // namespace stereoguide::cli

@@ -1,11 +1,80 @@
+// `stereoguide sim handeye`: paper B's hand-eye accuracy experiment (issue 7). Thin: parse, call
+// experiments::run_handeye_experiment, print JSON, write the docs/results.md section.
+#include <iostream>
+#include <sstream>
+
 #include "commands.hpp"
+#include "stereoguide/core/error.hpp"
+#include "stereoguide/core/results_doc.hpp"
+#include "stereoguide/experiments/handeye_experiment.hpp"
 
 namespace stereoguide::cli {
 
 void add_sim_handeye_command(CLI::App& sim) {
   auto* cmd = sim.add_subcommand("handeye", "Paper B's hand-eye accuracy experiment with an active stereo head");
-  cmd->allow_extras();
-  cmd->callback([] { not_yet_available("sim handeye", 7); });
+  struct Opts {
+    int trials = 50;
+    std::uint64_t seed = 1;
+    std::vector<double> focal{25, 35, 45};
+    std::string mode = "both";
+    double baseline_m = 0.94, depth_m = 2.05;
+    std::string json, corners = "rendered", ratio = "unity", update = "broyden", zoom_k = "image_size";
+    double vertical_offset_m = 0.02;
+    int threads = 0;
+    std::string results_md = "docs/results.md";
+    bool no_results = false;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("--trials", o->trials, "trials per setting")->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", o->seed, "seed (trial i seeded from (seed, i))");
+  cmd->add_option("--focal-mm", o->focal, "final focal lengths, mm (comma separated)")->delimiter(',');
+  cmd->add_option("--mode", o->mode, "static|fixating|both")->check(CLI::IsMember({"static", "fixating", "both"}));
+  cmd->add_option("--baseline-m", o->baseline_m, "stereo baseline (m)")->check(CLI::PositiveNumber);
+  cmd->add_option("--depth-m", o->depth_m, "farthest target depth from the baseline (m)")->check(CLI::PositiveNumber);
+  cmd->add_option("--json", o->json, "write JSON here (default stdout)");
+  cmd->add_option("--corners", o->corners, "rendered|analytic")->check(CLI::IsMember({"rendered", "analytic"}));
+  cmd->add_option("--ratio", o->ratio, "rsd ratio: unity|common_fit|per_point")
+      ->check(CLI::IsMember({"unity", "common_fit", "per_point"}));
+  cmd->add_option("--update", o->update, "map update: broyden|rls|none")->check(CLI::IsMember({"broyden", "rls", "none"}));
+  cmd->add_option("--zoom-k", o->zoom_k, "zoom factor source: image_size|lens_model")
+      ->check(CLI::IsMember({"image_size", "lens_model"}));
+  cmd->add_option("--vertical-offset-m", o->vertical_offset_m, "approach offset above the target (m)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
+  cmd->add_option("--results-md", o->results_md, "results document to update");
+  cmd->add_flag("--no-results-md", o->no_results, "do not update the results document");
+  cmd->callback([o, cmd] {
+    experiments::HandeyeExperimentConfig c;
+    c.trials = o->trials;
+    c.seed = o->seed;
+    c.focal_mm = o->focal;
+    for (double f : c.focal_mm)
+      if (!(f >= 5 && f <= 200)) throw Error("focal length out of range [5, 200] mm", "--focal-mm");
+    c.modes.clear();
+    if (o->mode != "fixating") c.modes.push_back(experiments::HeadMode::static_cameras);
+    if (o->mode != "static") c.modes.push_back(experiments::HeadMode::fixating);
+    c.baseline_m = o->baseline_m;
+    c.depth_m = o->depth_m;
+    if (c.depth_m < 0.5 || c.depth_m > 10) throw Error("depth out of range [0.5, 10] m", "--depth-m");
+    c.corners = o->corners == "analytic" ? experiments::CornerMode::analytic : experiments::CornerMode::rendered;
+    c.servo.rsd.ratio = *handeye::ratio_mode_from_string(o->ratio);
+    c.servo.update = *handeye::map_update_from_string(o->update);
+    c.servo.zoom_source = o->zoom_k == "lens_model" ? handeye::ZoomFactorSource::lens_model
+                                                     : handeye::ZoomFactorSource::image_size;
+    c.servo.vertical_offset_m = o->vertical_offset_m;
+    c.threads = o->threads;
+    const experiments::HandeyeExperimentResult r = experiments::run_handeye_experiment(c);
+    emit_json(experiments::to_json(r), o->json);
+    if (!o->no_results) {
+      std::ostringstream cmdline;
+      cmdline << "stereoguide sim handeye --trials " << c.trials << " --seed " << c.seed << " --focal-mm ";
+      for (std::size_t i = 0; i < c.focal_mm.size(); ++i) cmdline << (i ? "," : "") << c.focal_mm[i];
+      cmdline << " --mode " << o->mode << " --baseline-m " << c.baseline_m << " --depth-m " << c.depth_m
+              << " --corners " << o->corners << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k "
+              << o->zoom_k;
+      update_results_section(o->results_md, "sim-handeye", experiments::to_markdown(r, cmdline.str()));
+    }
+  });
 }
 
 }  // namespace stereoguide::cli

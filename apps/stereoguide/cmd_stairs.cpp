@@ -1,11 +1,108 @@
+// `stereoguide stairs`: detect a stair and measure it (issue 4; DESIGN.md "Command line").
+#include <sstream>
+
 #include "commands.hpp"
+#include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/core/atomic_file.hpp"
+#include "stereoguide/core/error.hpp"
+#include "stereoguide/stairs/stair_detector.hpp"
 
 namespace stereoguide::cli {
 
+namespace {
+
+nlohmann::json vec(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+nlohmann::json px(const Eigen::Vector2d& q) { return {q.x(), q.y()}; }
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+nlohmann::json estimate_json(const stairs::StairEstimate& e, const stairs::StairUncertainty& s) {
+  return {{"endpoints_m", {vec(e.endpoints_left_m[0]), vec(e.endpoints_left_m[1])}},
+          {"distance_m", e.distance_m},
+          {"yaw_deg", e.yaw_deg},
+          {"step_height_m", opt(e.step_height_m)},
+          {"uncertainty", {{"distance_m", s.distance_m}, {"yaw_deg", s.yaw_deg}, {"step_height_m", opt(s.step_height_m)}}}};
+}
+
+cv::Scalar parse_hsv(const std::string& text, const std::string& option) {
+  std::stringstream ss(text);
+  double h = 0, s = 0, v = 0;
+  char c1 = 0, c2 = 0;
+  if (!(ss >> h >> c1 >> s >> c2 >> v) || c1 != ',' || c2 != ',')
+    throw Error("expected H,S,V (OpenCV ranges: H 0–180, S and V 0–255), got '" + text + "'", option);
+  return {h, s, v};
+}
+
+}  // namespace
+
 void add_stairs_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("stairs", "Detect a stair and measure its baseline, step height, distance and yaw");
-  cmd->allow_extras();
-  cmd->callback([] { not_yet_available("stairs", 4); });
+  struct Args {
+    std::string rig, left, right, json, overlay, hsv_low, hsv_high;
+    bool no_off_plane = false;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("--rig", args->rig, "Rig file (with ground_plane; see `stereoguide ground`)")->required();
+  cmd->add_option("--left", args->left, "Left image")->required();
+  cmd->add_option("--right", args->right, "Right image")->required();
+  cmd->add_option("--json", args->json, "Write the JSON here instead of stdout");
+  cmd->add_option("--overlay", args->overlay, "Write an overlay PNG of what was found");
+  cmd->add_option("--hsv-low", args->hsv_low, "Stair colour, lower HSV bound H,S,V (default 35,70,30: green)");
+  cmd->add_option("--hsv-high", args->hsv_high, "Stair colour, upper HSV bound H,S,V (default 90,255,255)");
+  cmd->add_flag("--no-off-plane-check", args->no_off_plane, "Do not require the colour region to stand off the floor");
+  cmd->callback([args] {
+    const StereoRig rig = read_rig_file(args->rig);
+    const cv::Mat left = read_image(args->left), right = read_image(args->right);
+    stairs::StairOptions options;
+    if (!args->hsv_low.empty()) options.hsv_low = parse_hsv(args->hsv_low, "--hsv-low");
+    if (!args->hsv_high.empty()) options.hsv_high = parse_hsv(args->hsv_high, "--hsv-high");
+    options.require_off_plane = !args->no_off_plane;
+    if (!rig.ground)
+      throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + args->rig +
+                      " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " + args->rig + "`",
+                  args->rig + ":ground_plane");
+    if (left.size() != right.size())
+      throw Error("left and right images differ in size (" + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                      " vs " + std::to_string(right.cols) + "x" + std::to_string(right.rows) + ")",
+                  args->right);
+    if (left.size() != rig.image_size())
+      throw Error("image size " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " differs from the rig's " +
+                      std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
+                  args->left);
+    const auto obs = stairs::detect_stairs(rig, left, right, options);
+    nlohmann::json j;
+    j["found"] = obs.found;
+    j["partial"] = obs.partial;
+    if (!obs.found) j["reason"] = obs.reason;
+    const auto& c = obs.combined;
+    j["endpoints_m"] = obs.found ? nlohmann::json{vec(c.endpoints_left_m[0]), vec(c.endpoints_left_m[1])} : nlohmann::json(nullptr);
+    j["step_height_m"] = obs.found ? opt(c.step_height_m) : nlohmann::json(nullptr);
+    j["distance_m"] = obs.found ? nlohmann::json(c.distance_m) : nlohmann::json(nullptr);
+    j["yaw_deg"] = obs.found ? nlohmann::json(c.yaw_deg) : nlohmann::json(nullptr);
+    j["uncertainty"] = obs.found ? nlohmann::json{{"distance_m", obs.uncertainty.distance_m},
+                                                  {"yaw_deg", obs.uncertainty.yaw_deg},
+                                                  {"step_height_m", opt(obs.uncertainty.step_height_m)}}
+                                 : nlohmann::json(nullptr);
+    nlohmann::json methods = nlohmann::json::object();
+    methods["floor_constraint"] = obs.found && obs.floor_constraint
+                                      ? estimate_json(*obs.floor_constraint, obs.floor_constraint_sigma)
+                                      : nlohmann::json(nullptr);
+    methods["triangulation"] = obs.found && obs.triangulation ? estimate_json(*obs.triangulation, obs.triangulation_sigma)
+                                                              : nlohmann::json(nullptr);
+    j["method_estimates"] = methods;
+    nlohmann::json image = nlohmann::json::object();
+    if (obs.baseline_px) image["baseline_left_px"] = {px(obs.baseline_px->a), px(obs.baseline_px->b)};
+    if (obs.riser_top_px) image["riser_top_left_px"] = {px(obs.riser_top_px->a), px(obs.riser_top_px->b)};
+    for (int e = 0; e < 2; ++e)
+      image["endpoints_right_px"].push_back(obs.endpoints_right_px[e] ? px(*obs.endpoints_right_px[e]) : nlohmann::json(nullptr));
+    image["hough_lines"] = obs.hough_lines;
+    j["image"] = image;
+    const auto& t = obs.timing;
+    j["timing_ms"] = {{"colour", t.colour_ms},   {"off_plane", t.off_plane_ms}, {"edges", t.edges_ms},
+                      {"hough", t.hough_ms},     {"lines", t.lines_ms},         {"matching", t.matching_ms},
+                      {"total", t.total_ms}};
+    if (!args->overlay.empty()) write_image_atomically(args->overlay, stairs::draw_stair_overlay(left, obs));
+    emit_json(j, args->json);
+  });
 }
 
 }  // namespace stereoguide::cli

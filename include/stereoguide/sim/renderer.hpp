@@ -3,6 +3,7 @@
 // camera model, so straight edges bend exactly as the lens bends them. Lambert shading with
 // ambient light, optional Gaussian blur, additive Gaussian noise, 8-bit BGR output; deterministic
 // for a given seed.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -15,6 +16,15 @@
 
 namespace stereoguide::sim {
 
+// Image formation (implementation: src/sim/renderer.cpp):
+//   pixel = mean over n × n samples of shade(ray(q_s)),
+//   q_s = (u + (j n + i + ½)/n² − ½, v + (i n + j + ½)/n² − ½), i, j ∈ [0, n)  (one sample per cell
+//   of the n × n grid, each in its own sub-row and sub-column: edges resolve in n² + 1 levels)
+//   shade = albedo · (ambient + diffuse · max(0, n·l))   (linear, no gamma; 1.0 ↦ 255)
+// then optional Gaussian blur (σ = blur_sigma_px), additive Gaussian noise (σ = noise_sigma grey
+// levels, independent per channel, row r of the image seeded from (seed, r) so an ROI render has
+// the same noise as the full render), rounding and clamping to 8 bits. The ray of a sample is
+// camera.unproject(q_s) (distortion inverted exactly), cached per camera (see clear_ray_table_cache).
 struct RenderOptions {
   int supersample = 2;        // n × n samples per pixel
   double noise_sigma = 0.0;   // grey levels (0–255 scale), Gaussian, per channel
@@ -38,6 +48,7 @@ struct RayHit {
 std::optional<RayHit> cast_ray(const Scene& scene, const Eigen::Vector3d& origin_world,
                                const Eigen::Vector3d& direction_world);
 
+// Renders and its ray tables are thread-safe: several threads may render at once.
 // T_world_camera maps camera-frame points (OpenCV axes) to the world.
 cv::Mat render_view(const Scene& scene, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera,
                     const RenderOptions& options = {});
@@ -46,5 +57,10 @@ cv::Mat render_view(const Scene& scene, const BrownCamera& camera, const Eigen::
 // uses seed + 1 so the two noise fields are independent.
 StereoImages render_stereo(const Scene& scene, const StereoRig& rig, const Eigen::Isometry3d& T_world_left,
                            const RenderOptions& options = {});
+
+// The per-camera ray tables are cached (keyed on every camera parameter and the supersampling);
+// these let tests and long-running processes inspect and drop the cache.
+void clear_ray_table_cache();
+std::size_t ray_table_cache_entries();
 
 }  // namespace stereoguide::sim

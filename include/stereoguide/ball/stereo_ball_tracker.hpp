@@ -1,0 +1,107 @@
+#pragma once
+// The stereo ball tracker (METHODS A7, paper A §III.G; issue 5): one call per stereo frame.
+//
+//   1. left image: CamShift from the window the filter predicts (mean-shift keeps the ball
+//      despite colour noise); if that fails or is rejected, re-detection over the whole image
+//      (colour blobs, largest first);
+//   2. sub-pixel silhouette edge and ellipse fit (blob_tracker.hpp);
+//   3. right image: blobs inside the epipolar band of the left centre (the left ray between
+//      min_depth_m and max_depth_m projected into the right camera, widened by the ball's radius),
+//      nearest to the band (and to the predicted disparity when tracking) first;
+//   4. sphere fit to both silhouettes (sphere_fit.hpp): centre and radius in metres, exact for
+//      off-axis balls and distorted lenses;
+//   5. acceptance: tangency RMS ≤ max_fit_rms_px (a red box or two merged blobs is not a sphere),
+//      radius and depth in range, radius within radius_gate_ratio of the track's, and the Kalman
+//      gate (ball_filter.hpp) — a second red object is rejected here;
+//   6. Kalman update (or a new track); without a measurement the filter coasts for at most
+//      max_coast_frames and the frame reports found = false — never an invented position.
+// Frames: left camera (docs/conventions.md); pixels are the real (distorted) image's.
+#include <optional>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "stereoguide/ball/ball_filter.hpp"
+#include "stereoguide/ball/blob_tracker.hpp"
+#include "stereoguide/ball/color_model.hpp"
+#include "stereoguide/ball/sphere_fit.hpp"
+#include "stereoguide/camera/stereo_rig.hpp"
+
+namespace stereoguide::ball {
+
+struct BallTrackerOptions {
+  ColorModel color;
+  BlobSearchOptions blobs;
+  EdgeOptions edges;
+  SphereFitOptions sphere;
+  BallFilterOptions filter;
+  double min_depth_m = 0.3, max_depth_m = 8.0;
+  double min_radius_m = 0.01, max_radius_m = 0.4;
+  double max_fit_rms_px = 0.6;
+  double min_coverage = 0.35;        // fraction of silhouette rays with an edge, each image
+  double epipolar_band_px = 3.0;     // half-width of the band, plus 0.2 × radius
+  double radius_gate_ratio = 0.25;   // |R − R_track| / R_track
+  int max_coast_frames = 10;
+};
+
+enum class BallStatus {
+  found,
+  no_candidate,     // no colour blob compact enough in the left image
+  no_stereo_match,  // nothing in the right image's epipolar band
+  rejected_shape,   // silhouettes do not fit one sphere (edge coverage, tangency RMS, radius, depth)
+  rejected_gate,    // a sphere, but inconsistent with the track (second red object)
+};
+const char* to_string(BallStatus status);
+
+struct BallMeasurement {
+  BlobObservation left, right;
+  SphereEstimate sphere;
+  Eigen::Vector2d center_left_px;  // projection of the fitted sphere centre into the left image
+};
+
+struct BallFrame {
+  int frame = 0;
+  double time_s = 0;
+  BallStatus status = BallStatus::no_candidate;
+  std::optional<BallMeasurement> measurement;           // present iff status == found
+  std::optional<Eigen::Vector3d> filtered_position_left;  // filter after the update (found only)
+  std::optional<Eigen::Vector3d> velocity_left_mps;       // idem
+  std::optional<Eigen::Vector3d> predicted_position_left; // the filter's coasting prediction when not found
+  bool redetected = false;  // the whole-image search was used
+  bool found() const { return status == BallStatus::found; }
+};
+
+class StereoBallTracker {
+ public:
+  StereoBallTracker(StereoRig rig, BallTrackerOptions options = {});
+
+  // Precondition: both images CV_8UC3 of the rig's size; time_s increasing.
+  BallFrame process(const cv::Mat& left_bgr, const cv::Mat& right_bgr, double time_s);
+
+  const BallFilter& filter() const { return filter_; }
+  bool tracking() const { return filter_.initialised(); }
+  std::optional<double> track_radius_m() const { return track_radius_m_; }
+  // Prediction of the ball centre horizon_s after the last processed frame (nullopt: no track).
+  std::optional<Eigen::Vector3d> predict(double horizon_s) const;
+  const StereoRig& rig() const { return rig_; }
+  void reset();
+
+ private:
+  struct Attempt {
+    BallStatus status;
+    std::optional<BallMeasurement> measurement;
+    double mahalanobis2 = 0;
+  };
+  Attempt evaluate(const cv::Mat& left, const cv::Mat& right, const BlobCandidate& seed) const;
+  std::optional<BlobObservation> match_right(const cv::Mat& right, const BlobObservation& left_obs) const;
+
+  StereoRig rig_;
+  BallTrackerOptions options_;
+  BallFilter filter_;
+  std::optional<double> track_radius_m_;
+  std::optional<double> last_time_s_;
+  int misses_ = 0;
+  int frame_ = 0;
+};
+
+}  // namespace stereoguide::ball

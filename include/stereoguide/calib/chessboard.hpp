@@ -1,0 +1,61 @@
+#pragma once
+// Chessboard corner detection on stereo image sets (issue 3, "Stereo calibration from chessboard
+// images"). Pixels follow docs/conventions.md (pixel (0, 0) is the centre of the top-left pixel,
+// which is also OpenCV's convention for findChessboardCorners / cornerSubPix).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace stereoguide::calib {
+
+// Inner-corner counts as OpenCV counts them (9x6 for OpenCV's sample board) and the square side.
+struct BoardSpec {
+  int cols = 9;
+  int rows = 6;
+  double square_m = 0.025;
+
+  int corner_count() const { return cols * rows; }
+  // Board-frame corners (OpenCV object-point frame: corner (0,0) at the origin, x along cols,
+  // y along rows, z = 0), row-major as findChessboardCorners orders them.
+  std::vector<cv::Point3f> object_points() const;
+};
+
+// Parses "COLSxROWS" (e.g. "9x6"); throws Error naming `where` when malformed or < 2x2.
+BoardSpec parse_board(const std::string& text, double square_m, const std::string& where = "--board");
+
+// Files matching a glob (wildcards in the file-name part; cv::glob semantics), sorted by name.
+// A pattern without wildcards names one file. Throws Error when nothing matches.
+std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern, const std::string& where);
+
+// findChessboardCorners (adaptive threshold + normalisation) then cornerSubPix (11x11 window,
+// 30 iterations / 0.01 px, as OpenCV's stereo_calib sample). nullopt when the board is not found.
+std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, const BoardSpec& board);
+
+// Corners found in both views of a pair.
+struct StereoCornerPair {
+  std::string left_name, right_name;  // file names as given
+  std::vector<cv::Point2f> q_left, q_right;
+};
+
+struct SkippedPair {
+  std::string left_name, right_name;
+  std::string reason;  // "board not found in left" / "... in right" / "... in both"
+};
+
+struct StereoCornerSet {
+  cv::Size image_size;
+  std::vector<StereoCornerPair> pairs;
+  std::vector<SkippedPair> skipped;
+};
+
+// Reads each left/right pair (grayscale), detects the board in both; pairs failing in either view
+// are skipped and listed. Throws Error when: the lists differ in length, an image is unreadable,
+// image sizes differ (within or across pairs), or fewer than `min_pairs` pairs are usable.
+StereoCornerSet detect_stereo_corners(const std::vector<std::filesystem::path>& left,
+                                      const std::vector<std::filesystem::path>& right,
+                                      const BoardSpec& board, int min_pairs = 3);
+
+}  // namespace stereoguide::calib

@@ -1,0 +1,107 @@
+#pragma once
+// Paper B's accuracy experiment in simulation (METHODS B3; paper B §4, Figs. 2–5): an arm holds a
+// reference plate (a 3.5" floppy disk, 90 × 94 mm, rounded corners) and must bring its bottom-left
+// corner onto the top-right corner of a target plate placed at random, guided by the uncalibrated
+// servo loop (handeye/servo_loop.hpp) through an active stereo head (sim/active_head.hpp, 940 mm
+// baseline, zoom 25–45 mm on a 2/3" 768 × 576 sensor). The camera-to-robot transform and the
+// camera parameters are random per trial and never given to the controller.
+//
+// Errors are reported per axis in the head's frame as the paper does: X horizontal along the
+// baseline (right), Y vertical (up), Z depth (away from the head), in mm; the sign is positive for
+// an overshoot (the final position beyond the target in the direction the reference approached it
+// from its start). expected_max_mm is the error a one-pixel image error causes at the setting's
+// focal length, baseline and depth (paper's comparison line): with J = ∂(u_l, v_l, u_r)/∂(X, Y, Z)
+// at a target `depth_m` ahead on the head's centre line, expected_i = Σ_j |J⁻¹_ij| · 1 px
+// (each of u_l, v_l, u_r off by one pixel in the worst direction).
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "stereoguide/handeye/servo_loop.hpp"
+
+namespace stereoguide::experiments {
+
+enum class HeadMode { static_cameras, fixating };
+enum class CornerMode {
+  rendered,  // ray-cast patches (sim::render_view) + handeye::PlateCornerTracker
+  analytic,  // true projections + Gaussian pixel noise (fast; for studies of the controller)
+};
+
+struct HandeyeExperimentConfig {
+  int trials = 50;
+  std::uint64_t seed = 1;
+  std::vector<double> focal_mm{25, 35, 45};
+  std::vector<HeadMode> modes{HeadMode::static_cameras, HeadMode::fixating};
+  double baseline_m = 0.94;
+  double depth_m = 2.05;  // the farthest target depth from the baseline (paper: up to 2050 mm)
+  CornerMode corners = CornerMode::rendered;
+  double analytic_noise_px = 0.05;
+  double start_focal_mm = 25;
+  double arm_repeatability_m = 20e-6;
+  double plate_thickness_m = 0.001;
+  double plate_corner_radius_m = 0.002;
+  double max_plate_yaw_deg = 8;  // plates face the head ± this
+  handeye::ServoConfig servo{};  // target_focal_mm and fixate are set per setting
+  int threads = 0;               // 0: hardware_concurrency
+};
+
+struct AxisStats {
+  double max_pos_mm = 0, max_neg_mm = 0, mean_mm = 0, std_mm = 0, expected_max_mm = 0;
+};
+
+struct TrialOutcome {
+  handeye::ServoStatus status = handeye::ServoStatus::iteration_limit;
+  std::string reason;
+  Eigen::Vector3d error_mm = Eigen::Vector3d::Zero();  // signed (overshoot positive), X Y Z
+  Eigen::Vector3d error_raw_mm = Eigen::Vector3d::Zero();  // F − T in the head frame X Y Z
+  int iterations = 0, moves = 0, measurements = 0;
+  std::optional<handeye::ZoomRecord> zoom;
+  double k_true = 1;  // true focal ratio of the zoom (left camera)
+  // Tracking error of F and T against the true projections over all measurements (px).
+  double tracking_bias_px = 0, tracking_rms_px = 0;
+  int tracking_samples = 0;
+};
+
+struct SettingResult {
+  double focal_mm = 0;
+  HeadMode mode = HeadMode::static_cameras;
+  int trials = 0;
+  int converged = 0;
+  std::array<AxisStats, 3> axes{};
+  std::map<std::string, int> status_counts;
+  double mean_iterations = 0, mean_moves = 0, mean_measurements = 0;
+  double k_lens_error_rms = 0, k_image_error_rms = 0;  // relative, vs the true focal ratio
+  double tracking_rms_px = 0;
+  double seconds = 0;
+  std::vector<TrialOutcome> outcomes;
+};
+
+struct HandeyeExperimentResult {
+  HandeyeExperimentConfig config;
+  std::vector<SettingResult> settings;
+};
+
+// Runs every (focal, mode) setting; trial i uses the same random world in every setting, seeded
+// from (seed, i); trials run in parallel; results do not depend on the thread count.
+HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& config);
+
+// One trial (exposed for tests).
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& config, double focal_mm, HeadMode mode, int trial);
+
+// Paper's one-pixel bound per axis (X, Y, Z; mm), see the header comment.
+std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, double depth_m);
+
+// JSON (the CLI contract: settings[{focal_mm, mode, trials, axes{x,y,z{max_pos_mm, max_neg_mm,
+// mean_mm, std_mm, expected_max_mm}}}] plus extra diagnostics).
+nlohmann::json to_json(const HandeyeExperimentResult& result);
+// Markdown tables and bar plots (text) for docs/results.md; `command` reproduces it.
+std::string to_markdown(const HandeyeExperimentResult& result, const std::string& command);
+
+const char* to_string(HeadMode mode);
+const char* to_string(CornerMode mode);
+
+}  // namespace stereoguide::experiments

@@ -1,0 +1,52 @@
+#pragma once
+// Off-floor structure from the ground-plane constraint (METHODS A3, paper A §III.C): the right
+// image warped onto the left by the floor homography coincides with the left image on the floor;
+// elsewhere it is displaced. The difference |I_left − I_right2left| after photometric
+// normalisation (per-channel gain and offset of the right image fitted robustly to the left over
+// the valid area) is smoothed, thresholded at a multiple of its median (the noise level), cleaned by morphology
+// and split into connected regions. Each region's floor footprint: its lowest pixel in every
+// column is taken as where it stands on the floor and intersected with the ground plane.
+// Pixels: docs/conventions.md; metres, left camera frame.
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "stereoguide/camera/stereo_rig.hpp"
+
+namespace stereoguide::obstacles {
+
+struct OffPlaneOptions {
+  double smoothing_px = 2.0;       // Gaussian σ of the difference image
+  double threshold_factor = 4.0;   // threshold = max(min_threshold, factor · median difference)
+  double min_threshold = 12.0;     // grey levels (sum over channels / 3)
+  int close_px = 7;                // morphological closing kernel
+  int min_area_px = 150;
+  cv::Rect region;                 // empty = whole image
+};
+
+struct OffPlaneRegion {
+  cv::Rect bbox_px;
+  int area_px = 0;
+  std::vector<Eigen::Vector3d> footprint_left_m;  // floor points under the region, by column (left → right)
+  Eigen::Vector3d nearest_left_m = Eigen::Vector3d::Zero();  // footprint point nearest the camera foot
+  double nearest_distance_m = 0;   // along the floor from the point under the left camera
+};
+
+struct OffPlaneResult {
+  cv::Mat right_to_left;   // warped right image (BGR) in the left view
+  cv::Mat difference;      // CV_32F normalised difference (grey levels)
+  cv::Mat mask;            // CV_8U off-plane mask (255)
+  cv::Mat valid;           // CV_8U, 255 where the warp is defined
+  double threshold = 0;
+  std::vector<OffPlaneRegion> regions;  // largest first
+};
+
+// Precondition: rig.ground has a value; images BGR CV_8UC3 of the rig's size.
+OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                                 const OffPlaneOptions& options = {});
+
+// Draws the regions and footprint distances onto a copy of the left image.
+cv::Mat draw_off_plane_overlay(const cv::Mat& left_bgr, const OffPlaneResult& result);
+
+}  // namespace stereoguide::obstacles

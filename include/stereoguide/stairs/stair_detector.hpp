@@ -1,0 +1,118 @@
+#pragma once
+// Stair detection and measurement (METHODS A3–A5, paper A §III.C–F). Pipeline:
+//  1. colour candidates (HSV range, green by default) in the left image; the largest blob;
+//  2. optionally required to be off the floor plane (METHODS A3 warp difference inside the blob);
+//  3. Gaussian + Canny on the colour-contrast image of the blob's region (the stair's chroma
+//     direction, so grey floor texture is suppressed while riser/tread shading remains), sub-pixel
+//     edge points, undistorted to the left camera's ideal pixels (only these points are undistorted);
+//  4. standard Hough with the enhanced peak detector (METHODS A4), families of near-parallel lines;
+//  5. baseline = the longest family line with the stair colour just above and none just below
+//     (where the first riser meets the floor); every used line is refitted by TLS (sub-pixel);
+//  6. baseline end points = ends of its contiguous edge support; matched in the right image by ROI
+//     SAD along the epipolar curve (sub-pixel parabola) and triangulated;
+//  7. distance and yaw from the floor constraint (rays of the refined baseline ∩ ground plane) and
+//     from the triangulated end points; step height = the next parallel line above the baseline
+//     (the first riser's top edge) intersected with the riser plane (vertical through the
+//     baseline); a combined inverse-variance estimate with 1σ uncertainties.
+// Frames and pixels: docs/conventions.md. Metres and degrees in the names.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "stereoguide/camera/stereo_rig.hpp"
+#include "stereoguide/features/edges.hpp"
+#include "stereoguide/features/hough.hpp"
+#include "stereoguide/features/line_fit.hpp"
+#include "stereoguide/features/sad_matcher.hpp"
+
+namespace stereoguide::stairs {
+
+// Which Hough peak detector seeds the lines (METHODS A4 asks to compare them).
+enum class PeakDetector { enhanced, nms };
+
+struct StairOptions {
+  PeakDetector peak_detector = PeakDetector::enhanced;
+  // OpenCV HSV: H in [0, 180), S and V in [0, 255]. Default: green.
+  cv::Scalar hsv_low{35, 70, 30};
+  cv::Scalar hsv_high{90, 255, 255};
+  int min_blob_area_px = 300;
+  bool require_off_plane = true;     // the blob must stand off the floor (METHODS A3)
+  double min_off_plane_fraction = 0.01;  // off-plane pixels near the blob / blob area
+  features::EdgeOptions edges{1.0, 15, 40};
+  features::HoughOptions hough{1.0, 0.5 * 3.14159265358979323846 / 180.0, 25, 0.02, 2, 40, 1.0, 0.5};
+  features::RefineOptions refine{};
+  double family_angle_tol_deg = 4.0;
+  double side_probe_px = 4.0;        // colour probed this far on either side of a candidate line
+  features::SadOptions sad{7, 0.3, 30.0, 1.0, 0.98};
+  double matching_sigma_px = 0.25;   // assumed 1σ of a SAD match (triangulation uncertainty)
+  double max_baseline_height_m = 0.06;  // triangulated baseline must lie this close to the floor
+  double min_step_height_m = 0.03;   // the first riser must be at least this tall …
+  double max_step_height_m = 0.40;   // … and at most this
+  double border_margin_px = 3;       // a baseline end this close to the image border is partial
+};
+
+// One measurement method's result (METHODS A5; paper A Fig. 12 compares them).
+struct StairEstimate {
+  std::array<Eigen::Vector3d, 2> endpoints_left_m;  // ordered by left-image u
+  double distance_m = 0;
+  double yaw_deg = 0;
+  std::optional<double> step_height_m;
+};
+
+struct StairUncertainty {  // 1σ
+  double distance_m = 0;
+  double yaw_deg = 0;
+  std::optional<double> step_height_m;
+};
+
+struct LineSegmentPx {  // distorted left-image pixels, for drawing
+  Eigen::Vector2d a, b;
+};
+
+struct StairTiming {
+  double colour_ms = 0, off_plane_ms = 0, edges_ms = 0, hough_ms = 0, lines_ms = 0, matching_ms = 0, total_ms = 0;
+};
+
+struct StairObservation {
+  bool found = false;
+  std::string reason;               // why not found (empty when found)
+  bool partial = false;             // baseline touches the image border: only what is measurable
+  StairEstimate combined;           // the reported values (DESIGN.md `stairs` keys)
+  StairUncertainty uncertainty;
+  std::optional<StairEstimate> floor_constraint;
+  std::optional<StairEstimate> triangulation;
+  StairUncertainty floor_constraint_sigma, triangulation_sigma;
+  // Image evidence, distorted left pixels.
+  cv::Rect candidate_px;
+  std::vector<LineSegmentPx> family_lines_px;
+  std::optional<LineSegmentPx> baseline_px;
+  std::optional<LineSegmentPx> riser_top_px;
+  std::array<std::optional<Eigen::Vector2d>, 2> endpoints_right_px;
+  int hough_lines = 0;
+  StairTiming timing;
+};
+
+// Throws Error if the rig has no ground plane (with how to add one) or the images do not have the
+// rig's size. Images BGR CV_8UC3.
+StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                               const StairOptions& options = {});
+
+// The left image with the candidate region, family lines, baseline, end points and measurements.
+cv::Mat draw_stair_overlay(const cv::Mat& left_bgr, const StairObservation& obs);
+
+// From two floor points (left frame) and the ground plane: distance along the floor from the point
+// under the camera to the line through them (perpendicular), and the yaw of the line's normal
+// pointing away from the camera, counter-clockwise seen from above, from the camera's forward
+// direction projected on the floor (DESIGN.md `stairs`).
+struct FloorLineMeasure {
+  double distance_m = 0;
+  double yaw_deg = 0;
+  Eigen::Vector3d normal_away_left;  // unit, in the floor plane
+};
+FloorLineMeasure measure_floor_line(const GroundPlane& ground, const Eigen::Vector3d& a_left, const Eigen::Vector3d& b_left);
+
+}  // namespace stereoguide::stairs

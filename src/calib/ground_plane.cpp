@@ -1,0 +1,103 @@
+#include "stereoguide/calib/ground_plane.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/poses.hpp"
+
+namespace stereoguide::calib {
+
+namespace {
+
+// Board frame: z into the board (scene.hpp / OpenCV object frame), so for a board lying face up
+// the floor normal toward the camera is −z_board. Plane through the board origin t.
+GroundPlane plane_of_board(const Eigen::Isometry3d& T_cam_board) {
+  GroundPlane g;
+  g.normal_left = -T_cam_board.linear().col(2);
+  g.d_m = -g.normal_left.dot(T_cam_board.translation());
+  if (g.d_m < 0) {  // make n point toward the camera (the camera origin is on the positive side)
+    g.normal_left = -g.normal_left;
+    g.d_m = -g.d_m;
+  }
+  return g;
+}
+
+std::optional<Eigen::Isometry3d> board_pose(const cv::Mat& image, const BrownCamera& cam, const BoardSpec& board,
+                                            double* rms_px) {
+  cv::Mat gray;
+  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else gray = image;
+  const auto corners = detect_chessboard(gray, board);
+  if (!corners) return std::nullopt;
+  const auto obj = board.object_points();
+  cv::Mat rvec, tvec;
+  cv::solvePnP(obj, *corners, cam.camera_matrix(), cam.dist_coeffs(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
+  std::vector<cv::Point2f> reproj;
+  cv::projectPoints(obj, rvec, tvec, cam.camera_matrix(), cam.dist_coeffs(), reproj);
+  double ss = 0;
+  for (size_t i = 0; i < reproj.size(); ++i) {
+    const cv::Point2f e = reproj[i] - (*corners)[i];
+    ss += e.dot(e);
+  }
+  *rms_px = std::sqrt(ss / static_cast<double>(reproj.size()));
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Eigen::Matrix3d Re;
+  Eigen::Vector3d te;
+  cv::cv2eigen(R, Re);
+  cv::cv2eigen(tvec, te);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Re;
+  T.translation() = te;
+  return T;
+}
+
+}  // namespace
+
+double plane_normal_angle_deg(const GroundPlane& a, const GroundPlane& b) {
+  return std::acos(std::clamp(a.normal_left.dot(b.normal_left), -1.0, 1.0)) * 180 / M_PI;
+}
+
+std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left, const cv::Mat& right,
+                                             const BoardSpec& board, const BoardGroundOptions& options,
+                                             std::string* failure) {
+  BoardGround out;
+  const auto T_left_board = board_pose(left, rig.left, board, &out.rms_left_px);
+  const auto T_right_board = board_pose(right, rig.right, board, &out.rms_right_px);
+  if (!T_left_board || !T_right_board) {
+    if (failure) {
+      *failure = std::string("board ") + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
+                 " not found in the " + (!T_left_board && !T_right_board ? "left and right" : !T_left_board ? "left" : "right") +
+                 " image";
+    }
+    return std::nullopt;
+  }
+  out.plane_left_only = plane_of_board(*T_left_board);
+  out.plane_right_only = plane_of_board(rig.T_left_right() * *T_right_board);
+  out.normal_angle_deg = plane_normal_angle_deg(out.plane_left_only, out.plane_right_only);
+  out.offset_difference_m = out.plane_right_only.d_m - out.plane_left_only.d_m;
+  out.plane.normal_left = (out.plane_left_only.normal_left + out.plane_right_only.normal_left).normalized();
+  out.plane.d_m = 0.5 * (out.plane_left_only.d_m + out.plane_right_only.d_m);
+  out.consistent = out.normal_angle_deg <= options.max_normal_angle_deg &&
+                   std::abs(out.offset_difference_m) <= options.max_offset_difference_m;
+  return out;
+}
+
+GroundPlane ground_from_kinematics(double height_m, double pitch_down_rad, double roll_rad) {
+  SG_EXPECTS(height_m > 0);
+  // p_world = R p_cam + (0, 0, h): height above the floor z_world = e_zᵀR p_cam + h, so the plane in
+  // the camera frame has n = Rᵀ e_z (pointing up, toward the camera) and d = h.
+  const Eigen::Isometry3d T_world_camera =
+      T_world_camera_from_angles(Eigen::Vector3d(0, 0, height_m), 0.0, pitch_down_rad, roll_rad);
+  GroundPlane g;
+  g.normal_left = T_world_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+  g.d_m = height_m;
+  return g;
+}
+
+}  // namespace stereoguide::calib

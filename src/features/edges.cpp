@@ -1,0 +1,94 @@
+#include "stereoguide/features/edges.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "stereoguide/core/error.hpp"
+
+namespace stereoguide::features {
+
+namespace {
+
+cv::Rect clip(const cv::Rect& r, const cv::Size& size) { return r & cv::Rect(0, 0, size.width, size.height); }
+
+int margin_for(const EdgeOptions& o) { return 4 + static_cast<int>(std::ceil(3.0 * o.gaussian_sigma_px)); }
+
+cv::Mat smoothed(const cv::Mat& gray_crop, const EdgeOptions& o) {
+  cv::Mat s;
+  if (o.gaussian_sigma_px > 0) {
+    cv::GaussianBlur(gray_crop, s, cv::Size(0, 0), o.gaussian_sigma_px, o.gaussian_sigma_px, cv::BORDER_REPLICATE);
+  } else {
+    s = gray_crop;
+  }
+  return s;
+}
+
+double bilinear(const cv::Mat& m, double x, double y) {
+  x = std::clamp(x, 0.0, m.cols - 1.000001);
+  y = std::clamp(y, 0.0, m.rows - 1.000001);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const double ax = x - x0, ay = y - y0;
+  const int x1 = std::min(x0 + 1, m.cols - 1), y1 = std::min(y0 + 1, m.rows - 1);
+  const float* r0 = m.ptr<float>(y0);
+  const float* r1 = m.ptr<float>(y1);
+  return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x1]);
+}
+
+}  // namespace
+
+cv::Mat canny_edges_in_region(const cv::Mat& gray, const cv::Rect& region, const EdgeOptions& options) {
+  SG_EXPECTS(gray.type() == CV_8UC1);
+  cv::Mat out = cv::Mat::zeros(gray.size(), CV_8U);
+  const cv::Rect roi = clip(region, gray.size());
+  if (roi.empty()) return out;
+  const int m = margin_for(options);
+  const cv::Rect big = clip(cv::Rect(roi.x - m, roi.y - m, roi.width + 2 * m, roi.height + 2 * m), gray.size());
+  cv::Mat s = smoothed(gray(big), options);
+  cv::Mat e;
+  cv::Canny(s, e, options.canny_low, options.canny_high, 3, true);
+  const cv::Rect inner(roi.x - big.x, roi.y - big.y, roi.width, roi.height);
+  e(inner).copyTo(out(roi));
+  return out;
+}
+
+std::vector<EdgePoint> subpixel_edge_points(const cv::Mat& gray, const cv::Mat& edges, const cv::Rect& region,
+                                            const EdgeOptions& options) {
+  SG_EXPECTS(gray.type() == CV_8UC1 && edges.type() == CV_8UC1 && gray.size() == edges.size());
+  std::vector<EdgePoint> points;
+  const cv::Rect roi = clip(region, gray.size());
+  if (roi.empty()) return points;
+  const int m = margin_for(options);
+  const cv::Rect big = clip(cv::Rect(roi.x - m, roi.y - m, roi.width + 2 * m, roi.height + 2 * m), gray.size());
+  cv::Mat s = smoothed(gray(big), options);
+  cv::Mat gx, gy, mag;
+  cv::Sobel(s, gx, CV_32F, 1, 0, 3, 0.125);
+  cv::Sobel(s, gy, CV_32F, 0, 1, 3, 0.125);
+  cv::magnitude(gx, gy, mag);
+  for (int v = roi.y; v < roi.y + roi.height; ++v) {
+    const unsigned char* row = edges.ptr<unsigned char>(v);
+    for (int u = roi.x; u < roi.x + roi.width; ++u) {
+      if (!row[u]) continue;
+      const int x = u - big.x, y = v - big.y;
+      const double dx = gx.at<float>(y, x), dy = gy.at<float>(y, x);
+      const double g = std::hypot(dx, dy);
+      if (g <= 1e-9) continue;
+      const double nx = dx / g, ny = dy / g;
+      // Parabola through |∇I| at −1, 0, +1 along the gradient: peak offset
+      // δ = (m₋ − m₊) / (2 (m₋ − 2 m₀ + m₊)).
+      const double mm = bilinear(mag, x - nx, y - ny), m0 = mag.at<float>(y, x), mp = bilinear(mag, x + nx, y + ny);
+      const double denom = mm - 2 * m0 + mp;
+      double delta = 0;
+      if (denom < -1e-12) delta = std::clamp(0.5 * (mm - mp) / denom, -0.5, 0.5);
+      EdgePoint p;
+      p.q_px = {u + delta * nx, v + delta * ny};
+      p.gradient_dir = {nx, ny};
+      p.gradient_mag = m0;
+      points.push_back(p);
+    }
+  }
+  return points;
+}
+
+}  // namespace stereoguide::features

@@ -1,0 +1,227 @@
+#include "stereoguide/features/hough.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "stereoguide/core/error.hpp"
+
+namespace stereoguide::features {
+
+Eigen::Vector2d HoughLine::normal() const { return {std::cos(theta_rad), std::sin(theta_rad)}; }
+
+HoughAccumulator::HoughAccumulator(double rho_max_px, const HoughOptions& options) : options_(options) {
+  SG_EXPECTS(rho_max_px > 0 && options.rho_resolution_px > 0 && options.theta_resolution_rad > 0);
+  const int n_theta = std::max(4, static_cast<int>(std::lround(std::numbers::pi / options.theta_resolution_rad)));
+  theta_step_ = std::numbers::pi / n_theta;
+  const int half = static_cast<int>(std::ceil(rho_max_px / options.rho_resolution_px)) + 1;
+  votes_ = cv::Mat::zeros(2 * half + 1, n_theta, CV_32S);  // odd row count: symmetric ρ grid
+  cos_.resize(n_theta);
+  sin_.resize(n_theta);
+  for (int j = 0; j < n_theta; ++j) {
+    cos_[j] = std::cos(theta_of(j));
+    sin_[j] = std::sin(theta_of(j));
+  }
+}
+
+void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points) {
+  const double c = 0.5 * (votes_.rows - 1);
+  const double inv = 1.0 / options_.rho_resolution_px;
+  const int n_theta = votes_.cols;
+  points_.insert(points_.end(), points.begin(), points.end());
+  for (const auto& q : points) {
+    for (int j = 0; j < n_theta; ++j) {
+      const double rho = q.x() * cos_[j] + q.y() * sin_[j];
+      const int i = static_cast<int>(std::lround(rho * inv + c));
+      if (i >= 0 && i < votes_.rows) ++votes_.at<int>(i, j);
+    }
+  }
+}
+
+void HoughAccumulator::vote_edge_map(const cv::Mat& edges) {
+  SG_EXPECTS(edges.type() == CV_8UC1);
+  std::vector<Eigen::Vector2d> pts;
+  for (int v = 0; v < edges.rows; ++v) {
+    const unsigned char* row = edges.ptr<unsigned char>(v);
+    for (int u = 0; u < edges.cols; ++u)
+      if (row[u]) pts.emplace_back(u, v);
+  }
+  vote(pts);
+}
+
+int HoughAccumulator::wrapped(int i, int j) const {
+  const int n_theta = votes_.cols;
+  // Fold θ: index j + N_θ (or j − N_θ) is the same θ shifted by π, i.e. ρ mirrored.
+  while (j < 0) {
+    j += n_theta;
+    i = votes_.rows - 1 - i;
+  }
+  while (j >= n_theta) {
+    j -= n_theta;
+    i = votes_.rows - 1 - i;
+  }
+  if (i < 0 || i >= votes_.rows) return 0;
+  return votes_.at<int>(i, j);
+}
+
+cv::Mat HoughAccumulator::enhanced_response() const {
+  static const double kDiag = std::numbers::sqrt2 / 2;  // cos 45°
+  cv::Mat r = cv::Mat::zeros(votes_.size(), CV_64F);
+  const int n_theta = votes_.cols;
+  for (int i = 0; i < votes_.rows; ++i) {
+    const int* row = votes_.ptr<int>(i);
+    double* out = r.ptr<double>(i);
+    for (int j = 0; j < n_theta; ++j) {
+      const int z5 = row[j];
+      if (z5 == 0) continue;
+      const bool interior = i > 0 && i + 1 < votes_.rows && j > 0 && j + 1 < n_theta;
+      double s = 0;
+      if (interior) {
+        const int* up = votes_.ptr<int>(i - 1);
+        const int* dn = votes_.ptr<int>(i + 1);
+        s = (z5 - up[j]) + (z5 - dn[j]) + (z5 - row[j - 1]) + (z5 - row[j + 1]) +
+            kDiag * ((z5 - up[j - 1]) + (z5 - up[j + 1]) + (z5 - dn[j - 1]) + (z5 - dn[j + 1]));
+      } else {
+        for (int di = -1; di <= 1; ++di)
+          for (int dj = -1; dj <= 1; ++dj) {
+            if (di == 0 && dj == 0) continue;
+            const double cm = (di != 0 && dj != 0) ? kDiag : 1.0;
+            s += cm * (z5 - wrapped(i + di, j + dj));
+          }
+      }
+      out[j] = std::max(0.0, s);
+    }
+  }
+  return r;
+}
+
+std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, double min_score) const {
+  const int k = std::max(1, options_.suppression_cells);
+  const int n_theta = votes_.cols;
+  auto score_at = [&](int i, int j) {
+    while (j < 0) {
+      j += n_theta;
+      i = votes_.rows - 1 - i;
+    }
+    while (j >= n_theta) {
+      j -= n_theta;
+      i = votes_.rows - 1 - i;
+    }
+    if (i < 0 || i >= votes_.rows) return -1.0;
+    return score.at<double>(i, j);
+  };
+  std::vector<HoughLine> peaks;
+  for (int i = 0; i < votes_.rows; ++i) {
+    for (int j = 0; j < n_theta; ++j) {
+      const double s = score.at<double>(i, j);
+      if (s < min_score || s <= 0 || votes_.at<int>(i, j) < options_.min_votes) continue;
+      bool is_max = true;
+      // Strict maximum against cells earlier in scan order, ≥ against later ones, so a plateau
+      // yields exactly one peak; across the θ seam the folded cells take part the same way.
+      for (int di = -k; di <= k && is_max; ++di)
+        for (int dj = -k; dj <= k; ++dj) {
+          if (di == 0 && dj == 0) continue;
+          const double o = score_at(i + di, j + dj);
+          const int jj = j + dj;
+          const bool before = (jj < 0 || jj >= n_theta) ? (jj < 0) : (di < 0 || (di == 0 && dj < 0));
+          if (o > s || (before && o == s)) {
+            is_max = false;
+            break;
+          }
+        }
+      if (!is_max) continue;
+      HoughLine line;
+      line.rho_px = rho_of(i);
+      line.theta_rad = theta_of(j);
+      line.votes = votes_.at<int>(i, j);
+      line.score = s;
+      peaks.push_back(line);
+    }
+  }
+  std::sort(peaks.begin(), peaks.end(), [](const HoughLine& a, const HoughLine& b) {
+    return a.score != b.score ? a.score > b.score : a.votes > b.votes;
+  });
+  // Final wrap-aware de-duplication (a plateau split by the seam is still one line).
+  std::vector<HoughLine> kept;
+  const double tol_theta = k * theta_step_ + 1e-9, tol_rho = k * options_.rho_resolution_px + 1e-9;
+  std::vector<char> claimed(points_.size(), 0);
+  std::vector<int> near;
+  const std::size_t max_candidates = static_cast<std::size_t>(std::max(1, options_.max_lines)) * 8;
+  for (std::size_t ci = 0; ci < peaks.size() && ci < max_candidates; ++ci) {
+    const auto& p = peaks[ci];
+    bool dup = false;
+    for (const auto& q : kept)
+      if (same_line(p, q, tol_theta, tol_rho)) {
+        dup = true;
+        break;
+      }
+    if (dup) continue;
+    // Support of the candidate: points within claim_band of the cell's line, then of its
+    // total-least-squares refit (twice), so a line whose true (ρ, θ) falls between cells claims
+    // all its points, not only those of the cell it voted most into.
+    Eigen::Vector2d n = p.normal();
+    double c = p.rho_px;
+    int unclaimed = 0;
+    for (int pass = 0; pass < 3; ++pass) {
+      near.clear();
+      unclaimed = 0;
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (int m = 0; m < static_cast<int>(points_.size()); ++m)
+        if (std::abs(n.dot(points_[m]) - c) <= options_.claim_band_px) {
+          near.push_back(m);
+          mean += points_[m];
+          unclaimed += !claimed[m];
+        }
+      if (near.size() < 3 || pass == 2) break;
+      mean /= static_cast<double>(near.size());
+      Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+      for (int m : near) S += (points_[m] - mean) * (points_[m] - mean).transpose();
+      // Smallest-eigenvalue eigenvector of the 2×2 scatter matrix, in closed form.
+      const double half_diff = 0.5 * (S(0, 0) - S(1, 1));
+      const double ang = 0.5 * std::atan2(S(0, 1), half_diff);  // direction of largest spread
+      const Eigen::Vector2d nn(-std::sin(ang), std::cos(ang));
+      n = nn.dot(n) < 0 ? -nn : nn;
+      c = n.dot(mean);
+    }
+    if (unclaimed < options_.min_votes || unclaimed < options_.min_unclaimed_fraction * static_cast<double>(near.size()))
+      continue;
+    for (int m : near) claimed[m] = 1;
+    kept.push_back(p);
+    if (static_cast<int>(kept.size()) >= options_.max_lines) break;
+  }
+  return kept;
+}
+
+std::vector<HoughLine> HoughAccumulator::peaks_enhanced() const {
+  const cv::Mat r = enhanced_response();
+  double max_r = 0;
+  cv::minMaxLoc(r, nullptr, &max_r);
+  return select_peaks(r, options_.min_response_ratio * max_r);
+}
+
+std::vector<HoughLine> HoughAccumulator::peaks_nms() const {
+  cv::Mat z;
+  votes_.convertTo(z, CV_64F);
+  return select_peaks(z, options_.min_votes);
+}
+
+double line_angle_difference_rad(double theta_a, double theta_b) {
+  double d = std::fmod(std::abs(theta_a - theta_b), std::numbers::pi);
+  return std::min(d, std::numbers::pi - d);
+}
+
+bool same_line(const HoughLine& a, const HoughLine& b, double angle_tol_rad, double rho_tol_px) {
+  double dtheta = b.theta_rad - a.theta_rad;
+  double rho_b = b.rho_px;
+  // Fold b into a's half-turn: θ ± π with ρ mirrored.
+  if (dtheta > std::numbers::pi / 2) {
+    dtheta -= std::numbers::pi;
+    rho_b = -rho_b;
+  } else if (dtheta < -std::numbers::pi / 2) {
+    dtheta += std::numbers::pi;
+    rho_b = -rho_b;
+  }
+  return std::abs(dtheta) <= angle_tol_rad && std::abs(rho_b - a.rho_px) <= rho_tol_px;
+}
+
+}  // namespace stereoguide::features

@@ -1,0 +1,121 @@
+#include "stereoguide/handeye/plate_corner_tracker.hpp"
+
+#include <cmath>
+
+#include "stereoguide/core/error.hpp"
+
+namespace stereoguide::handeye {
+
+const char* to_string(MeasurementFailure failure) {
+  switch (failure) {
+    case MeasurementFailure::lost_in_left: return "corner lost in the left image";
+    case MeasurementFailure::lost_in_right: return "corner lost in the right image";
+    case MeasurementFailure::lost_in_both: return "corner lost in both images";
+  }
+  return "?";
+}
+
+PlateCornerTracker::PlateCornerTracker(robot::ActiveStereoHead& head, std::vector<TrackedCorner> corners,
+                                       int reference_id, int target_id, const PlateTrackerOptions& options)
+    : head_(head), corners_(std::move(corners)), reference_id_(reference_id), target_id_(target_id), options_(options) {
+  bool has_f = false, has_t = false;
+  for (const auto& c : corners_) {
+    has_f |= c.id == reference_id;
+    has_t |= c.id == target_id;
+  }
+  SG_EXPECTS(has_f && has_t);
+}
+
+void PlateCornerTracker::expect_motion(PointGroup group, const ImageMotion& left, const ImageMotion& right) {
+  for (TrackedCorner& c : corners_) {
+    if (group == PointGroup::reference && !c.reference_plate) continue;
+    c.left_px = left.apply(c.left_px);
+    c.right_px = right.apply(c.right_px);
+  }
+}
+
+namespace {
+cv::Rect around(const Eigen::Vector2d& q, int half) {
+  return {static_cast<int>(std::lround(q.x())) - half, static_cast<int>(std::lround(q.y())) - half, 2 * half + 1,
+          2 * half + 1};
+}
+}  // namespace
+
+MeasurementOutcome PlateCornerTracker::measure() {
+  const robot::SensorSpec sensor = head_.sensor();
+  const cv::Rect full(0, 0, sensor.width_px, sensor.height_px);
+  std::vector<cv::Rect> lr, rr;
+  for (const TrackedCorner& c : corners_) {
+    lr.push_back(around(c.left_px, options_.half_size_px));
+    rr.push_back(around(c.right_px, options_.half_size_px));
+  }
+  const robot::StereoPatches patches = head_.capture_patches(lr, rr);
+  std::vector<std::optional<CornerEstimate>> left(corners_.size()), right(corners_.size());
+  std::vector<std::size_t> retry_l, retry_r;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    const auto& pl = patches.left[i];
+    const auto& pr = patches.right[i];
+    if (pl.rect.area() > 0) {
+      if (auto o = refine_corner(pl.image, pl.rect, corners_[i].left_px, options_.refine)) left[i] = o.value;
+    }
+    if (pr.rect.area() > 0) {
+      if (auto o = refine_corner(pr.image, pr.rect, corners_[i].right_px, options_.refine)) right[i] = o.value;
+    }
+    const bool key = corners_[i].id == reference_id_ || corners_[i].id == target_id_;
+    if (key && !left[i]) retry_l.push_back(i);
+    if (key && !right[i]) retry_r.push_back(i);
+  }
+  if (!retry_l.empty() || !retry_r.empty()) {
+    // Retry F / T with a larger patch (re-acquisition after an unexpected jump).
+    std::vector<cv::Rect> l2, r2;
+    for (std::size_t i : retry_l) l2.push_back(around(corners_[i].left_px, options_.retry_half_size_px));
+    for (std::size_t i : retry_r) r2.push_back(around(corners_[i].right_px, options_.retry_half_size_px));
+    const robot::StereoPatches p2 = head_.capture_patches(l2, r2);
+    CornerRefineOptions wide = options_.refine;
+    wide.fit_radius_px = options_.retry_half_size_px - 1.0;
+    for (std::size_t k = 0; k < retry_l.size(); ++k) {
+      const auto& p = p2.left[k];
+      if (p.rect.area() > 0)
+        if (auto o = refine_corner(p.image, p.rect, corners_[retry_l[k]].left_px, wide)) left[retry_l[k]] = o.value;
+    }
+    for (std::size_t k = 0; k < retry_r.size(); ++k) {
+      const auto& p = p2.right[k];
+      if (p.rect.area() > 0)
+        if (auto o = refine_corner(p.image, p.rect, corners_[retry_r[k]].right_px, wide)) right[retry_r[k]] = o.value;
+    }
+  }
+  (void)full;
+  MeasurementOutcome out;
+  StereoMeasurement m;
+  bool lost_l = false, lost_r = false;
+  double sigma_sum = 0;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    TrackedCorner& c = corners_[i];
+    if (left[i]) c.left_px = left[i]->q_px;
+    if (right[i]) c.right_px = right[i]->q_px;
+    const bool key_f = c.id == reference_id_, key_t = c.id == target_id_;
+    if (key_f || key_t) {
+      lost_l |= !left[i];
+      lost_r |= !right[i];
+      if (left[i] && right[i]) {
+        sigma_sum += left[i]->sigma_px + right[i]->sigma_px;
+        (key_f ? m.reference : m.target) = StereoPixel{left[i]->q_px, right[i]->q_px};
+      }
+    } else if (left[i] && right[i]) {
+      m.auxiliary.push_back({left[i]->q_px, right[i]->q_px});
+      m.auxiliary_ids.push_back(c.id);
+      m.auxiliary_moving.push_back(c.reference_plate ? 1 : 0);
+    }
+  }
+  if (lost_l || lost_r) {
+    out.failure = lost_l && lost_r ? MeasurementFailure::lost_in_both
+                                   : (lost_l ? MeasurementFailure::lost_in_left : MeasurementFailure::lost_in_right);
+    out.detail = to_string(*out.failure);
+    return out;
+  }
+  last_sigma_px_ = sigma_sum / 4.0;
+  out.value = std::move(m);
+  return out;
+}
+
+}  // namespace stereoguide::handeye

@@ -1,0 +1,420 @@
+#include "stereoguide/stairs/stair_detector.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <opencv2/imgproc.hpp>
+
+#include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/plane_homography.hpp"
+#include "stereoguide/geometry/triangulation.hpp"
+#include "stereoguide/obstacles/off_plane_segmentation.hpp"
+
+namespace stereoguide::stairs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Ideal (undistorted) pixel ↔ distorted pixel of a camera.
+std::optional<Eigen::Vector2d> to_ideal(const BrownCamera& cam, const Eigen::Vector2d& q_px) {
+  const auto xy = cam.undistort(cam.pixel_to_normalized(q_px));
+  if (!xy) return std::nullopt;
+  return cam.normalized_to_pixel(*xy);
+}
+Eigen::Vector2d to_distorted(const BrownCamera& cam, const Eigen::Vector2d& q_ideal) {
+  return cam.normalized_to_pixel(cam.distort(cam.pixel_to_normalized(q_ideal)));
+}
+Eigen::Vector3d ray_of_ideal(const BrownCamera& cam, const Eigen::Vector2d& q_ideal) {
+  return cam.pixel_to_normalized(q_ideal).homogeneous();
+}
+
+std::optional<Eigen::Vector3d> floor_point_ideal(const StereoRig& rig, const Eigen::Vector2d& q_ideal) {
+  return intersect_ray_plane(Eigen::Vector3d::Zero(), ray_of_ideal(rig.left, q_ideal), rig.ground->normal_left,
+                             rig.ground->d_m);
+}
+
+// Mean height above the floor of the points of an (ideal-pixel) image line where their rays meet
+// the vertical riser plane through floor points a, b.
+std::optional<double> height_on_riser(const StereoRig& rig, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                      const features::RefinedLine& line) {
+  const Eigen::Vector3d n_floor = rig.ground->normal_left;
+  Eigen::Vector3d m = n_floor.cross(b - a);
+  if (m.norm() < 1e-9) return std::nullopt;
+  m.normalize();
+  const double dm = -m.dot(a);
+  double sum = 0;
+  int k = 0;
+  for (int s = 0; s <= 8; ++s) {
+    const double t = line.t_min + (line.t_max - line.t_min) * s / 8.0;
+    const auto p = intersect_ray_plane(Eigen::Vector3d::Zero(), ray_of_ideal(rig.left, line.point_at(t)), m, dm);
+    if (!p) continue;
+    sum += rig.ground->signed_distance_m(*p);
+    ++k;
+  }
+  if (k == 0) return std::nullopt;
+  return sum / k;
+}
+
+double mask_fraction_along(const cv::Mat& mask, const BrownCamera& cam, const features::RefinedLine& line,
+                           double offset_px) {
+  int hit = 0, n = 0;
+  const int samples = 24;
+  for (int s = 1; s < samples; ++s) {
+    const double t = line.t_min + (line.t_max - line.t_min) * s / samples;
+    const Eigen::Vector2d q = to_distorted(cam, line.point_at(t) + offset_px * line.normal);
+    const int u = static_cast<int>(std::lround(q.x())), v = static_cast<int>(std::lround(q.y()));
+    if (u < 0 || v < 0 || u >= mask.cols || v >= mask.rows) continue;
+    ++n;
+    hit += mask.at<unsigned char>(v, u) != 0;
+  }
+  return n ? static_cast<double>(hit) / n : 0.0;
+}
+
+LineSegmentPx segment_px(const BrownCamera& cam, const features::RefinedLine& l) {
+  return {to_distorted(cam, l.start()), to_distorted(cam, l.end())};
+}
+
+}  // namespace
+
+FloorLineMeasure measure_floor_line(const GroundPlane& ground, const Eigen::Vector3d& a_left, const Eigen::Vector3d& b_left) {
+  // Floor frame (geometry/plane_homography.hpp): origin under the camera, x forward, y left, z up.
+  const Eigen::Isometry3d T_lf = T_left_floor(ground);
+  const Eigen::Isometry3d T_fl = T_lf.inverse();
+  const Eigen::Vector2d a = (T_fl * a_left).head<2>(), b = (T_fl * b_left).head<2>();
+  const Eigen::Vector2d dir = (b - a).normalized();
+  Eigen::Vector2d nrm(-dir.y(), dir.x());
+  // Normal pointing away from the robot: the origin lies behind the line.
+  if (nrm.dot(a) < 0) nrm = -nrm;
+  FloorLineMeasure m;
+  m.distance_m = nrm.dot(a);
+  m.yaw_deg = std::atan2(nrm.y(), nrm.x()) * kRadToDeg;
+  m.normal_away_left = T_lf.linear() * Eigen::Vector3d(nrm.x(), nrm.y(), 0);
+  return m;
+}
+
+StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                               const StairOptions& options) {
+  if (!rig.ground)
+    throw Error("the rig has no ground_plane; measure one with `stereoguide ground --rig RIG --left L --right R "
+                "(--board 9x6 --square S | --height H --pitch-deg P) -o RIG`",
+                "rig:ground_plane");
+  if (left_bgr.size() != rig.image_size() || right_bgr.size() != rig.image_size())
+    throw Error("image size " + std::to_string(left_bgr.cols) + "x" + std::to_string(left_bgr.rows) + " / " +
+                    std::to_string(right_bgr.cols) + "x" + std::to_string(right_bgr.rows) +
+                    " differs from the rig's " + std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
+                "images");
+  if (left_bgr.type() != CV_8UC3 || right_bgr.type() != CV_8UC3) throw Error("images must be 8-bit BGR", "images");
+  const auto t_start = Clock::now();
+  StairObservation obs;
+  auto not_found = [&](const std::string& why) {
+    obs.found = false;
+    obs.reason = why;
+    obs.timing.total_ms = ms_since(t_start);
+    return obs;
+  };
+
+  // 1. Colour candidates.
+  auto t0 = Clock::now();
+  cv::Mat hsv, mask;
+  cv::cvtColor(left_bgr, hsv, cv::COLOR_BGR2HSV);
+  cv::inRange(hsv, options.hsv_low, options.hsv_high, mask);
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  cv::Mat labels, stats, centroids;
+  const int n_cc = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int best = -1;
+  for (int l = 1; l < n_cc; ++l)
+    if (stats.at<int>(l, cv::CC_STAT_AREA) >= options.min_blob_area_px &&
+        (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)))
+      best = l;
+  obs.timing.colour_ms = ms_since(t0);
+  if (best < 0) return not_found("no region of the stair colour");
+  const cv::Rect blob(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                      stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  const cv::Mat blob_mask = labels == best;
+  const int margin = 8;
+  const cv::Rect roi = cv::Rect(blob.x - margin, blob.y - margin, blob.width + 2 * margin, blob.height + 2 * margin) &
+                       cv::Rect(0, 0, left_bgr.cols, left_bgr.rows);
+  obs.candidate_px = roi;
+
+  // 2. Off the floor plane (METHODS A3): a flat patch of the colour painted on the floor is no stair.
+  if (options.require_off_plane) {
+    t0 = Clock::now();
+    obstacles::OffPlaneOptions oo;
+    oo.region = roi;
+    oo.min_area_px = 1;
+    const auto off = obstacles::segment_off_plane(rig, left_bgr, right_bgr, oo);
+    // Uniform paint shows parallax only where its outline is displaced, so count off-plane pixels
+    // in the blob dilated by a few pixels, relative to the blob's area.
+    cv::Mat near_blob;
+    cv::dilate(blob_mask, near_blob, cv::getStructuringElement(cv::MORPH_RECT, {2 * margin + 1, 2 * margin + 1}));
+    const double frac =
+        static_cast<double>(cv::countNonZero(off.mask & near_blob)) / std::max(1, cv::countNonZero(blob_mask));
+    obs.timing.off_plane_ms = ms_since(t0);
+    if (frac < options.min_off_plane_fraction) return not_found("the colour region lies on the floor plane");
+  }
+
+  // 3. Colour-contrast image: projection on the chroma of (stair colour − surroundings colour).
+  t0 = Clock::now();
+  cv::Mat ring;
+  cv::dilate(blob_mask, ring, cv::getStructuringElement(cv::MORPH_RECT, {9, 9}));
+  ring = ring & ~blob_mask;
+  const cv::Scalar c_in = cv::mean(left_bgr, blob_mask), c_out = cv::mean(left_bgr, ring);
+  Eigen::Vector3d w(c_in[0] - c_out[0], c_in[1] - c_out[1], c_in[2] - c_out[2]);
+  w -= Eigen::Vector3d::Constant(w.mean());  // remove the grey component: brightness texture of a grey floor → 0
+  if (w.norm() < 1e-6) return not_found("the colour region has no chroma contrast");
+  const Eigen::Vector3d cin(c_in[0], c_in[1], c_in[2]), cout(c_out[0], c_out[1], c_out[2]);
+  const double contrast = std::abs(w.normalized().dot(cin - cout));
+  const double scale = 150.0 / std::max(contrast, 1.0);  // stair ↔ surroundings ≈ 150 grey levels
+  const Eigen::Vector3d ws = w.normalized() * scale;
+  cv::Mat proj_f;
+  cv::Mat big_roi = left_bgr(roi);
+  cv::transform(big_roi, proj_f, cv::Matx13f(static_cast<float>(ws[0]), static_cast<float>(ws[1]), static_cast<float>(ws[2])));
+  const double offset = 128.0 - ws.dot(0.5 * (cin + cout));
+  cv::Mat proj_roi;
+  proj_f.convertTo(proj_roi, CV_8U, 1.0, offset);
+  cv::Mat proj = cv::Mat::zeros(left_bgr.size(), CV_8U);
+  proj_roi.copyTo(proj(roi));
+  const cv::Mat edges = features::canny_edges_in_region(proj, roi, options.edges);
+  const auto edge_pts = features::subpixel_edge_points(proj, edges, roi, options.edges);
+  std::vector<Eigen::Vector2d> pts, grads;
+  pts.reserve(edge_pts.size());
+  for (const auto& e : edge_pts) {
+    const auto qi = to_ideal(rig.left, e.q_px);
+    if (!qi) continue;
+    pts.push_back(*qi);
+    grads.push_back(e.gradient_dir);
+  }
+  obs.timing.edges_ms = ms_since(t0);
+  if (pts.size() < 20) return not_found("too few edges in the colour region");
+
+  // 4. Hough + enhanced peaks; families.
+  t0 = Clock::now();
+  double rho_max = 1.0;  // the accumulator only needs to span the points' |ρ| ≤ |q|
+  for (const auto& q : pts) rho_max = std::max(rho_max, q.norm() + 2.0);
+  features::HoughAccumulator acc(rho_max, options.hough);
+  acc.vote(pts);
+  const auto lines = options.peak_detector == PeakDetector::enhanced ? acc.peaks_enhanced() : acc.peaks_nms();
+  obs.hough_lines = static_cast<int>(lines.size());
+  obs.timing.hough_ms = ms_since(t0);
+  if (lines.size() < 2) return not_found("fewer than two lines in the colour region");
+
+  // 5. Refine, classify against the colour mask, choose the baseline.
+  t0 = Clock::now();
+  std::vector<std::optional<features::RefinedLine>> refined(lines.size());
+  for (std::size_t k = 0; k < lines.size(); ++k) refined[k] = features::refine_line(pts, lines[k], options.refine, &grads);
+  const auto families = features::group_line_families(lines, options.family_angle_tol_deg / kRadToDeg);
+  struct Candidate {
+    int line = -1;
+    int family = -1;
+    double length = 0;
+  };
+  std::optional<Candidate> base;
+  for (int f = 0; f < static_cast<int>(families.size()); ++f) {
+    for (int k : families[f]) {
+      if (!refined[k]) continue;
+      const auto& L = *refined[k];
+      // Orient the normal downward in the image (toward larger v: the floor side below the baseline).
+      features::RefinedLine Lo = L;
+      if (Lo.normal.y() < 0) {
+        Lo.normal = -Lo.normal;
+        Lo.offset_px = -Lo.offset_px;
+        Lo.direction = -Lo.direction;
+        std::swap(Lo.t_min, Lo.t_max);
+        Lo.t_min = -Lo.t_min;
+        Lo.t_max = -Lo.t_max;
+      }
+      if (std::abs(Lo.normal.y()) < 0.5) continue;  // the baseline is not steeper than 60° in the image
+      const double above = mask_fraction_along(blob_mask, rig.left, Lo, -options.side_probe_px);
+      const double below = mask_fraction_along(blob_mask, rig.left, Lo, options.side_probe_px);
+      if (above < 0.7 || below > 0.3) continue;
+      if (!base || Lo.length_px() > base->length) base = Candidate{k, f, Lo.length_px()};
+    }
+  }
+  if (!base) return not_found("no stair-coloured region with a straight lower edge on the floor");
+  features::RefinedLine B = *refined[base->line];
+  if (B.direction.x() < 0) {  // direction toward increasing u
+    B.direction = -B.direction;
+    B.normal = -B.normal;
+    B.offset_px = -B.offset_px;
+    std::swap(B.t_min, B.t_max);
+    B.t_min = -B.t_min;
+    B.t_max = -B.t_max;
+  }
+  // The riser top: the nearest family line above the baseline with the colour on both sides.
+  std::optional<features::RefinedLine> top;
+  double top_gap = 1e300;
+  const Eigen::Vector2d down = B.normal.y() > 0 ? B.normal : Eigen::Vector2d(-B.normal);
+  for (int k : families[base->family]) {
+    if (k == base->line || !refined[k]) continue;
+    const auto& L = *refined[k];
+    obs.family_lines_px.push_back(segment_px(rig.left, L));
+    const double gap = -down.dot(L.centroid - B.centroid);  // > 0: above the baseline
+    if (gap < 2.0) continue;
+    const double a = mask_fraction_along(blob_mask, rig.left, L, options.side_probe_px);
+    const double b = mask_fraction_along(blob_mask, rig.left, L, -options.side_probe_px);
+    if (a < 0.7 || b < 0.7) continue;
+    if (gap < top_gap) {
+      top_gap = gap;
+      top = L;
+    }
+  }
+  obs.baseline_px = segment_px(rig.left, B);
+  if (top) obs.riser_top_px = segment_px(rig.left, *top);
+  obs.timing.lines_ms = ms_since(t0);
+
+  // Partial: a baseline end at the image (or colour-region) border is not the stair's corner.
+  const std::array<Eigen::Vector2d, 2> ends_ideal{B.start(), B.end()};
+  std::array<Eigen::Vector2d, 2> ends_px{to_distorted(rig.left, ends_ideal[0]), to_distorted(rig.left, ends_ideal[1])};
+  for (const auto& q : ends_px)
+    if (!rig.left.contains(q, options.border_margin_px)) obs.partial = true;
+
+  // 7a. Floor constraint.
+  StairEstimate fc;
+  for (int e = 0; e < 2; ++e) {
+    const auto p = floor_point_ideal(rig, ends_ideal[e]);
+    if (!p) return not_found("the baseline does not meet the floor in front of the camera");
+    fc.endpoints_left_m[e] = *p;
+  }
+  const auto fm = measure_floor_line(*rig.ground, fc.endpoints_left_m[0], fc.endpoints_left_m[1]);
+  fc.distance_m = fm.distance_m;
+  fc.yaw_deg = fm.yaw_deg;
+  if (top) fc.step_height_m = height_on_riser(rig, fc.endpoints_left_m[0], fc.endpoints_left_m[1], *top);
+  // 1σ by first-order propagation of the line-fit uncertainty (offset, angle) — numerical.
+  {
+    auto measure_shifted = [&](double d_offset, double d_angle) {
+      const Eigen::Vector2d c = B.centroid + d_offset * B.normal;
+      const Eigen::Rotation2Dd rot(d_angle);
+      const Eigen::Vector2d a = c + rot * (ends_ideal[0] - B.centroid), b = c + rot * (ends_ideal[1] - B.centroid);
+      const auto pa = floor_point_ideal(rig, a), pb = floor_point_ideal(rig, b);
+      if (!pa || !pb) return fm;
+      return measure_floor_line(*rig.ground, *pa, *pb);
+    };
+    const auto m_off = measure_shifted(B.sigma_offset_px, 0), m_ang = measure_shifted(0, B.sigma_angle_rad);
+    obs.floor_constraint_sigma.distance_m = std::hypot(m_off.distance_m - fm.distance_m, m_ang.distance_m - fm.distance_m);
+    obs.floor_constraint_sigma.yaw_deg = std::hypot(m_off.yaw_deg - fm.yaw_deg, m_ang.yaw_deg - fm.yaw_deg);
+    if (fc.step_height_m) {
+      features::RefinedLine T2 = *top;
+      T2.centroid += T2.sigma_offset_px * T2.normal;
+      T2.offset_px = T2.normal.dot(T2.centroid);
+      const auto h2 = height_on_riser(rig, fc.endpoints_left_m[0], fc.endpoints_left_m[1], T2);
+      if (h2) obs.floor_constraint_sigma.step_height_m = std::abs(*h2 - *fc.step_height_m);
+    }
+  }
+  obs.floor_constraint = fc;
+  // A stair has a riser: an edge of the colour above the baseline at a real height (a mat or a
+  // painted patch on the floor has none).
+  if (!fc.step_height_m) return not_found("no riser edge above the baseline");
+  if (*fc.step_height_m < options.min_step_height_m || *fc.step_height_m > options.max_step_height_m)
+    return not_found("the edge above the baseline is not at a step height (" +
+                     std::to_string(static_cast<int>(std::lround(*fc.step_height_m * 1000))) + " mm)");
+
+  // 6 + 7b. ROI SAD matching of the end points and triangulation.
+  t0 = Clock::now();
+  cv::Mat lg, rg;
+  cv::cvtColor(left_bgr, lg, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(right_bgr, rg, cv::COLOR_BGR2GRAY);
+  std::array<std::optional<StereoPoint>, 2> tri;
+  std::array<Eigen::Vector2d, 2> q_right;
+  for (int e = 0; e < 2; ++e) {
+    // Search depths bracketing the floor-constraint point (a small ROI along the epipolar curve).
+    features::SadOptions so = options.sad;
+    const double z = fc.endpoints_left_m[e].z();
+    so.min_depth_m = std::max(so.min_depth_m, 0.6 * z);
+    so.max_depth_m = std::min(so.max_depth_m, 1.6 * z);
+    if (so.max_depth_m <= so.min_depth_m) continue;
+    const auto m = features::match_point_sad(rig, lg, rg, ends_px[e], so);
+    if (!m || m->at_search_limit) continue;
+    q_right[e] = m->q_right_px;
+    obs.endpoints_right_px[e] = m->q_right_px;
+    tri[e] = triangulate_linear(rig, ends_px[e], m->q_right_px);
+  }
+  obs.timing.matching_ms = ms_since(t0);
+  if (tri[0] && tri[1] && std::abs(rig.ground->signed_distance_m(tri[0]->p_left)) < options.max_baseline_height_m &&
+      std::abs(rig.ground->signed_distance_m(tri[1]->p_left)) < options.max_baseline_height_m) {
+    StairEstimate te;
+    te.endpoints_left_m = {tri[0]->p_left, tri[1]->p_left};
+    // Distance and yaw of the triangulated end points projected on the floor.
+    const auto tm = measure_floor_line(*rig.ground, te.endpoints_left_m[0], te.endpoints_left_m[1]);
+    te.distance_m = tm.distance_m;
+    te.yaw_deg = tm.yaw_deg;
+    if (top) te.step_height_m = height_on_riser(rig, te.endpoints_left_m[0], te.endpoints_left_m[1], *top);
+    // 1σ: each right match moved by matching_sigma_px along u, effects added in quadrature.
+    double vd = 0, vy = 0, vh = 0;
+    for (int e = 0; e < 2; ++e) {
+      auto qr = q_right[e];
+      qr.x() += options.matching_sigma_px;
+      const auto t2 = triangulate_linear(rig, ends_px[e], qr);
+      if (!t2) continue;
+      auto pts2 = te.endpoints_left_m;
+      pts2[e] = t2->p_left;
+      const auto m2 = measure_floor_line(*rig.ground, pts2[0], pts2[1]);
+      vd += std::pow(m2.distance_m - tm.distance_m, 2);
+      vy += std::pow(m2.yaw_deg - tm.yaw_deg, 2);
+      if (te.step_height_m)
+        if (const auto h2 = height_on_riser(rig, pts2[0], pts2[1], *top)) vh += std::pow(*h2 - *te.step_height_m, 2);
+    }
+    obs.triangulation_sigma.distance_m = std::sqrt(vd);
+    obs.triangulation_sigma.yaw_deg = std::sqrt(vy);
+    if (te.step_height_m) obs.triangulation_sigma.step_height_m = std::sqrt(vh);
+    obs.triangulation = te;
+  }
+
+  // Combined: inverse-variance weighting of the two methods (floor constraint alone if the
+  // triangulation failed). End points: those of the floor constraint (the more precise method).
+  auto fuse = [](double a, double sa, double b, double sb, double& s) {
+    const double wa = 1.0 / std::max(sa * sa, 1e-18), wb = 1.0 / std::max(sb * sb, 1e-18);
+    s = std::sqrt(1.0 / (wa + wb));
+    return (wa * a + wb * b) / (wa + wb);
+  };
+  obs.combined = fc;
+  obs.uncertainty = obs.floor_constraint_sigma;
+  if (obs.triangulation) {
+    const auto& te = *obs.triangulation;
+    const auto& sf = obs.floor_constraint_sigma;
+    const auto& st = obs.triangulation_sigma;
+    obs.combined.distance_m = fuse(fc.distance_m, sf.distance_m, te.distance_m, st.distance_m, obs.uncertainty.distance_m);
+    obs.combined.yaw_deg = fuse(fc.yaw_deg, sf.yaw_deg, te.yaw_deg, st.yaw_deg, obs.uncertainty.yaw_deg);
+    if (fc.step_height_m && te.step_height_m && sf.step_height_m && st.step_height_m) {
+      double s = 0;
+      obs.combined.step_height_m = fuse(*fc.step_height_m, *sf.step_height_m, *te.step_height_m, *st.step_height_m, s);
+      obs.uncertainty.step_height_m = s;
+    }
+  }
+  obs.found = true;
+  obs.timing.total_ms = ms_since(t_start);
+  return obs;
+}
+
+cv::Mat draw_stair_overlay(const cv::Mat& left_bgr, const StairObservation& obs) {
+  cv::Mat out = left_bgr.clone();
+  auto pt = [](const Eigen::Vector2d& q) { return cv::Point2d(q.x(), q.y()); };
+  if (!obs.candidate_px.empty()) cv::rectangle(out, obs.candidate_px, cv::Scalar(255, 255, 0), 1);
+  for (const auto& l : obs.family_lines_px) cv::line(out, pt(l.a), pt(l.b), cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+  if (obs.riser_top_px) cv::line(out, pt(obs.riser_top_px->a), pt(obs.riser_top_px->b), cv::Scalar(0, 255, 255), 2, cv::LINE_AA);
+  if (obs.baseline_px) {
+    cv::line(out, pt(obs.baseline_px->a), pt(obs.baseline_px->b), cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+    cv::circle(out, pt(obs.baseline_px->a), 5, cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
+    cv::circle(out, pt(obs.baseline_px->b), 5, cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
+  }
+  char buf[160];
+  if (obs.found) {
+    std::snprintf(buf, sizeof buf, "stair: %.3f m  yaw %.2f deg  step %s%s", obs.combined.distance_m, obs.combined.yaw_deg,
+                  obs.combined.step_height_m ? (std::to_string(static_cast<int>(std::lround(*obs.combined.step_height_m * 1000))) + " mm").c_str() : "n/a",
+                  obs.partial ? "  (partial)" : "");
+  } else {
+    std::snprintf(buf, sizeof buf, "no stair: %s", obs.reason.c_str());
+  }
+  cv::putText(out, buf, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(out, buf, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return out;
+}
+
+}  // namespace stereoguide::stairs

@@ -1,0 +1,61 @@
+// `stereoguide calibrate-arm` contract: a good moves file, NaN / too few / degenerate → exit 1.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace stereoguide::testing {
+namespace {
+
+// p_ref = R d + c with R a 90° turn about z and c = (0.5, 0.2, 1.0); four non-coplanar moves.
+std::string good_moves() {
+  return R"({"moves": [
+    {"delta_m": [0, 0, 0], "p_ref_m": [0.5, 0.2, 1.0]},
+    {"delta_m": [0.1, 0, 0], "p_ref_m": [0.5, 0.3, 1.0]},
+    {"delta_m": [0, 0.1, 0], "p_ref_m": [0.4, 0.2, 1.0]},
+    {"delta_m": [0, 0, 0.1], "p_ref_m": [0.5, 0.2, 1.1]},
+    {"delta_m": [0.1, 0.1, 0.1], "p_ref_m": [0.4, 0.3, 1.1]}]})";
+}
+
+TEST(CalibrateArmCli, SolvesRotationAndOffset) {
+  ScratchDir dir;
+  std::ofstream(dir / "moves.json") << good_moves();
+  const auto r = run_cli({"calibrate-arm", "--moves", (dir / "moves.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["R_ref_arm"][0][1].get<double>(), -1.0, 1e-9);
+  EXPECT_NEAR(j["R_ref_arm"][1][0].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(j["offset_ref_m"][2].get<double>(), 1.0, 1e-9);
+  EXPECT_FALSE(j["separable"].get<bool>());
+  EXPECT_LT(j["rms_m"].get<double>(), 1e-9);
+}
+
+TEST(CalibrateArmCli, BadMovesAreClearErrors) {
+  ScratchDir dir;
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0.5, null, 1.0]}]})", "NaN"},
+      {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0.5, 0.2, 1.0]}, {"delta_m": [0.1, 0, 0], "p_ref_m": [0.5, 0.3, 1.0]}]})", "at least 4"},
+      {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0, 0, 1]}, {"delta_m": [0.1, 0, 0], "p_ref_m": [0.1, 0, 1]},
+                     {"delta_m": [0, 0.1, 0], "p_ref_m": [0, 0.1, 1]}, {"delta_m": [0.1, 0.1, 0], "p_ref_m": [0.1, 0.1, 1]}]})", "degenerate"},
+      {"{not json", "JSON"}};
+  for (const auto& [text, expected] : cases) {
+    std::ofstream(dir / "m.json") << text;
+    const auto r = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string()});
+    EXPECT_EQ(r.exit_code, 1) << text;
+    EXPECT_NE(r.err.find("error: "), std::string::npos);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+  }
+}
+
+TEST(CalibrateArmCli, HandEyeStudyPrintsAllMethods) {
+  const auto r = run_cli({"calibrate-arm", "--hand-eye-study", "--trials", "10"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["hand_eye_study"].size(), 5u);
+  for (const auto& m : j["hand_eye_study"]) EXPECT_LT(m["rotation_mean_deg"].get<double>(), 0.5) << m["method"];
+}
+
+}  // namespace
+}  // namespace stereoguide::testing

@@ -1,0 +1,49 @@
+// CLI contract of `stereoguide sim handeye` (DESIGN.md command line; issue 7 JSON keys).
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+using stereoguide::testing::run_cli;
+using stereoguide::testing::ScratchDir;
+
+TEST(SimHandeyeCli, WritesTheSettingsJsonWithTheContractKeys) {
+  ScratchDir dir;
+  const auto json_path = dir / "he.json";
+  const auto md = dir / "results.md";
+  const auto r = run_cli({"sim", "handeye", "--trials", "2", "--seed", "3", "--focal-mm", "35,45", "--mode", "both",
+                          "--corners", "analytic", "--baseline-m", "0.94", "--depth-m", "2.05", "--json",
+                          json_path.string(), "--results-md", md.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(json_path);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.at("settings").size(), 4u);
+  for (const auto& s : j.at("settings")) {
+    EXPECT_TRUE(s.at("focal_mm").is_number());
+    EXPECT_TRUE(s.at("mode") == "static" || s.at("mode") == "fixating");
+    EXPECT_EQ(s.at("trials"), 2);
+    for (const char* axis : {"x", "y", "z"}) {
+      for (const char* k : {"max_pos_mm", "max_neg_mm", "mean_mm", "std_mm", "expected_max_mm"})
+        EXPECT_TRUE(s.at("axes").at(axis).at(k).is_number()) << axis << " " << k;
+    }
+  }
+  std::ifstream doc(md);
+  std::string text((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("sim handeye"), std::string::npos);
+}
+
+TEST(SimHandeyeCli, BadArgumentsFailWithoutOutput) {
+  ScratchDir dir;
+  const auto json_path = dir / "he.json";
+  const auto r = run_cli({"sim", "handeye", "--trials", "1", "--mode", "sideways", "--json", json_path.string(),
+                          "--no-results-md"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(json_path));
+  const auto r2 = run_cli({"sim", "handeye", "--trials", "1", "--depth-m", "50", "--json", json_path.string(),
+                           "--no-results-md"});
+  EXPECT_NE(r2.exit_code, 0);
+  EXPECT_NE(r2.err.find("error"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(json_path));
+}

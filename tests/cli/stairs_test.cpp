@@ -1,0 +1,103 @@
+// `stereoguide stairs`: contract keys, values against the renderer's truth, overlay, bad input.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace stereoguide::testing {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kScenes = fs::path(SG_TEST_DATA_DIR).parent_path().parent_path() / "scenes";
+
+// Renders scenes/default_stairs.yaml into dir/scene (left.png, right.png, rig.yaml, truth.json).
+bool render_default(const ScratchDir& dir) {
+  const auto r = run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(), "--out",
+                          (dir / "scene").string(), "--seed", "11"});
+  return r.exit_code == 0;
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(StairsCli, MeasuresTheDefaultSceneAgainstTruth) {
+  ScratchDir dir;
+  ASSERT_TRUE(render_default(dir));
+  const auto s = dir / "scene";
+  const auto r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(), "--right",
+                          (s / "right.png").string(), "--json", (dir / "out.json").string(), "--overlay",
+                          (dir / "overlay.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "overlay.png"));
+  const auto j = nlohmann::json::parse(read_all(dir / "out.json"));
+  for (const char* key : {"found", "endpoints_m", "step_height_m", "distance_m", "yaw_deg", "method_estimates",
+                          "uncertainty", "timing_ms", "partial"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_TRUE(j["found"].get<bool>());
+  const auto truth = nlohmann::json::parse(read_all(s / "truth.json"))["stairs"][0]["measurement"];
+  const double d_true = truth["distance_m"].get<double>();
+  EXPECT_NEAR(j["distance_m"].get<double>(), d_true, 0.005 * d_true);
+  EXPECT_NEAR(j["yaw_deg"].get<double>(), truth["yaw_deg"].get<double>(), 0.5);
+  EXPECT_NEAR(j["step_height_m"].get<double>(), truth["step_height_m"].get<double>(), 0.005);
+  ASSERT_EQ(j["endpoints_m"].size(), 2u);
+  EXPECT_EQ(j["endpoints_m"][0].size(), 3u);
+  // Ordered by left-image u: the first end point is further left (smaller x in the camera frame).
+  EXPECT_LT(j["endpoints_m"][0][0].get<double>(), j["endpoints_m"][1][0].get<double>());
+  EXPECT_TRUE(j["method_estimates"].contains("floor_constraint"));
+  EXPECT_TRUE(j["method_estimates"].contains("triangulation"));
+}
+
+TEST(StairsCli, RigWithoutGroundPlaneSaysHowToAddOne) {
+  ScratchDir dir;
+  ASSERT_TRUE(render_default(dir));
+  const auto s = dir / "scene";
+  // Drop the ground_plane entry of the rig file (FileStorage YAML: the key and its matrix block).
+  std::istringstream in(read_all(s / "rig.yaml"));
+  std::ofstream out(dir / "rig_no_ground.yaml");
+  std::string line;
+  bool skipping = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("ground_plane", 0) == 0) {
+      skipping = true;
+      continue;
+    }
+    if (skipping && (line.rfind("   ", 0) == 0 || line.rfind("  ", 0) == 0)) continue;
+    skipping = false;
+    out << line << "\n";
+  }
+  out.close();
+  const auto r = run_cli({"stairs", "--rig", (dir / "rig_no_ground.yaml").string(), "--left", (s / "left.png").string(),
+                          "--right", (s / "right.png").string(), "--json", (dir / "out.json").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find("stereoguide ground"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+}
+
+TEST(StairsCli, BadImagesExitOneWithoutOutput) {
+  ScratchDir dir;
+  ASSERT_TRUE(render_default(dir));
+  const auto s = dir / "scene";
+  std::ofstream(dir / "junk.png") << "not an image";
+  auto r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (dir / "junk.png").string(), "--right",
+                    (s / "right.png").string(), "--json", (dir / "out.json").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("error:"), std::string::npos);
+  // Images of different sizes.
+  const auto cones = data_path("middlebury-cones/left.png").string();
+  r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(), "--right", cones,
+               "--json", (dir / "out.json").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("size"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+}
+
+}  // namespace
+}  // namespace stereoguide::testing

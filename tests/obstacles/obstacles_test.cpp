@@ -1,0 +1,72 @@
+// Floor warp, off-plane segmentation and the stereo floor-plane fit against simulator truth.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "stereoguide/geometry/plane_homography.hpp"
+#include "stereoguide/obstacles/floor_plane_fit.hpp"
+#include "stereoguide/obstacles/floor_warp.hpp"
+#include "stereoguide/obstacles/off_plane_segmentation.hpp"
+#include "stairs/stair_scene_support.hpp"
+
+namespace sg = stereoguide;
+
+TEST(FloorWarp, MapsFloorPointsToTheirRightPixels) {
+  const auto head = sg::testing::random_head(21);
+  const auto maps = sg::obstacles::floor_warp_maps(head.rig, cv::Rect(0, 200, 640, 280));
+  std::mt19937 rng(3);
+  int checked = 0;
+  for (int k = 0; k < 200; ++k) {
+    const int u = std::uniform_int_distribution<int>(0, 639)(rng), v = std::uniform_int_distribution<int>(200, 479)(rng);
+    const auto p = sg::floor_point_from_left_pixel(head.rig, Eigen::Vector2d(u, v));
+    ASSERT_TRUE(p);
+    const auto q = head.rig.right.project_if_in_front(head.rig.T_right_left * *p);
+    ASSERT_TRUE(q);
+    EXPECT_NEAR(maps.map_u.at<float>(v, u), q->x(), 2e-3);
+    EXPECT_NEAR(maps.map_v.at<float>(v, u), q->y(), 2e-3);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 200);
+  EXPECT_EQ(maps.map_u.at<float>(10, 10), -1.0f);  // outside the region
+}
+
+TEST(OffPlane, FindsStairAndBallNotTheEmptyFloor) {
+  const auto head = sg::testing::random_head(22);
+  auto scene = sg::sim::default_stair_scene(2.0, 10.0, 3);
+  const auto img = sg::testing::render(scene, head, 1);
+  const auto res = sg::obstacles::segment_off_plane(head.rig, img.left, img.right);
+  ASSERT_GE(res.regions.size(), 1u);
+  // Every region's nearest footprint lies between the camera and the wall, and one is at the stair.
+  const auto truth = sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
+  bool at_stair = false;
+  for (const auto& r : res.regions) {
+    EXPECT_GT(r.nearest_distance_m, 0.5);
+    EXPECT_LT(r.nearest_distance_m, 9.0);
+    at_stair = at_stair || std::abs(r.nearest_distance_m - truth.distance_m) < 0.3;
+  }
+  EXPECT_TRUE(at_stair);
+
+  // The same head over an empty floor: no off-plane region (wall far away excluded by the region).
+  scene.stairs.clear();
+  scene.spheres.clear();
+  const auto empty = sg::testing::render(scene, head, 2);
+  sg::obstacles::OffPlaneOptions o;
+  o.region = cv::Rect(0, 240, 640, 240);
+  const auto res2 = sg::obstacles::segment_off_plane(head.rig, empty.left, empty.right, o);
+  EXPECT_EQ(res2.regions.size(), 0u);
+}
+
+TEST(FloorPlaneFit, AgreesWithTheTruePlane) {
+  const auto head = sg::testing::random_head(23);
+  auto scene = sg::sim::default_stair_scene(3.0, 0.0, 3);
+  const auto img = sg::testing::render(scene, head, 3);
+  sg::obstacles::FloorFitFailure why;
+  const auto fit = sg::obstacles::estimate_floor_plane_from_stereo(head.rig, img.left, img.right, {}, &why);
+  ASSERT_TRUE(fit) << why.reason;
+  std::printf("floor fit: %d matched, %d inliers, rms %.4f m, angle %.3f deg, height diff %.4f m\n", fit->matched_points,
+              fit->inliers, fit->rms_m, *fit->normal_angle_deg, *fit->height_difference_m);
+  EXPECT_GT(fit->inliers, 30);
+  EXPECT_LT(*fit->normal_angle_deg, 1.0);
+  EXPECT_LT(std::abs(*fit->height_difference_m), 0.02);
+}

@@ -1,0 +1,43 @@
+#pragma once
+// Rendered stair scenes for the stairs tests: a random humanoid head per issue 4's accuracy
+// section (height 1.4–1.7 m, pitch 20–35°, baseline 6–12 cm, focal 500–750 px, distortion on,
+// 1.5 grey-level noise), seeded.
+#include <cstdint>
+#include <random>
+
+#include "stereoguide/sim/default_scenes.hpp"
+#include "stereoguide/sim/renderer.hpp"
+#include "stereoguide/sim/truth.hpp"
+
+namespace stereoguide::testing {
+
+struct HeadSample {
+  StereoRig rig;  // with its exact ground plane
+  Eigen::Isometry3d T_world_left;
+};
+
+inline HeadSample random_head(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  HeadSample h;
+  h.rig = sim::humanoid_head_rig();
+  const double f = U(500, 750), scale = f / h.rig.left.fx;
+  for (BrownCamera* c : {&h.rig.left, &h.rig.right}) {
+    c->fx *= scale;
+    c->fy *= scale;
+    c->dist[0] *= U(0.5, 2.0);
+  }
+  const double b = U(0.06, 0.12);
+  h.rig.T_right_left.translation() *= b / h.rig.T_right_left.translation().norm();
+  h.T_world_left = sim::humanoid_head_pose(U(1.4, 1.7), U(20, 35));
+  h.rig.ground = sim::ground_plane_in_camera(h.T_world_left);
+  return h;
+}
+
+inline sim::StereoImages render(const sim::Scene& scene, const HeadSample& h, std::uint64_t seed) {
+  auto o = sim::default_render_options(seed);
+  o.noise_sigma = 1.5;
+  return sim::render_stereo(scene, h.rig, h.T_world_left, o);
+}
+
+}  // namespace stereoguide::testing
