@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "stereoguide/core/error.hpp"
 
@@ -49,19 +50,26 @@ void HoughAccumulator::vote_edge_map(const cv::Mat& edges) {
   vote(pts);
 }
 
-int HoughAccumulator::wrapped(int i, int j) const {
-  const int n_theta = votes_.cols;
-  // Fold θ: index j + N_θ (or j − N_θ) is the same θ shifted by π, i.e. ρ mirrored.
+namespace {
+// Folds a (ρ row, θ column) cell across the θ seam: column j + N_θ (or j − N_θ) is the same θ
+// shifted by π, i.e. ρ mirrored. nullopt when the folded row lies outside the accumulator.
+std::optional<cv::Point> fold_cell(int i, int j, const cv::Size& size) {
   while (j < 0) {
-    j += n_theta;
-    i = votes_.rows - 1 - i;
+    j += size.width;
+    i = size.height - 1 - i;
   }
-  while (j >= n_theta) {
-    j -= n_theta;
-    i = votes_.rows - 1 - i;
+  while (j >= size.width) {
+    j -= size.width;
+    i = size.height - 1 - i;
   }
-  if (i < 0 || i >= votes_.rows) return 0;
-  return votes_.at<int>(i, j);
+  if (i < 0 || i >= size.height) return std::nullopt;
+  return cv::Point(j, i);
+}
+}  // namespace
+
+int HoughAccumulator::wrapped(int i, int j) const {
+  const auto cell = fold_cell(i, j, votes_.size());
+  return cell ? votes_.at<int>(*cell) : 0;
 }
 
 cv::Mat HoughAccumulator::enhanced_response() const {
@@ -99,16 +107,8 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, doub
   const int k = std::max(1, options_.suppression_cells);
   const int n_theta = votes_.cols;
   auto score_at = [&](int i, int j) {
-    while (j < 0) {
-      j += n_theta;
-      i = votes_.rows - 1 - i;
-    }
-    while (j >= n_theta) {
-      j -= n_theta;
-      i = votes_.rows - 1 - i;
-    }
-    if (i < 0 || i >= votes_.rows) return -1.0;
-    return score.at<double>(i, j);
+    const auto cell = fold_cell(i, j, score.size());
+    return cell ? score.at<double>(*cell) : -1.0;
   };
   std::vector<HoughLine> peaks;
   for (int i = 0; i < votes_.rows; ++i) {
