@@ -14,7 +14,7 @@ option(SG_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio video)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -38,10 +38,19 @@ sg_module(calib      DEPS sg_geometry)
 sg_module(features   DEPS sg_geometry)
 sg_module(obstacles  DEPS sg_features)
 sg_module(stairs     DEPS sg_features sg_obstacles)
-sg_module(ball       DEPS sg_features opencv_videoio)
+sg_module(ball       DEPS sg_features sg_robot opencv_videoio opencv_video)
 sg_module(navigation DEPS sg_stairs sg_robot)
 sg_module(handeye    DEPS sg_features sg_robot)
 sg_module(experiments DEPS sg_sim sg_calib sg_stairs sg_ball sg_navigation sg_handeye)
+sg_module(report     DEPS sg_experiments)
+# The report's plotting libraries (third_party/vega) travel inside the binary.
+include(cmake/embed_text.cmake)
+sg_embed_text(${PROJECT_BINARY_DIR}/generated/vega_assets.cpp NAMESPACE stereoguide::report::assets
+              NAMES vega_min_js vega_lite_min_js vega_embed_min_js
+              FILES ${PROJECT_SOURCE_DIR}/third_party/vega/vega.min.js
+                    ${PROJECT_SOURCE_DIR}/third_party/vega/vega-lite.min.js
+                    ${PROJECT_SOURCE_DIR}/third_party/vega/vega-embed.min.js)
+target_sources(sg_report PRIVATE ${PROJECT_BINARY_DIR}/generated/vega_assets.cpp)
 
 add_subdirectory(apps/stereoguide)
 if(SG_BUILD_BENCH)

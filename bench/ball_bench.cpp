@@ -1,8 +1,10 @@
 // One stereo ball-tracking step (CamShift window, sub-pixel edges in both images, epipolar-band
 // search, sphere fit, Kalman update) on a 640×480 rendered frame, against the OpenCV baseline of
 // issue 5: full-frame cv::cvtColor + cv::inRange + cv::findContours on both images per frame.
-// Counters: step_ms, baseline_ms and ratio = step / baseline (< 1: the tracker is faster).
-#include <chrono>
+// Counters: step_ms, baseline_ms and ratio = step / baseline (< 1: the tracker is faster), all
+// from the thread's CPU time (CLOCK_THREAD_CPUTIME_ID: the machine is shared, wall time is not
+// one core's latency).
+#include <ctime>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/imgproc.hpp>
@@ -21,8 +23,10 @@ struct Frame {
   sim::StereoImages images;
 };
 
-const Frame& frame() {
-  static const Frame f = [] {
+// The ball 2 m ahead (r ≈ 15 px: the accuracy target's range) or 0.8 m (r ≈ 37 px: the
+// `sim grasp` loop's range, where the silhouette has the most rays).
+Frame make_frame(double distance_m) {
+  {
     Frame fr;
     fr.rig = sim::humanoid_head_rig();
     Eigen::Isometry3d T_left_right = fr.rig.T_left_right();
@@ -33,7 +37,7 @@ const Frame& frame() {
     scene.wall = sim::Wall{};
     sim::Sphere ball;
     ball.radius_m = 0.05;
-    ball.center_world = T * Eigen::Vector3d(0.2, 0.05, 2.0);
+    ball.center_world = T * Eigen::Vector3d(0.1 * distance_m, 0.025 * distance_m, distance_m);
     scene.spheres.push_back(ball);
     sim::RenderOptions o;
     o.supersample = 2;
@@ -41,8 +45,18 @@ const Frame& frame() {
     o.blur_sigma_px = 0.5;
     fr.images = sim::render_stereo(scene, fr.rig, T, o);
     return fr;
-  }();
-  return f;
+  }
+}
+
+const Frame& frame(int distance_mm = 2000) {
+  static const Frame at_2m = make_frame(2.0), at_08m = make_frame(0.8);
+  return distance_mm == 800 ? at_08m : at_2m;
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 double baseline_once(const cv::Mat& left, const cv::Mat& right) {
@@ -60,9 +74,12 @@ double baseline_once(const cv::Mat& left, const cv::Mat& right) {
   return area;
 }
 
+// Args: ball distance (mm: 2000 or 800), silhouette ray cap (EdgeOptions::max_rays; 0: default).
 void BM_BallTrackingStep(benchmark::State& state) {
-  const Frame& f = frame();
-  ball::StereoBallTracker tracker(f.rig);
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  ball::BallTrackerOptions options;
+  if (state.range(1) > 0) options.edges.max_rays = static_cast<int>(state.range(1));
+  ball::StereoBallTracker tracker(f.rig, options);
   double t = 0;
   if (!tracker.process(f.images.left, f.images.right, t).found()) {
     state.SkipWithError("ball not found in the benchmark frame");
@@ -70,14 +87,13 @@ void BM_BallTrackingStep(benchmark::State& state) {
   }
   // The baseline, timed in the same run.
   constexpr int kBaselineRuns = 50;
-  const auto b0 = std::chrono::steady_clock::now();
+  const double b0 = thread_cpu_ms();
   double sink = 0;
   for (int i = 0; i < kBaselineRuns; ++i) sink += baseline_once(f.images.left, f.images.right);
   benchmark::DoNotOptimize(sink);
-  const double baseline_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - b0).count() / kBaselineRuns;
+  const double baseline_ms = (thread_cpu_ms() - b0) / kBaselineRuns;
   int lost = 0;
-  const auto s0 = std::chrono::steady_clock::now();
+  const double s0 = thread_cpu_ms();
   std::int64_t steps = 0;
   for (auto _ : state) {
     t += 1.0 / 30;
@@ -86,14 +102,19 @@ void BM_BallTrackingStep(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
     ++steps;
   }
-  const double step_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s0).count() / std::max<std::int64_t>(steps, 1);
+  const double step_ms = (thread_cpu_ms() - s0) / static_cast<double>(std::max<std::int64_t>(steps, 1));
   state.counters["step_ms"] = step_ms;
   state.counters["baseline_ms"] = baseline_ms;
   state.counters["ratio"] = step_ms / baseline_ms;
   state.counters["lost"] = lost;
 }
-BENCHMARK(BM_BallTrackingStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BallTrackingStep)
+    ->ArgNames({"distance_mm", "max_rays"})
+    ->Args({2000, 0})
+    ->Args({800, 0})
+    ->Args({800, 360})
+    ->Args({800, 90})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_BallBaselineInRangeContours(benchmark::State& state) {
   const Frame& f = frame();

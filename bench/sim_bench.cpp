@@ -3,6 +3,7 @@
 // 640×480 images with cv::warpPerspective (bilinear) — the cheapest way to "render" a textured
 // floor; the ratio says how much the exact ray caster costs over it.
 #include <chrono>
+#include <ctime>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
@@ -15,6 +16,14 @@ namespace {
 
 using namespace stereoguide;
 using Clock = std::chrono::steady_clock;
+
+// CPU time of the calling thread (ms): "one core" without the other processes of a shared machine
+// (on a loaded machine the wall time also counts the time the thread waited for a core).
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 // Runs OpenCV's baseline for the same output: two 640×480 warps of a 1024×1024 BGR texture.
 double opencv_warp_pair_ms(int repetitions) {
@@ -49,11 +58,13 @@ void BM_SimRenderStereoPair640x480(benchmark::State& state) {
   sim::RenderOptions options = sim::default_render_options(1);
   options.supersample = static_cast<int>(state.range(0));
   sim::render_stereo(scene, rig, pose, options);  // builds the cached ray tables (not timed)
-  double total_ms = 0;
+  double total_ms = 0, total_cpu_ms = 0;
   std::int64_t pairs = 0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
+    const double c0 = thread_cpu_ms();
     auto images = sim::render_stereo(scene, rig, pose, options);
+    total_cpu_ms += thread_cpu_ms() - c0;
     total_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     ++pairs;
     benchmark::DoNotOptimize(images.left.data);
@@ -61,6 +72,7 @@ void BM_SimRenderStereoPair640x480(benchmark::State& state) {
   const double render_ms = total_ms / static_cast<double>(pairs);
   const double warp_ms = opencv_warp_pair_ms(20);
   state.counters["ms_per_pair"] = render_ms;
+  state.counters["cpu_ms_per_pair"] = total_cpu_ms / static_cast<double>(pairs);
   state.counters["opencv_warp_ms_per_pair"] = warp_ms;
   state.counters["ratio_vs_opencv_warp"] = render_ms / warp_ms;
   state.counters["target_ms"] = 150;

@@ -1,7 +1,10 @@
 // Full `stairs` pipeline on one 640×480 pair vs OpenCV StereoSGBM (3-way) + plane fit on the same
 // pair (rectification remap, SGBM, reprojection, least-squares plane of the stair-coloured pixels).
-// Counters: ours_ms, sgbm_ms, sgbm_over_ours (> 1 means ours is faster).
-#include <chrono>
+// Counters: ours_ms, sgbm_ms, sgbm_over_ours (> 1 means ours is faster; issue 4 target ≥ 20),
+// and our per-stage times (colour, off_plane, edges, hough, lines, matching). Times are the
+// thread's CPU time (clock_gettime(CLOCK_THREAD_CPUTIME_ID)), so that other processes on a shared
+// machine do not inflate either side; one thread (cv::setNumThreads(1)), as on the robot.
+#include <ctime>
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Eigenvalues>
@@ -13,6 +16,12 @@
 #include "stereoguide/stairs/stair_detector.hpp"
 
 namespace {
+
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 struct Fixture {
   stereoguide::StereoRig rig;
@@ -51,10 +60,11 @@ void BM_StairsVsSgbmPlaneFit(benchmark::State& state) {
   auto sgbm = cv::StereoSGBM::create(0, 64, 5, 8 * 3 * 25, 32 * 3 * 25, 1, 0, 10, 100, 2, cv::StereoSGBM::MODE_SGBM_3WAY);
   double ours = 0, theirs = 0;
   bool found = false;
+  stereoguide::stairs::StairTiming stages;
   for (auto _ : state) {
-    auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_ms();
     const auto obs = stereoguide::stairs::detect_stairs(f.rig, f.img.left, f.img.right);
-    auto t1 = std::chrono::steady_clock::now();
+    const double t1 = thread_cpu_ms();
     cv::Mat l, r, lg, rg, disp, xyz, hsv, mask;
     cv::remap(f.img.left, l, f.map1x, f.map1y, cv::INTER_LINEAR);
     cv::remap(f.img.right, r, f.map2x, f.map2y, cv::INTER_LINEAR);
@@ -84,17 +94,30 @@ void BM_StairsVsSgbmPlaneFit(benchmark::State& state) {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);
       benchmark::DoNotOptimize(es.eigenvectors());
     }
-    auto t2 = std::chrono::steady_clock::now();
+    const double t2 = thread_cpu_ms();
     found = obs.found;
-    ours += std::chrono::duration<double, std::milli>(t1 - t0).count();
-    theirs += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    ours += t1 - t0;
+    theirs += t2 - t1;
+    stages.colour_ms += obs.timing.colour_ms;
+    stages.off_plane_ms += obs.timing.off_plane_ms;
+    stages.edges_ms += obs.timing.edges_ms;
+    stages.hough_ms += obs.timing.hough_ms;
+    stages.lines_ms += obs.timing.lines_ms;
+    stages.matching_ms += obs.timing.matching_ms;
   }
   const double it = static_cast<double>(state.iterations());
   state.counters["ours_ms"] = ours / it;
   state.counters["sgbm_ms"] = theirs / it;
   state.counters["sgbm_over_ours"] = theirs / ours;
   state.counters["found"] = found ? 1 : 0;
+  // Stage times from the pipeline's own (wall-clock) timing_ms, for the breakdown.
+  state.counters["colour_ms"] = stages.colour_ms / it;
+  state.counters["off_plane_ms"] = stages.off_plane_ms / it;
+  state.counters["edges_ms"] = stages.edges_ms / it;
+  state.counters["hough_ms"] = stages.hough_ms / it;
+  state.counters["lines_ms"] = stages.lines_ms / it;
+  state.counters["matching_ms"] = stages.matching_ms / it;
 }
-BENCHMARK(BM_StairsVsSgbmPlaneFit)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_StairsVsSgbmPlaneFit)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 }  // namespace

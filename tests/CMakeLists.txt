@@ -19,3 +19,9 @@ if(cli_tests)
   add_dependencies(test_cli stereoguide)
   gtest_discover_tests(test_cli DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+# The demo report opened in headless Chromium (issue 8): a --quick demo run, then the page's own
+# record of rendered charts, loaded images and console errors, and a screenshot.
+add_test(NAME DemoReport.OpensInHeadlessChromium
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:stereoguide>
+                 ${PROJECT_BINARY_DIR}/browser-test)
+set_tests_properties(DemoReport.OpensInHeadlessChromium PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

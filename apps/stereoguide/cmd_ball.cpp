@@ -1,5 +1,6 @@
 // stereoguide ball --rig rig.yaml --left GLOB|VIDEO|INDEX --right GLOB|VIDEO|INDEX
 //                  [--json FILE] [--overlay-dir DIR] [--fps F] [--hue-min-deg H --hue-max-deg H ...]
+//                  [--color-model hsv|hue-histogram] [--hist-bins N]
 // One JSON object per frame (JSON Lines): frame, time_s, found, status, center_left_px,
 // position_m (this frame's stereo measurement, left camera frame), filtered_position_m and
 // velocity_mps (the Kalman filter after this frame), radius_m; predicted_position_m when the
@@ -25,6 +26,8 @@ struct BallArgs {
   std::string rig, left, right, json, overlay_dir;
   double fps = 30;
   ball::HsvRange hsv;
+  std::string color_model = "hsv";
+  int hist_bins = 30;
 };
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -58,6 +61,11 @@ void run_ball(const BallArgs& a) {
   const StereoRig rig = read_rig_file(a.rig);
   ball::BallTrackerOptions options;
   options.color = ball::ColorModel(a.hsv);
+  if (a.color_model == "hue-histogram") {
+    options.learn_hue_histogram_bins = a.hist_bins;
+  } else if (a.color_model != "hsv") {
+    throw Error("unknown colour model '" + a.color_model + "' (hsv, hue-histogram)", "--color-model");
+  }
   ball::StereoBallTracker tracker(rig, options);
   auto source = ball::open_stereo_source(a.left, a.right, a.fps);
   if (!a.overlay_dir.empty()) std::filesystem::create_directories(a.overlay_dir);
@@ -96,11 +104,24 @@ void add_ball_command(CLI::App& app) {
   cmd->add_option("--right", args->right, "right images (glob), a video file, or a camera index")->required();
   cmd->add_option("--json", args->json, "write the JSON Lines to FILE (atomically) instead of stdout");
   cmd->add_option("--overlay-dir", args->overlay_dir, "write annotated left frames ball_NNNNNN.png here");
-  cmd->add_option("--fps", args->fps, "frame rate of image sequences (timestamps)")->check(CLI::PositiveNumber);
-  cmd->add_option("--hue-min-deg", args->hsv.hue_min_deg, "ball hue range start (wraps through 0)");
-  cmd->add_option("--hue-max-deg", args->hsv.hue_max_deg, "ball hue range end");
-  cmd->add_option("--sat-min", args->hsv.saturation_min, "minimum saturation [0, 1]")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--val-min", args->hsv.value_min, "minimum value [0, 1]")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--fps", args->fps, "frame rate of image sequences (timestamps)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--hue-min-deg", args->hsv.hue_min_deg, "ball hue range start (wraps through 0)")->capture_default_str();
+  cmd->add_option("--hue-max-deg", args->hsv.hue_max_deg, "ball hue range end")->capture_default_str();
+  cmd->add_option("--sat-min", args->hsv.saturation_min, "minimum saturation [0, 1]")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--val-min", args->hsv.value_min, "minimum value [0, 1]")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--color-model", args->color_model,
+                  "hsv: the HSV box above; hue-histogram: a hue histogram learnt from the first frame in which the "
+                  "HSV box finds the ball, back-projected from then on")
+      ->capture_default_str();
+  cmd->add_option("--hist-bins", args->hist_bins, "hue-histogram bins over 0..360 deg")
+      ->check(CLI::Range(2, 180))
+      ->capture_default_str();
   cmd->callback([args] { run_ball(*args); });
 }
 

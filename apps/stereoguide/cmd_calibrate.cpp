@@ -1,10 +1,14 @@
 // stereoguide calibrate: chessboard images → rig file + JSON summary (issue 3; library in calib/).
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "stereoguide/calib/stereo_calibration.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/results_doc.hpp"
 
 namespace stereoguide::cli {
 
@@ -47,12 +51,71 @@ nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::stri
           {"outlier_views", flagged}};
 }
 
+std::string fmt(double v, const char* f = "%.6f") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// The `calibration` section of the results doc: both methods on the same corners, side by side,
+// with issue 3's acceptance checks (ekf's stereo RMS within 2 % of opencv's; every intrinsic
+// within 3 σ, σ of both combined: abs(a − b) ≤ 3 √(σa² + σb²); no "|" in cells).
+std::string comparison_markdown(const calib::StereoCalibration& cv, const calib::StereoCalibration& ekf,
+                                const std::string& command) {
+  std::ostringstream md;
+  md << "### Stereo calibration, opencv vs ekf on the same corners\n\n`" << command << "`\n\n"
+     << cv.views.size() << " pairs used, " << cv.skipped.size() << " skipped.\n\n"
+     << "| | opencv (calibrateCamera + stereoCalibrate) | ekf (METHODS A1) | check |\n|---|---|---|---|\n";
+  const double ratio = ekf.rms_stereo_px / cv.rms_stereo_px;
+  md << "| rms left (px) | " << fmt(cv.left.rms_px) << " | " << fmt(ekf.left.rms_px) << " | ekf/opencv "
+     << fmt(ekf.left.rms_px / cv.left.rms_px, "%.4f") << " |\n";
+  md << "| rms right (px) | " << fmt(cv.right.rms_px) << " | " << fmt(ekf.right.rms_px) << " | ekf/opencv "
+     << fmt(ekf.right.rms_px / cv.right.rms_px, "%.4f") << " |\n";
+  md << "| rms stereo (px) | " << fmt(cv.rms_stereo_px) << " | " << fmt(ekf.rms_stereo_px) << " | ekf/opencv "
+     << fmt(ratio, "%.4f") << (ratio <= 1.02 ? " ≤ 1.02: **pass**" : " > 1.02: **FAIL**") << " |\n";
+  md << "| baseline (m) | " << fmt(cv.rig.baseline_m()) << " | " << fmt(ekf.rig.baseline_m()) << " | "
+     << fmt(100 * (ekf.rig.baseline_m() / cv.rig.baseline_m() - 1), "%+.3f") << " % |\n";
+  int within = 0, compared = 0;
+  for (int c = 0; c < 2; ++c) {
+    const auto& a = c == 0 ? cv.left : cv.right;
+    const auto& b = c == 0 ? ekf.left : ekf.right;
+    for (std::size_t i = 0; i < a.parameters.size() && i < b.parameters.size(); ++i) {
+      const auto& pa = a.parameters[i];
+      const auto& pb = b.parameters[i];
+      auto cell = [](const calib::ParameterEstimate& p) {
+        std::string text = fmt(p.value, "%.5f");
+        if (p.sigma) {
+          text += " ± ";
+          text += fmt(*p.sigma, "%.5f");
+        } else {
+          text += " (fixed)";
+        }
+        return text;
+      };
+      std::string check = "not estimated by both";
+      if (pa.sigma && pb.sigma) {
+        const double z = std::abs(pa.value - pb.value) / std::sqrt(*pa.sigma * *pa.sigma + *pb.sigma * *pb.sigma);
+        ++compared;
+        within += z <= 3.0 ? 1 : 0;
+        check = "abs(Δ)/σ ";
+        check += fmt(z, "%.2f");
+        check += z <= 3.0 ? " ≤ 3: **pass**" : " > 3: **FAIL**";
+      }
+      md << "| " << (c == 0 ? "left " : "right ") << pa.name << " | " << cell(pa) << " | " << cell(pb) << " | " << check
+         << " |\n";
+    }
+  }
+  md << "\n" << within << " of " << compared << " intrinsics estimated by both within 3 σ; EKF passes run: "
+     << ekf.ekf_passes << ". σ: OpenCV's stdDeviationsIntrinsics, the EKF's final covariance.\n";
+  return md.str();
+}
+
 }  // namespace
 
 void add_calibrate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("calibrate", "Calibrate a stereo pair from chessboard images (opencv or the paper's EKF)");
   struct Args {
-    std::string board, left, right, out, method = "opencv", json;
+    std::string board, left, right, out, method = "opencv", json, results_doc, subpix_window = "fixed";
     double square_m = 0;
     int ekf_passes = 12;
     bool ekf_tangential = false;
@@ -65,17 +128,26 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->out, "Rig file to write (OpenCV YAML)")->required();
   cmd->add_option("--method", args->method, "opencv (calibrateCamera + stereoCalibrate) or ekf (the paper's filter)")
       ->capture_default_str();
+  cmd->add_option("--subpix-window", args->subpix_window,
+                  "cornerSubPix window: fixed (half-window 11, as OpenCV's stereo_calib) or adaptive (shrunk so it never "
+                  "reaches a neighbouring corner: small or distant boards)")
+      ->capture_default_str();
   cmd->add_option("--ekf-passes", args->ekf_passes, "EKF: maximum passes over all points")->capture_default_str();
   cmd->add_flag("--ekf-tangential", args->ekf_tangential,
                 "EKF: also estimate p1, p2 (the paper's state holds k1 k2 k5 only)");
   cmd->add_option("--json", args->json, "Write the JSON summary to this file instead of stdout");
+  cmd->add_option("--results-doc", args->results_doc,
+                  "Also calibrate with the other method on the same corners and write both side by side, with "
+                  "issue 3's checks (ekf RMS within 2 %, intrinsics within 3 sigma), into the `calibration` "
+                  "section of this markdown file (docs/results.md)");
   cmd->callback([args] {
     const auto method = calib::parse_calibration_method(args->method);
     const auto board = calib::parse_board(args->board, args->square_m);
     const auto left = calib::expand_image_glob(args->left, "--left");
     const auto right = calib::expand_image_glob(args->right, "--right");
     std::cerr << "detecting " << board.cols << "x" << board.rows << " corners in " << left.size() << " pairs\n";
-    const auto corners = calib::detect_stereo_corners(left, right, board);
+    const auto window = calib::parse_subpix_window(args->subpix_window);
+    const auto corners = calib::detect_stereo_corners(left, right, board, 3, window);
     for (const auto& s : corners.skipped) std::cerr << "skipped " << s.left_name << " / " << s.right_name << ": " << s.reason << "\n";
     calib::EkfOptions ekf;
     ekf.passes = args->ekf_passes;
@@ -84,6 +156,28 @@ void add_calibrate_command(CLI::App& app) {
     const auto cal = calib::calibrate_stereo(corners, board, method, ekf);
     validate_rig(cal.rig, "calibration result");
     write_rig_file(args->out, cal.rig);
+    if (!args->results_doc.empty()) {
+      const auto other_method =
+          method == calib::CalibrationMethod::opencv ? calib::CalibrationMethod::ekf : calib::CalibrationMethod::opencv;
+      const auto other = calib::calibrate_stereo(corners, board, other_method, ekf);
+      const bool cv_first = method == calib::CalibrationMethod::opencv;
+      std::string command = "stereoguide calibrate --board ";
+      command += args->board;
+      command += " --square ";
+      command += fmt(args->square_m, "%g");
+      command += " --left '";
+      command += args->left;
+      command += "' --right '";
+      command += args->right;
+      command += "' -o rig.yaml --method ";
+      command += args->method;
+      if (args->ekf_tangential) command += " --ekf-tangential";
+      if (window == calib::SubpixWindow::adaptive) command += " --subpix-window adaptive";
+      command += " --results-doc ";
+      command += args->results_doc;
+      update_results_section(args->results_doc, "calibration",
+                             comparison_markdown(cv_first ? cal : other, cv_first ? other : cal, command));
+    }
     emit_json(summary_json(cal, args->out), args->json);
   });
 }

@@ -44,7 +44,7 @@ void add_calibrate_arm_command(CLI::App& app) {
   cmd->add_option("--translation-noise-m", a->trans_noise_m, "Study: camera-to-target translation noise per axis")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Study: seed")->capture_default_str();
-  cmd->add_option("--results", a->results, "Study: also write its section of this results markdown (docs/results.md)");
+  cmd->add_option("--results-doc,--results", a->results, "Study: also write its section of this results markdown (docs/results.md)");
   cmd->callback([a] {
     if (a->study) {
       if (a->trials < 1) throw Error("must be at least 1", "--trials");
@@ -74,7 +74,7 @@ void add_calibrate_arm_command(CLI::App& app) {
            << " | " << fmt(s.rotation_std_deg) << " | " << fmt(s.translation_max_m * 1000, "%.3f") << " | "
            << fmt(s.translation_mean_m * 1000, "%.3f") << " | " << fmt(s.translation_std_m * 1000, "%.3f") << " | " << s.failures << " |\n";
       }
-      if (!a->results.empty()) update_results_section(a->results, "calib-hand-eye", md.str());
+      if (!a->results.empty()) update_results_section(a->results, "hand_eye_study", md.str());
       emit_json({{"hand_eye_study", j}}, a->json);
       return;
     }

@@ -26,6 +26,7 @@ void add_ground_command(CLI::App& app) {
     std::optional<double> square_m, height_m, pitch_deg;
     double roll_deg = 0;
     double max_angle_deg = 2.0, max_offset_m = 0.02;
+    double check_angle_deg = 1.5, check_height_m = 0.03;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--rig", a->rig, "Input rig file")->required();
@@ -42,7 +43,18 @@ void add_ground_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-offset-m", a->max_offset_m, "Board mode: allowed left/right plane offset disagreement")
       ->capture_default_str();
+  cmd->add_option("--check-max-angle-deg", a->check_angle_deg,
+                  "Stereo floor check: normal disagreement with the written plane above which it warns")
+      ->capture_default_str();
+  cmd->add_option("--check-max-height-m", a->check_height_m,
+                  "Stereo floor check: camera-height disagreement with the written plane above which it warns")
+      ->capture_default_str();
   cmd->add_option("--json", a->json, "Write the JSON summary to this file instead of stdout");
+  cmd->footer(
+      "With --left and --right the plane is also fitted from the stereo pair alone (SAD-matched floor points, "
+      "RANSAC) and compared with the plane written: `stereo_floor_fit` in the JSON, with `agrees` false and a "
+      "warning on stderr when they differ by more than --check-max-angle-deg / --check-max-height-m (a bumped "
+      "camera, a wrong pitch). The rig file is written either way.");
   cmd->callback([a] {
     const bool board_mode = !a->board.empty();
     const bool kin_mode = a->height_m.has_value() || a->pitch_deg.has_value();
@@ -95,11 +107,21 @@ void add_ground_command(CLI::App& app) {
     if (!left.empty() && !right.empty()) {
       obstacles::FloorFitFailure why;
       const auto fit = obstacles::estimate_floor_plane_from_stereo(rig, left, right, {}, &why);
-      if (fit) {
+      if (fit && fit->normal_angle_deg && fit->height_difference_m) {
+        const bool agrees = *fit->normal_angle_deg <= a->check_angle_deg &&
+                            std::abs(*fit->height_difference_m) <= a->check_height_m;
         j["stereo_floor_fit"] = {{"plane", plane_json(fit->plane)},
                                  {"inliers", fit->inliers},
-                                 {"normal_angle_deg", fit->normal_angle_deg.value_or(NAN)},
-                                 {"height_difference_m", fit->height_difference_m.value_or(NAN)}};
+                                 {"normal_angle_deg", *fit->normal_angle_deg},
+                                 {"height_difference_m", *fit->height_difference_m},
+                                 {"agrees", agrees}};
+        if (!agrees) {
+          std::cerr << "warning: the floor seen by the stereo pair disagrees with the ground plane written by "
+                    << *fit->normal_angle_deg << " deg and " << *fit->height_difference_m
+                    << " m in camera height: camera bumped, or wrong height/pitch?\n";
+        }
+      } else if (fit) {
+        j["stereo_floor_fit"] = {{"plane", plane_json(fit->plane)}, {"inliers", fit->inliers}};
       } else {
         j["stereo_floor_fit"] = {{"failed", why.reason}};
       }

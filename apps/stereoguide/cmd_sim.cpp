@@ -9,6 +9,7 @@ void add_sim_command(CLI::App& app) {
   add_sim_stairs_command(*sim);
   add_sim_grasp_command(*sim);
   add_sim_handeye_command(*sim);
+  add_sim_stair_accuracy_command(*sim);
 }
 
 }  // namespace stereoguide::cli

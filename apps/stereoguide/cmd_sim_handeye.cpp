@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "stereoguide/core/progress.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/results_doc.hpp"
 #include "stereoguide/experiments/handeye_experiment.hpp"
@@ -23,6 +24,7 @@ void add_sim_handeye_command(CLI::App& sim) {
     int threads = 0;
     std::string results_md = "docs/results.md";
     bool no_results = false;
+    bool robustness = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--trials", o->trials, "trials per setting")->check(CLI::Range(1, 100000));
@@ -41,8 +43,11 @@ void add_sim_handeye_command(CLI::App& sim) {
   cmd->add_option("--vertical-offset-m", o->vertical_offset_m, "approach offset above the target (m)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
-  cmd->add_option("--results-md", o->results_md, "results document to update");
-  cmd->add_flag("--no-results-md", o->no_results, "do not update the results document");
+  cmd->add_option("--results-doc,--results-md", o->results_md, "results document to update");
+  cmd->add_flag("--no-results,--no-results-md", o->no_results, "do not update the results document");
+  cmd->add_flag("--robustness", o->robustness,
+                "instead: uncalibrated servoing vs calibrated triangulation under calibration errors (static "
+                "cameras at the last --focal-mm)");
   cmd->callback([o, cmd] {
     experiments::HandeyeExperimentConfig c;
     c.trials = o->trials;
@@ -63,7 +68,29 @@ void add_sim_handeye_command(CLI::App& sim) {
                                                      : handeye::ZoomFactorSource::image_size;
     c.servo.vertical_offset_m = o->vertical_offset_m;
     c.threads = o->threads;
+    if (o->robustness) {
+      const experiments::RobustnessResult rr =
+          experiments::run_robustness_experiment(c, experiments::default_perturbations());
+      emit_json(experiments::to_json(rr), o->json);
+      if (!o->no_results) {
+        std::string cmdline = "stereoguide sim handeye --robustness --trials ";
+        cmdline += std::to_string(c.trials);
+        cmdline += " --seed ";
+        cmdline += std::to_string(c.seed);
+        std::ostringstream f;
+        f << c.focal_mm.back();
+        cmdline += " --focal-mm ";
+        cmdline += f.str();
+        cmdline += " --corners ";
+        cmdline += o->corners;
+        update_results_section(o->results_md, "sim-handeye-robustness", experiments::to_markdown(rr, cmdline));
+      }
+      return;
+    }
+    ProgressBar bar("sim handeye", c.trials * static_cast<int>(c.focal_mm.size() * c.modes.size()));
+    c.progress = bar.callback();
     const experiments::HandeyeExperimentResult r = experiments::run_handeye_experiment(c);
+    bar.finish();
     emit_json(experiments::to_json(r), o->json);
     if (!o->no_results) {
       std::ostringstream cmdline;

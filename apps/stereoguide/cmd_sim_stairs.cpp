@@ -1,13 +1,14 @@
 // stereoguide sim stairs: Monte-Carlo humanoid stair approach (issue 6). Parses, runs
 // experiments::run_stair_approach_experiment, prints JSON, writes its docs/results.md section.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "commands.hpp"
+#include "stereoguide/core/progress.hpp"
+#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/results_doc.hpp"
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
@@ -57,7 +58,10 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
   if (!src) throw Error("unknown source '" + o.source + "' (floor_constraint, triangulation, combined)", "--source");
   cfg.source = *src;
 
+  ProgressBar bar("sim stairs", cfg.trials * static_cast<int>(cfg.strategies.size()));
+  cfg.progress = bar.callback();
   const experiments::StairApproachExperimentResult result = experiments::run_stair_approach_experiment(cfg);
+  bar.finish();
   std::cerr << "sim stairs: " << result.trials.size() << " runs in " << result.seconds << " s\n";
   emit_json(experiments::to_json(result), o.json_path);
 
@@ -65,16 +69,46 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
     const std::filesystem::path md_path(o.results_path);
     const std::filesystem::path fig_dir = md_path.parent_path() / "results";
     std::filesystem::create_directories(fig_dir);
-    const std::string trajectory = "sim_stairs_trajectory.png", scatter = "sim_stairs_error_vs_distance.png";
-    // The trial shown: the first one (every strategy of it).
-    if (!cv::imwrite((fig_dir / trajectory).string(), experiments::top_down_picture(result, 0)) ||
-        !cv::imwrite((fig_dir / scatter).string(), experiments::error_vs_distance_plot(result))) {
-      throw Error("cannot write figures", fig_dir.string());
+    // One section (and one set of figures) per perception and measurement source, so that the
+    // source comparison runs do not overwrite the main (floor-constraint) result.
+    std::string tag = experiments::to_string(cfg.perception);
+    if (cfg.source != experiments::StairMeasurementSource::floor_constraint) {
+      tag += ", ";
+      tag += experiments::to_string(cfg.source);
     }
+    std::string suffix = "_" + std::string(experiments::to_string(cfg.perception));
+    if (cfg.source != experiments::StairMeasurementSource::floor_constraint) {
+      suffix += "_";
+      suffix += experiments::to_string(cfg.source);
+    }
+    const std::string trajectory = "sim_stairs_trajectory" + suffix + ".png";
+    const std::string scatter = "sim_stairs_error_vs_distance" + suffix + ".png";
+    const std::string strip = "sim_stairs_overlays" + suffix + ".png";
+    // The trial shown: the first one (every strategy of it); the overlay strip re-runs its staged
+    // (or only) strategy with the detector's overlays kept.
+    write_image_atomically(fig_dir / trajectory, experiments::top_down_picture(result, 0));
+    write_image_atomically(fig_dir / scatter, experiments::error_vs_distance_plot(result));
     std::string md = experiments::to_markdown(result, command_line);
     md += "\n![final error against start distance](results/" + scatter + ")\n\n";
     md += "![top-down trajectories of trial 0](results/" + trajectory + ")\n";
-    update_results_section(md_path, std::string("sim stairs (") + experiments::to_string(cfg.perception) + ")", md);
+    // The overlay strip for the main (floor-constraint) rendered run only: the images do not depend
+    // on the source.
+    if (cfg.perception == experiments::StairPerception::rendered &&
+        cfg.source == experiments::StairMeasurementSource::floor_constraint) {
+      const navigation::MeasurementStrategy shown =
+          std::find(cfg.strategies.begin(), cfg.strategies.end(), navigation::MeasurementStrategy::staged) !=
+                  cfg.strategies.end()
+              ? navigation::MeasurementStrategy::staged
+              : cfg.strategies.front();
+      const cv::Mat overlays = experiments::overlay_strip(cfg, 0, shown, 4, 320);
+      if (!overlays.empty()) {
+        write_image_atomically(fig_dir / strip, overlays);
+        md += "\n![detector overlays along trial 0 (";
+        md += navigation::to_string(shown);
+        md += "), first to last look, true camera-to-baseline distance in the corner](results/" + strip + ")\n";
+      }
+    }
+    update_results_section(md_path, std::string("sim stairs (") + tag + ")", md);
   }
 }
 
@@ -93,7 +127,7 @@ void add_sim_stairs_command(CLI::App& sim) {
   cmd->add_option("--stage-steps", o->stage_steps, "K of the staged strategy")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
-  cmd->add_option("--results", o->results_path, "markdown file whose `sim stairs` section is replaced")
+  cmd->add_option("--results-doc,--results", o->results_path, "markdown file whose `sim stairs` section is replaced")
       ->capture_default_str();
   cmd->add_flag("--no-results", o->no_results, "do not touch the results markdown");
   cmd->callback([o] {

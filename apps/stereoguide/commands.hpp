@@ -21,6 +21,7 @@ void add_sim_render_command(CLI::App& sim);
 void add_sim_stairs_command(CLI::App& sim);
 void add_sim_grasp_command(CLI::App& sim);
 void add_sim_handeye_command(CLI::App& sim);
+void add_sim_stair_accuracy_command(CLI::App& sim);
 void add_demo_command(CLI::App& app);
 
 // Thrown by a subcommand whose capability has not landed yet: exit code 2, never a fake result.

@@ -1,5 +1,7 @@
 #include "stereoguide/ball/ball_filter.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 
 #include "stereoguide/core/error.hpp"
@@ -73,6 +75,56 @@ void BallFilter::update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
   Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(n_, n_);
   IKH.leftCols<3>() -= K;
   P_ = IKH * P_ * IKH.transpose() + K * measurement_cov(R) * K.transpose();
+}
+
+namespace {
+// Covariance increment of a velocity change of σ² I, Δt ago (see BallFilterOptions).
+Eigen::MatrixXd manoeuvre_increment(int n, double sigma, double dt) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  const double s2 = sigma * sigma;
+  D.block<3, 3>(0, 0) = dt * dt * s2 * I;
+  D.block<3, 3>(0, 3) = D.block<3, 3>(3, 0) = dt * s2 * I;
+  D.block<3, 3>(3, 3) = s2 * I;
+  return D;
+}
+}  // namespace
+
+bool BallFilter::manoeuvre_gate(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double elapsed_s) const {
+  SG_EXPECTS(initialised_);
+  if (!(options_.manoeuvre_velocity_sigma_mps > 0)) return false;
+  const double dt = std::clamp(elapsed_s, 0.0, options_.max_manoeuvre_elapsed_s);
+  const Eigen::MatrixXd P = P_ + manoeuvre_increment(n_, options_.manoeuvre_velocity_sigma_mps, dt);
+  const Eigen::Vector3d nu = z - x_.head<3>();
+  const Eigen::Matrix3d S = P.topLeftCorner<3, 3>() + measurement_cov(R);
+  return nu.dot(S.ldlt().solve(nu)) <= options_.gate_chi2;
+}
+
+bool BallFilter::gate_or_manoeuvre(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double elapsed_s) {
+  if (gate(z, R)) return true;
+  if (!manoeuvre_gate(z, R, elapsed_s)) return false;
+  const double dt = std::clamp(elapsed_s, 0.0, options_.max_manoeuvre_elapsed_s);
+  P_ += manoeuvre_increment(n_, options_.manoeuvre_velocity_sigma_mps, dt);
+  return true;
+}
+
+void BallFilter::reflect(int axis, double plane_m) {
+  SG_EXPECTS(initialised_ && axis >= 0 && axis < 3);
+  Eigen::VectorXd g = Eigen::VectorXd::Ones(n_);
+  for (int i = 0; i < n_ / 3; ++i) g(3 * i + axis) = -1;
+  x_ = g.asDiagonal() * x_;
+  x_(axis) += 2 * plane_m;
+  P_ = g.asDiagonal() * P_ * g.asDiagonal();
+}
+
+void BallFilter::transform_frame(const Eigen::Isometry3d& T_new_old) {
+  SG_EXPECTS(initialised_);
+  const Eigen::Matrix3d R = T_new_old.linear();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n_, n_);
+  for (int i = 0; i < n_ / 3; ++i) G.block<3, 3>(3 * i, 3 * i) = R;
+  x_ = G * x_;
+  x_.head<3>() += T_new_old.translation();
+  P_ = G * P_ * G.transpose();
 }
 
 Eigen::Vector3d BallFilter::acceleration() const {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "stereoguide/core/error.hpp"
 
@@ -74,37 +75,6 @@ std::optional<std::pair<Eigen::Vector2d, double>> fit_circle(const std::vector<E
   return std::make_pair(c + mean, std::sqrt(r2));
 }
 
-// CamShift (Bradski 1998), as cv::CamShift computes it: mean-shift of the window to the
-// likelihood centroid until it moves < 0.5 px (≤ 10 iterations), then the window side is set from
-// the zeroth moment, s = 2 √(M00 / 256). Written here because cv::CamShift lives in opencv_video,
-// which the ball module does not link (see docs/ball.md).
-cv::Point2d cam_shift(const cv::Mat& likelihood, cv::Rect& window) {
-  const cv::Rect image(0, 0, likelihood.cols, likelihood.rows);
-  cv::Point2d centre(window.x + 0.5 * (window.width - 1), window.y + 0.5 * (window.height - 1));
-  double m00 = 0;
-  for (int it = 0; it < 10; ++it) {
-    const cv::Rect w = window & image;
-    if (w.area() == 0) break;
-    const cv::Moments m = cv::moments(likelihood(w), false);
-    m00 = m.m00;
-    if (m00 <= 0) break;
-    const double cx = w.x + m.m10 / m.m00, cy = w.y + m.m01 / m.m00;
-    const int nx = static_cast<int>(std::lround(cx - 0.5 * (window.width - 1)));
-    const int ny = static_cast<int>(std::lround(cy - 0.5 * (window.height - 1)));
-    const bool moved = std::abs(nx - window.x) + std::abs(ny - window.y) > 0;
-    window.x = nx;
-    window.y = ny;
-    centre = {cx, cy};
-    if (!moved) break;
-  }
-  if (m00 > 0) {  // adapt the size to the mass (CamShift's second stage)
-    const int side = std::max(4, static_cast<int>(std::lround(2.0 * std::sqrt(m00 / 256.0))) + 4);
-    window = cv::Rect(static_cast<int>(std::lround(centre.x - 0.5 * side)),
-                      static_cast<int>(std::lround(centre.y - 0.5 * side)), side, side) & image;
-  }
-  return centre;
-}
-
 double median_of(std::vector<double> v) {
   const auto mid = v.begin() + static_cast<long>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -145,8 +115,14 @@ std::optional<BlobCandidate> camshift_step(const ColorModel& model, const cv::Ma
   cv::Rect local = (window & image) - search.tl();
   if (search.area() == 0 || local.area() == 0) return std::nullopt;
   const cv::Mat likelihood = model.likelihood(bgr, search);
-  const cv::Point2d c_local = cam_shift(likelihood, local);
-  if (local.area() == 0 || cv::sum(likelihood(local))[0] / 255.0 < options.min_area_px) return std::nullopt;
+  // cv::CamShift (Bradski 1998): mean-shift of the window to the likelihood centroid (≤ 10
+  // iterations or a move < 0.5 px), then the window resized from the zeroth moment.
+  const cv::RotatedRect box =
+      cv::CamShift(likelihood, local, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.5));
+  local &= cv::Rect(0, 0, likelihood.cols, likelihood.rows);
+  if (!(box.size.area() > 0) || local.area() == 0 || cv::sum(likelihood(local))[0] / 255.0 < options.min_area_px)
+    return std::nullopt;
+  const cv::Point2d c_local(box.center.x, box.center.y);
   auto candidates = candidates_from_mask(model.mask_from_likelihood(likelihood), search.tl(), options);
   const Eigen::Vector2d centre(c_local.x + search.x, c_local.y + search.y);
   std::optional<BlobCandidate> best;

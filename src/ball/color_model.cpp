@@ -68,6 +68,18 @@ std::optional<ColorModel> ColorModel::learn_hue_histogram(const cv::Mat& bgr, co
   return model;
 }
 
+std::optional<ColorModel> ColorModel::learn_hue_histogram_from_disc(const cv::Mat& bgr, const cv::Point2d& center_px,
+                                                                    double radius_px, int bins, const HsvRange& floor,
+                                                                    double shrink) {
+  SG_EXPECTS(bgr.type() == CV_8UC3 && radius_px > 0 && shrink > 0);
+  cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8UC1);
+  // cv::circle takes fixed-point centres: 4 fractional bits keep the disc sub-pixel placed.
+  constexpr int kShift = 4;
+  cv::circle(mask, cv::Point(static_cast<int>(std::lround(center_px.x * 16)), static_cast<int>(std::lround(center_px.y * 16))),
+             static_cast<int>(std::lround(shrink * radius_px * 16)), cv::Scalar(255), cv::FILLED, cv::LINE_8, kShift);
+  return learn_hue_histogram(bgr, mask, bins, floor);
+}
+
 cv::Mat ColorModel::likelihood(const cv::Mat& bgr, const cv::Rect& roi) const {
   SG_EXPECTS(bgr.type() == CV_8UC3);
   const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);

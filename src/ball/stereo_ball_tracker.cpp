@@ -46,6 +46,7 @@ StereoBallTracker::StereoBallTracker(StereoRig rig, BallTrackerOptions options)
 void StereoBallTracker::reset() {
   filter_.reset();
   track_radius_m_.reset();
+  last_update_s_.reset();
   misses_ = 0;
 }
 
@@ -115,7 +116,7 @@ std::optional<BlobObservation> StereoBallTracker::match_right(const cv::Mat& rig
 }
 
 StereoBallTracker::Attempt StereoBallTracker::evaluate(const cv::Mat& left, const cv::Mat& right,
-                                                       const BlobCandidate& seed) const {
+                                                       const BlobCandidate& seed, double time_s) const {
   const auto l = refine_blob(options_.color, left, seed.center_px, seed.radius_px, options_.edges);
   if (!l || l->coverage < options_.min_coverage) return {BallStatus::rejected_shape, std::nullopt};
   const auto r = match_right(right, *l);
@@ -131,18 +132,34 @@ StereoBallTracker::Attempt StereoBallTracker::evaluate(const cv::Mat& left, cons
     if (track_radius_m_ && std::abs(sphere->radius_m - *track_radius_m_) > options_.radius_gate_ratio * *track_radius_m_)
       return {BallStatus::rejected_gate, std::nullopt};
     d2 = filter_.mahalanobis2(sphere->center_left, sphere->covariance_left);
-    if (d2 > filter_.options().gate_chi2) return {BallStatus::rejected_gate, std::nullopt, d2};
+    if (d2 > filter_.options().gate_chi2) {
+      const double elapsed = last_update_s_ ? time_s - *last_update_s_ : 0.0;
+      if (!filter_.manoeuvre_gate(sphere->center_left, sphere->covariance_left, elapsed))
+        return {BallStatus::rejected_gate, std::nullopt, d2};
+      return {BallStatus::found, m, d2, true};
+    }
   }
-  return {BallStatus::found, m, d2};
+  return {BallStatus::found, m, d2, false};
 }
 
 BallFrame StereoBallTracker::process(const cv::Mat& left, const cv::Mat& right, double time_s) {
+  return process_impl(left, right, time_s, nullptr);
+}
+
+BallFrame StereoBallTracker::process(const cv::Mat& left, const cv::Mat& right, double time_s,
+                                     const Eigen::Isometry3d& T_current_previous) {
+  return process_impl(left, right, time_s, &T_current_previous);
+}
+
+BallFrame StereoBallTracker::process_impl(const cv::Mat& left, const cv::Mat& right, double time_s,
+                                          const Eigen::Isometry3d* T_current_previous) {
   SG_EXPECTS(left.type() == CV_8UC3 && right.type() == CV_8UC3);
   SG_EXPECTS(left.cols == rig_.left.width && left.rows == rig_.left.height && right.cols == rig_.right.width &&
              right.rows == rig_.right.height);
   BallFrame out;
   out.frame = frame_++;
   out.time_s = time_s;
+  if (filter_.initialised() && T_current_previous) filter_.transform_frame(*T_current_previous);
   if (filter_.initialised() && last_time_s_) filter_.predict(std::max(0.0, time_s - *last_time_s_));
   last_time_s_ = time_s;
 
@@ -165,7 +182,7 @@ BallFrame StereoBallTracker::process(const cv::Mat& left, const cv::Mat& right, 
                             static_cast<int>(std::lround(2 * half)), static_cast<int>(std::lround(2 * half)));
       tracked = camshift_step(options_.color, left, window, options_.blobs);
       if (tracked) {
-        Attempt a = evaluate(left, right, *tracked);
+        Attempt a = evaluate(left, right, *tracked, time_s);
         if (a.status == BallStatus::found) accepted = std::move(a);
         else note(a.status);
       }
@@ -177,7 +194,7 @@ BallFrame StereoBallTracker::process(const cv::Mat& left, const cv::Mat& right, 
     const auto candidates = find_blobs(options_.color, left, cv::Rect(0, 0, left.cols, left.rows), options_.blobs);
     for (const auto& c : candidates) {
       if (tracked && same_blob(c, *tracked)) continue;
-      Attempt a = evaluate(left, right, c);
+      Attempt a = evaluate(left, right, c, time_s);
       if (a.status != BallStatus::found) {
         note(a.status);
         continue;
@@ -203,10 +220,20 @@ BallFrame StereoBallTracker::process(const cv::Mat& left, const cv::Mat& right, 
     filter_.initialise(m.sphere.center_left, m.sphere.covariance_left);
     track_radius_m_ = m.sphere.radius_m;
   } else {
+    if (accepted->manoeuvre)
+      filter_.gate_or_manoeuvre(m.sphere.center_left, m.sphere.covariance_left,
+                                last_update_s_ ? time_s - *last_update_s_ : 0.0);
     filter_.update(m.sphere.center_left, m.sphere.covariance_left);
     track_radius_m_ = 0.8 * *track_radius_m_ + 0.2 * m.sphere.radius_m;
   }
   misses_ = 0;
+  last_update_s_ = time_s;
+  if (options_.learn_hue_histogram_bins && options_.color.kind() == ColorModelKind::hsv_range) {
+    if (auto learnt = ColorModel::learn_hue_histogram_from_disc(
+            left, cv::Point2d(m.left.center_px.x(), m.left.center_px.y()), m.left.radius_px,
+            *options_.learn_hue_histogram_bins, options_.color.range()))
+      options_.color = *learnt;
+  }
   out.status = BallStatus::found;
   out.measurement = m;
   out.filtered_position_left = filter_.position();

@@ -55,12 +55,31 @@ std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,
   return out;
 }
 
-std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, const BoardSpec& board) {
+SubpixWindow parse_subpix_window(const std::string& text, const std::string& where) {
+  if (text == "fixed") return SubpixWindow::fixed;
+  if (text == "adaptive") return SubpixWindow::adaptive;
+  throw Error("must be 'fixed' or 'adaptive', got '" + text + "'", where);
+}
+
+std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, const BoardSpec& board,
+                                                          SubpixWindow window) {
   std::vector<cv::Point2f> corners;
   const bool found = cv::findChessboardCorners(gray, cv::Size(board.cols, board.rows), corners,
                                                cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
   if (!found || static_cast<int>(corners.size()) != board.corner_count()) return std::nullopt;
-  cv::cornerSubPix(gray, corners, cv::Size(11, 11), cv::Size(-1, -1),
+  // Adaptive: the window (2w + 1 pixels wide) must not reach the neighbouring corners, or their
+  // edges pull the estimate (a bias of a pixel or more on small or distant boards).
+  double spacing_px = 1e9;
+  for (int r = 0; r < board.rows; ++r) {
+    for (int c = 0; c < board.cols; ++c) {
+      const cv::Point2f& p = corners[static_cast<std::size_t>(r * board.cols + c)];
+      if (c + 1 < board.cols) spacing_px = std::min(spacing_px, cv::norm(corners[static_cast<std::size_t>(r * board.cols + c + 1)] - p));
+      if (r + 1 < board.rows) spacing_px = std::min(spacing_px, cv::norm(corners[static_cast<std::size_t>((r + 1) * board.cols + c)] - p));
+    }
+  }
+  const int half_window =
+      window == SubpixWindow::fixed ? 11 : std::clamp(static_cast<int>(std::floor(spacing_px / 2 - 1)), 2, 11);
+  cv::cornerSubPix(gray, corners, cv::Size(half_window, half_window), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
   return corners;
 }
@@ -75,7 +94,7 @@ cv::Mat read_gray(const std::filesystem::path& path) {
 
 StereoCornerSet detect_stereo_corners(const std::vector<std::filesystem::path>& left,
                                       const std::vector<std::filesystem::path>& right,
-                                      const BoardSpec& board, int min_pairs) {
+                                      const BoardSpec& board, int min_pairs, SubpixWindow window) {
   if (left.size() != right.size()) {
     throw Error("left and right image counts differ (" + std::to_string(left.size()) + " vs " +
                     std::to_string(right.size()) + ")",
@@ -94,8 +113,8 @@ StereoCornerSet detect_stereo_corners(const std::vector<std::filesystem::path>& 
                     path->string());
       }
     }
-    auto ql = detect_chessboard(gl, board);
-    auto qr = detect_chessboard(gr, board);
+    auto ql = detect_chessboard(gl, board, window);
+    auto qr = detect_chessboard(gr, board, window);
     if (ql && qr) {
       set.pairs.push_back({left[i].string(), right[i].string(), std::move(*ql), std::move(*qr)});
     } else {

@@ -10,18 +10,15 @@
 
 #include "calib/sequential_ekf.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/rigid_transform.hpp"
 
 namespace stereoguide::calib {
 
-// METHODS A1: R(q) for q = (q0, q1, q2, q3) — exactly the paper's matrix (a rotation times |q|²).
-Eigen::Matrix3d rotation_from_quaternion(const Eigen::Vector4d& q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  Eigen::Matrix3d R;
-  R << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),   //
-      2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z;
-  return R;
-}
+namespace {
+// METHODS A1's R(q), q = (q0, q1, q2, q3) as the state holds it: geometry's
+// rotation_from_quaternion (exactly the paper's matrix, a rotation times |q|² when |q| ≠ 1).
+Eigen::Matrix3d R_of(const Eigen::Vector4d& q) { return rotation_from_quaternion(q[0], q[1], q[2], q[3]); }
+}  // namespace
 
 // Columns: ∂(R(q) p)/∂q0 … ∂q3 (differentiating the matrix above entry by entry).
 Eigen::Matrix<double, 3, 4> d_Rp_d_q(const Eigen::Vector4d& q, const Eigen::Vector3d& p) {
@@ -73,7 +70,7 @@ Eigen::Vector4d quaternion_of(const Eigen::Matrix3d& R) {
 
 Eigen::Isometry3d pose_of(const Eigen::Vector4d& q, const Eigen::Vector3d& t) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = rotation_from_quaternion(q.normalized());
+  T.linear() = R_of(q.normalized());
   T.translation() = t;
   return T;
 }
@@ -104,11 +101,22 @@ std::vector<std::pair<int, int>> visit_order(const std::vector<CalibrationView>&
 
 }  // namespace
 
+// A pass that has diverged can move a board point behind a camera, where the projection (and
+// every Jacobian) is undefined: stop with an error that says so, never abort or return garbage.
+static void require_in_front(const Eigen::Vector3d& p_cam) {
+  if (!(p_cam.z() > 0)) {
+    throw Error("EKF calibration diverged: a board point moved behind the camera (too few or badly detected "
+                "views? try more views spread over the image, --subpix-window adaptive, or --method opencv)",
+                "--method ekf");
+  }
+}
+
 Eigen::Vector2d project_board_point(const BrownCamera& camera, const Eigen::Vector4d& q, const Eigen::Vector3d& t,
                                     const Eigen::Vector3d& p_board, Eigen::Matrix<double, 2, 7>* d_q_d_pose,
                                     Eigen::Matrix<double, 2, 9>* d_q_d_intr) {
   SG_EXPECTS(camera.model != DistortionModel::k4);
-  const Eigen::Vector3d p_cam = rotation_from_quaternion(q) * p_board + t;
+  const Eigen::Vector3d p_cam = R_of(q) * p_board + t;
+  require_in_front(p_cam);
   Eigen::Matrix<double, 2, 3> d_q_d_p;
   Eigen::MatrixXd d_q_d_params;
   const Eigen::Vector2d q_px = camera.project(p_cam, d_q_d_pose ? &d_q_d_p : nullptr,
@@ -411,14 +419,14 @@ namespace {
 // δθ (rotation vector of R(q̄)ᵀ R(q̄ + δq)) per unit δq, by central differences: 3×4.
 Eigen::Matrix<double, 3, 4> d_theta_d_q(const Eigen::Vector4d& q) {
   Eigen::Matrix<double, 3, 4> J;
-  const Eigen::Matrix3d R0 = rotation_from_quaternion(q.normalized());
+  const Eigen::Matrix3d R0 = R_of(q.normalized());
   for (int k = 0; k < 4; ++k) {
     const double h = 1e-6;
     Eigen::Vector4d qp = q, qm = q;
     qp[k] += h;
     qm[k] -= h;
-    const Eigen::AngleAxisd ap(R0.transpose() * rotation_from_quaternion(qp.normalized()));
-    const Eigen::AngleAxisd am(R0.transpose() * rotation_from_quaternion(qm.normalized()));
+    const Eigen::AngleAxisd ap(R0.transpose() * R_of(qp.normalized()));
+    const Eigen::AngleAxisd am(R0.transpose() * R_of(qm.normalized()));
     J.col(k) = (ap.angle() * ap.axis() - am.angle() * am.axis()) / (2 * h);
   }
   return J;
@@ -464,20 +472,23 @@ EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, cons
 
   auto residuals = [&](const Eigen::VectorXd& s, std::vector<double>* rms_l, std::vector<double>* rms_r) {
     const Eigen::Vector4d q_rl = s.segment<4>(os).normalized();
-    const Eigen::Matrix3d R_rl = rotation_from_quaternion(q_rl);
+    const Eigen::Matrix3d R_rl = R_of(q_rl);
     const Eigen::Vector3d t_rl = s.segment<3>(os + 4);
     double total = 0;
     for (Eigen::Index v = 0; v < V; ++v) {
       const Eigen::Vector4d q = s.segment<4>(7 * v).normalized();
-      const Eigen::Matrix3d R = rotation_from_quaternion(q);
+      const Eigen::Matrix3d R = R_of(q);
       const Eigen::Vector3d t = s.segment<3>(7 * v + 4);
       const auto& vl = views_left[static_cast<size_t>(v)];
       const auto& vr = views_right[static_cast<size_t>(v)];
       double sl = 0, sr = 0;
       for (size_t j = 0; j < vl.p_board.size(); ++j) {
         const Eigen::Vector3d p_left = R * vl.p_board[j] + t;
+        const Eigen::Vector3d p_right = R_rl * p_left + t_rl;
+        require_in_front(p_left);
+        require_in_front(p_right);
         sl += (vl.q_px[j] - left.project(p_left)).squaredNorm();
-        sr += (vr.q_px[j] - right.project(R_rl * p_left + t_rl)).squaredNorm();
+        sr += (vr.q_px[j] - right.project(p_right)).squaredNorm();
       }
       const auto nj = static_cast<double>(vl.p_board.size());
       if (rms_l) rms_l->push_back(std::sqrt(sl / nj));
@@ -500,10 +511,12 @@ EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, cons
       const Eigen::Vector4d q = f.x.segment<4>(o), q_rl = f.x.segment<4>(os);
       const Eigen::Vector3d t = f.x.segment<3>(o + 4), t_rl = f.x.segment<3>(os + 4);
       const Eigen::Vector3d& p_board = views_left[static_cast<size_t>(v)].p_board[static_cast<size_t>(j)];
-      const Eigen::Vector3d p_left = rotation_from_quaternion(q) * p_board + t;
-      const Eigen::Matrix3d R_rl = rotation_from_quaternion(q_rl);
+      const Eigen::Vector3d p_left = R_of(q) * p_board + t;
+      const Eigen::Matrix3d R_rl = R_of(q_rl);
       const Eigen::Vector3d p_right = R_rl * p_left + t_rl;
       Eigen::Matrix<double, 2, 3> d_ql_d_p, d_qr_d_p;
+      require_in_front(p_left);
+      require_in_front(p_right);
       const Eigen::Vector2d ql = left.project(p_left, &d_ql_d_p);
       const Eigen::Vector2d qr = right.project(p_right, &d_qr_d_p);
       const Eigen::Matrix<double, 3, 4> d_pl_d_q = d_Rp_d_q(q, p_board);

@@ -32,7 +32,8 @@ std::optional<Eigen::Isometry3d> board_pose(const cv::Mat& image, const BrownCam
   cv::Mat gray;
   if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   else gray = image;
-  const auto corners = detect_chessboard(gray, board);
+  // A board on the floor is far and foreshortened: its corners are often < 24 px apart.
+  const auto corners = detect_chessboard(gray, board, SubpixWindow::adaptive);
   if (!corners) return std::nullopt;
   const auto obj = board.object_points();
   cv::Mat rvec, tvec;

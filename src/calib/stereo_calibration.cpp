@@ -72,14 +72,28 @@ void fill_views(StereoCalibration& out, const StereoCornerSet& corners, const st
   for (size_t i = 0; i < flags.size(); ++i) out.views[i].outlier = flags[i];
 }
 
-StereoCalibration calibrate_opencv(const StereoCornerSet& corners, const BoardSpec& board) {
-  const std::vector<cv::Point3f> obj1 = board.object_points();
-  std::vector<std::vector<cv::Point3f>> obj(corners.pairs.size(), obj1);
+// The corners in OpenCV's calibration layout (one vector per view), shared by both methods so they
+// see exactly the same points.
+struct ViewPoints {
+  std::vector<std::vector<cv::Point3f>> obj;
   std::vector<std::vector<cv::Point2f>> ql, qr;
+};
+
+ViewPoints view_points(const StereoCornerSet& corners, const BoardSpec& board) {
+  ViewPoints v;
+  v.obj.assign(corners.pairs.size(), board.object_points());
   for (const auto& p : corners.pairs) {
-    ql.push_back(p.q_left);
-    qr.push_back(p.q_right);
+    v.ql.push_back(p.q_left);
+    v.qr.push_back(p.q_right);
   }
+  return v;
+}
+
+StereoCalibration calibrate_opencv(const StereoCornerSet& corners, const BoardSpec& board) {
+  const ViewPoints points = view_points(corners, board);
+  const auto& obj = points.obj;
+  const auto& ql = points.ql;
+  const auto& qr = points.qr;
   StereoCalibration out;
   out.method = CalibrationMethod::opencv;
   cv::Mat K[2], D[2];
@@ -115,13 +129,10 @@ StereoCalibration calibrate_opencv(const StereoCornerSet& corners, const BoardSp
 }
 
 StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec& board, const EkfOptions& options) {
-  const std::vector<cv::Point3f> obj1 = board.object_points();
-  std::vector<std::vector<cv::Point3f>> obj(corners.pairs.size(), obj1);
-  std::vector<std::vector<cv::Point2f>> ql, qr;
-  for (const auto& p : corners.pairs) {
-    ql.push_back(p.q_left);
-    qr.push_back(p.q_right);
-  }
+  const ViewPoints points = view_points(corners, board);
+  const auto& obj = points.obj;
+  const auto& ql = points.ql;
+  const auto& qr = points.qr;
   const auto views_l = make_views(obj, ql);
   const auto views_r = make_views(obj, qr);
   StereoCalibration out;

@@ -11,6 +11,8 @@
 
 #include <Eigen/LU>
 
+#include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/handeye/plate_corner_tracker.hpp"
 #include "stereoguide/sim/active_head.hpp"
 #include "stereoguide/sim/cartesian_arm.hpp"
@@ -129,7 +131,7 @@ class AnalyticCorners final : public handeye::StereoCornerSource {
   AnalyticCorners(const sim::ActiveHead& head, std::function<std::vector<std::pair<int, Eigen::Vector3d>>()> points,
                   double sigma_px, std::uint64_t seed)
       : head_(head), points_(std::move(points)), sigma_(sigma_px), rng_(seed) {}
-  handeye::MeasurementOutcome measure() override {
+  handeye::MeasurementOutcome measure(handeye::PointSet /*points: all are free here*/) override {
     std::normal_distribution<double> n(0.0, sigma_);
     handeye::MeasurementOutcome out;
     handeye::StereoMeasurement m;
@@ -179,8 +181,8 @@ class AuditedCorners final : public handeye::StereoCornerSource {
   AuditedCorners(handeye::StereoCornerSource& inner, const sim::ActiveHead& head,
                  std::function<Eigen::Vector3d()> F_true, Eigen::Vector3d T_true)
       : inner_(inner), head_(head), F_true_(std::move(F_true)), T_true_(std::move(T_true)) {}
-  handeye::MeasurementOutcome measure() override {
-    handeye::MeasurementOutcome o = inner_.measure();
+  handeye::MeasurementOutcome measure(handeye::PointSet points) override {
+    handeye::MeasurementOutcome o = inner_.measure(points);
     if (o) {
       add(o.value->reference, F_true_());
       add(o.value->target, T_true_);
@@ -253,12 +255,117 @@ std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, dou
   return out;
 }
 
-TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode, int trial) {
+namespace {
+
+// The world head after calibration: what actually changed (METHODS B3 robustness comparison).
+sim::ActiveHeadConfig perturbed(sim::ActiveHeadConfig h, const CalibrationPerturbation& p) {
+  h.focal_scale_error_left += p.focal_rel;
+  h.focal_scale_error_right += p.focal_rel;
+  h.baseline_m *= 1.0 + p.baseline_rel;
+  h.pan_difference_rad += p.vergence_deg * kDeg;
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.translation() = p.head_shift_m;
+  moved.linear() = Eigen::AngleAxisd(p.head_yaw_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  h.T_world_head = h.T_world_head * moved;
+  return h;
+}
+
+std::vector<std::pair<int, Eigen::Vector3d>> trial_points(const World& world, const sim::CartesianArm& arm) {
+  const sim::Plate ref = reference_at(world, arm.true_position());
+  return {{kF, plate_corner(ref, 0)},
+          {kRefTL, plate_corner(ref, 3)},
+          {kT, plate_corner(world.target, 2)},
+          {kTgtBR, plate_corner(world.target, 1)}};
+}
+
+// The corner source of a trial: analytic projections or the tracker on rendered patches, acquired
+// around the true projections ± 1.5 px (acquisition is a detection step, not modelled). nullptr
+// when F or T is not in view.
+std::unique_ptr<handeye::StereoCornerSource> make_source(const HandeyeExperimentConfig& cfg, sim::ActiveHead& head,
+                                                         const World& world, const sim::CartesianArm& arm,
+                                                         std::uint64_t noise_seed, std::mt19937_64& rng) {
+  auto points = [&world, &arm] { return trial_points(world, arm); };
+  if (cfg.corners == CornerMode::analytic) return std::make_unique<AnalyticCorners>(head, points, cfg.analytic_noise_px, noise_seed);
+  std::uniform_real_distribution<double> U(-1.5, 1.5);
+  std::vector<handeye::TrackedCorner> corners;
+  bool has_f = false, has_t = false;
+  for (const auto& [id, p] : points()) {
+    const auto ql = head.project(HeadCamera::left, p);
+    const auto qr = head.project(HeadCamera::right, p);
+    if (!ql || !qr) continue;
+    corners.push_back({id, id < 10, *ql + Eigen::Vector2d(U(rng), U(rng)), *qr + Eigen::Vector2d(U(rng), U(rng))});
+    has_f |= id == kF;
+    has_t |= id == kT;
+  }
+  if (!has_f || !has_t) return nullptr;
+  return std::make_unique<handeye::PlateCornerTracker>(head, corners, kF, kT);
+}
+
+Eigen::Vector3d report_error_mm(const World& world, const Eigen::Vector3d& p_world) {
+  return to_report(world.T_world_head.linear().transpose() * (p_world - world.T_world)) * 1e3;
+}
+
+// Calibrated look-then-move positioning with the calibration of the *unperturbed* head: measure
+// F and T (frames_fine frames) at the start focal length (where both are in view; at the final
+// focal F may start outside the static view), triangulate with the calibrated stereo model
+// (intrinsics, extrinsics and head-to-robot pose as they were at calibration), then either command
+// the reference point onto T (absolute) or move it by T − F (relative), open loop.
+void run_calibrated(const HandeyeExperimentConfig& cfg, const World& world, const sim::ActiveHeadConfig& hc_nominal,
+                    const sim::ActiveHeadConfig& hc_world, const sim::CartesianArmConfig& ac,
+                    std::uint64_t noise_seed, std::uint64_t acquisition_seed, TrialOutcome& out) {
+  sim::CartesianArm arm(ac, world.F_start);
+  sim::ActiveHead head(hc_world, [&world, &arm] {
+    sim::Scene s = world.base;
+    s.plates.push_back(reference_at(world, arm.true_position()));
+    return s;
+  });
+  sim::ActiveHead calibrated(hc_nominal, [] { return sim::Scene{}; });
+  for (HeadCamera c : {HeadCamera::left, HeadCamera::right}) {
+    const robot::PanTilt pt = calibrated.pan_tilt_toward(c, world.fixation_world);
+    calibrated.set_pan_tilt(c, pt);
+    head.set_pan_tilt(c, pt);
+  }
+  calibrated.set_focal_mm(cfg.start_focal_mm);
+  head.set_focal_mm(cfg.start_focal_mm);
+  std::mt19937_64 rng(acquisition_seed);
+  auto source = make_source(cfg, head, world, arm, noise_seed, rng);
+  if (!source) return;
+  handeye::StereoPixel f = {}, t = {};
+  const int frames = std::max(1, cfg.servo.frames_fine);
+  for (int k = 0; k < frames; ++k) {
+    const handeye::MeasurementOutcome m = source->measure(handeye::PointSet::key);
+    if (!m) return;
+    f.left_px += m.value->reference.left_px / frames;
+    f.right_px += m.value->reference.right_px / frames;
+    t.left_px += m.value->target.left_px / frames;
+    t.right_px += m.value->target.right_px / frames;
+  }
+  StereoRig rig;
+  rig.left = calibrated.camera(HeadCamera::left);
+  rig.right = calibrated.camera(HeadCamera::right);
+  const Eigen::Isometry3d T_world_left = calibrated.T_world_camera(HeadCamera::left);
+  rig.T_right_left = calibrated.T_world_camera(HeadCamera::right).inverse() * T_world_left;
+  const auto pf = triangulate_linear(rig, f.left_px, f.right_px);
+  const auto pt = triangulate_linear(rig, t.left_px, t.right_px);
+  if (!pf || !pt) return;
+  const Eigen::Vector3d F_est = T_world_left * pf->p_left, T_est = T_world_left * pt->p_left;
+  if (arm.move_to(T_est)) return;
+  arm.wait_until_done(cfg.servo.settle_timeout_s);
+  out.calibrated_absolute_error_mm = report_error_mm(world, arm.true_position());
+  sim::CartesianArm arm_rel(ac, world.F_start);
+  if (arm_rel.move_by(T_est - F_est)) return;
+  arm_rel.wait_until_done(cfg.servo.settle_timeout_s);
+  out.calibrated_relative_error_mm = report_error_mm(world, arm_rel.true_position());
+}
+
+TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode, int trial,
+                       const CalibrationPerturbation* perturbation) {
   std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
   const World world = make_world(cfg, rng);
   sim::ActiveHeadConfig hc = make_head_config(cfg, world, rng);
   hc.zoom.min_focal_mm = std::min(hc.zoom.min_focal_mm, std::min(focal_mm, cfg.start_focal_mm));
   hc.zoom.max_focal_mm = std::max(hc.zoom.max_focal_mm, focal_mm);
+  const sim::ActiveHeadConfig hc_world = perturbation ? perturbed(hc, *perturbation) : hc;
   sim::CartesianArmConfig ac;
   ac.repeatability_sigma_m = cfg.arm_repeatability_m;
   ac.limits = {0.5, 2.0, 0.0};
@@ -266,55 +373,33 @@ TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_
   ac.workspace.max_base_m = Eigen::Vector3d(1.1, 0.5, 0.8);
   ac.seed = rng();
   const std::uint64_t noise_seed = rng();
+  const std::uint64_t acquisition_seed = rng();
   sim::CartesianArm arm(ac, world.F_start);
 
-  auto scene_now = [&world, &arm] {
+  TrialOutcome out;
+  if (perturbation) run_calibrated(cfg, world, hc, hc_world, ac, noise_seed, acquisition_seed, out);
+
+  sim::ActiveHead head(hc_world, [&world, &arm] {
     sim::Scene s = world.base;
     s.plates.push_back(reference_at(world, arm.true_position()));
     return s;
-  };
-  sim::ActiveHead head(hc, scene_now);
-  head.set_pan_tilt(HeadCamera::left, head.pan_tilt_toward(HeadCamera::left, world.fixation_world));
-  head.set_pan_tilt(HeadCamera::right, head.pan_tilt_toward(HeadCamera::right, world.fixation_world));
-
-  auto points = [&world, &arm] {
-    const sim::Plate ref = reference_at(world, arm.true_position());
-    return std::vector<std::pair<int, Eigen::Vector3d>>{{kF, plate_corner(ref, 0)},
-                                                        {kRefTL, plate_corner(ref, 3)},
-                                                        {kT, plate_corner(world.target, 2)},
-                                                        {kTgtBR, plate_corner(world.target, 1)}};
-  };
+  });
+  // Joint commands as at calibration (a moved head keeps its joint angles).
+  const sim::ActiveHead nominal(hc, [] { return sim::Scene{}; });
+  head.set_pan_tilt(HeadCamera::left, nominal.pan_tilt_toward(HeadCamera::left, world.fixation_world));
+  head.set_pan_tilt(HeadCamera::right, nominal.pan_tilt_toward(HeadCamera::right, world.fixation_world));
 
   handeye::ServoConfig sc = cfg.servo;
   sc.fixate = mode == HeadMode::fixating;
   sc.target_focal_mm = focal_mm;
 
-  TrialOutcome out;
   const double k_true_before = head.camera(HeadCamera::left).fx;
-  std::unique_ptr<handeye::StereoCornerSource> source;
-  if (cfg.corners == CornerMode::analytic) {
-    source = std::make_unique<AnalyticCorners>(head, points, cfg.analytic_noise_px, noise_seed);
-  } else {
-    // Acquisition (a detection step, not modelled): true projections ± 1.5 px.
-    std::uniform_real_distribution<double> U(-1.5, 1.5);
-    std::vector<handeye::TrackedCorner> corners;
-    for (const auto& [id, p] : points()) {
-      const auto ql = head.project(HeadCamera::left, p);
-      const auto qr = head.project(HeadCamera::right, p);
-      if (!ql || !qr) continue;
-      corners.push_back({id, id < 10, *ql + Eigen::Vector2d(U(rng), U(rng)), *qr + Eigen::Vector2d(U(rng), U(rng))});
-    }
-    bool has_f = false, has_t = false;
-    for (const auto& c : corners) {
-      has_f |= c.id == kF;
-      has_t |= c.id == kT;
-    }
-    if (!has_f || !has_t) {
-      out.status = handeye::ServoStatus::corner_lost;
-      out.reason = "corner not in view at the start";
-      return out;
-    }
-    source = std::make_unique<handeye::PlateCornerTracker>(head, corners, kF, kT);
+  std::mt19937_64 acquisition_rng(acquisition_seed);
+  std::unique_ptr<handeye::StereoCornerSource> source = make_source(cfg, head, world, arm, noise_seed, acquisition_rng);
+  if (!source) {
+    out.status = handeye::ServoStatus::corner_lost;
+    out.reason = "corner not in view at the start";
+    return out;
   }
   AuditedCorners audited(*source, head, [&world, &arm] { return plate_corner(reference_at(world, arm.true_position()), 0); },
                          world.T_world);
@@ -331,18 +416,47 @@ TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_
     out.tracking_rms_px = std::sqrt(audited.sum2 / audited.n);
     out.tracking_samples = audited.n;
   }
-  const Eigen::Matrix3d R_head_world = world.T_world_head.linear().transpose();
-  const Eigen::Vector3d err_rep = to_report(R_head_world * (arm.true_position() - world.T_world)) * 1e3;
-  const Eigen::Vector3d approach = to_report(R_head_world * (world.T_world - world.F_start));
+  const Eigen::Vector3d err_rep = report_error_mm(world, arm.true_position());
+  const Eigen::Vector3d approach = to_report(world.T_world_head.linear().transpose() * (world.T_world - world.F_start));
   out.error_raw_mm = err_rep;
   for (int i = 0; i < 3; ++i) out.error_mm[i] = err_rep[i] * (approach[i] >= 0 ? 1.0 : -1.0);
   return out;
 }
 
+// Runs fn(i) for i in [0, n) on a pool of `threads` workers.
+template <class Fn>
+void parallel_for(int n, int threads, Fn fn) {
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min(threads, std::max(1, n)); ++t) {
+    pool.emplace_back([&] {
+      for (int i = next++; i < n; i = next++) fn(i);
+    });
+  }
+  for (auto& th : pool) th.join();
+}
+
+int thread_count(const HandeyeExperimentConfig& cfg) {
+  return cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+}  // namespace
+
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode, int trial) {
+  return run_trial(cfg, focal_mm, mode, trial, nullptr);
+}
+
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode, int trial,
+                               const CalibrationPerturbation& perturbation) {
+  return run_trial(cfg, focal_mm, mode, trial, &perturbation);
+}
+
 HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cfg) {
   HandeyeExperimentResult result;
   result.config = cfg;
-  const int threads = cfg.threads > 0 ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = thread_count(cfg);
+  const int total = cfg.trials * static_cast<int>(cfg.focal_mm.size() * cfg.modes.size());
+  std::atomic<int> done{0};
   for (double f : cfg.focal_mm) {
     for (HeadMode mode : cfg.modes) {
       SettingResult s;
@@ -351,14 +465,10 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
       s.trials = cfg.trials;
       s.outcomes.resize(cfg.trials);
       const auto t0 = std::chrono::steady_clock::now();
-      std::atomic<int> next{0};
-      std::vector<std::thread> pool;
-      for (int t = 0; t < std::min(threads, std::max(1, cfg.trials)); ++t) {
-        pool.emplace_back([&] {
-          for (int i = next++; i < cfg.trials; i = next++) s.outcomes[i] = run_handeye_trial(cfg, f, mode, i);
-        });
-      }
-      for (auto& th : pool) th.join();
+      parallel_for(cfg.trials, threads, [&](int i) {
+        s.outcomes[i] = run_handeye_trial(cfg, f, mode, i);
+        if (cfg.progress) cfg.progress(++done, total);
+      });
       s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const std::array<double, 3> bound = one_pixel_bound_mm(f, cfg.baseline_m, cfg.depth_m);
       std::array<std::vector<double>, 3> errs;
@@ -412,6 +522,130 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
     }
   }
   return result;
+}
+
+std::vector<CalibrationPerturbation> default_perturbations() {
+  std::vector<CalibrationPerturbation> p(8);
+  p[0].name = "none";
+  p[1].name = "focal +2 %";
+  p[1].focal_rel = 0.02;
+  p[2].name = "focal -2 %";
+  p[2].focal_rel = -0.02;
+  p[3].name = "baseline +1 %";
+  p[3].baseline_rel = 0.01;
+  p[4].name = "baseline -1 %";
+  p[4].baseline_rel = -0.01;
+  p[5].name = "vergence +0.5 deg";
+  p[5].vergence_deg = 0.5;
+  p[6].name = "vergence -0.5 deg";
+  p[6].vergence_deg = -0.5;
+  p[7].name = "head moved 10 mm, 1 deg";
+  p[7].head_shift_m = Eigen::Vector3d(0, 0.01, 0);
+  p[7].head_yaw_deg = 1.0;
+  return p;
+}
+
+namespace {
+ErrorSummary summarise(const std::vector<Eigen::Vector3d>& errors) {
+  ErrorSummary s;
+  s.count = static_cast<int>(errors.size());
+  if (errors.empty()) return s;
+  double sum2 = 0;
+  for (const Eigen::Vector3d& e : errors) {
+    sum2 += e.squaredNorm();
+    s.max_mm = std::max(s.max_mm, e.norm());
+    s.mean_mm += e / static_cast<double>(errors.size());
+  }
+  s.rms_mm = std::sqrt(sum2 / static_cast<double>(errors.size()));
+  return s;
+}
+
+nlohmann::json to_json(const ErrorSummary& s) {
+  return {{"count", s.count}, {"rms_mm", s.rms_mm}, {"max_mm", s.max_mm},
+          {"mean_mm", {s.mean_mm.x(), s.mean_mm.y(), s.mean_mm.z()}}};
+}
+}  // namespace
+
+RobustnessResult run_robustness_experiment(const HandeyeExperimentConfig& cfg,
+                                           const std::vector<CalibrationPerturbation>& perturbations) {
+  SG_EXPECTS(!cfg.focal_mm.empty());
+  RobustnessResult result;
+  result.config = cfg;
+  result.focal_mm = cfg.focal_mm.back();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const CalibrationPerturbation& p : perturbations) {
+    std::vector<TrialOutcome> outcomes(static_cast<std::size_t>(cfg.trials));
+    parallel_for(cfg.trials, thread_count(cfg), [&](int i) {
+      outcomes[static_cast<std::size_t>(i)] = run_handeye_trial(cfg, result.focal_mm, HeadMode::static_cameras, i, p);
+    });
+    RobustnessRow row;
+    row.perturbation = p;
+    row.trials = cfg.trials;
+    std::vector<Eigen::Vector3d> unc, cabs, crel;
+    for (const TrialOutcome& o : outcomes) {
+      if (o.status == handeye::ServoStatus::converged) unc.push_back(o.error_raw_mm);
+      if (o.calibrated_absolute_error_mm) cabs.push_back(*o.calibrated_absolute_error_mm);
+      if (o.calibrated_relative_error_mm) crel.push_back(*o.calibrated_relative_error_mm);
+    }
+    row.uncalibrated = summarise(unc);
+    row.calibrated_absolute = summarise(cabs);
+    row.calibrated_relative = summarise(crel);
+    result.rows.push_back(row);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+nlohmann::json to_json(const RobustnessResult& r) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const RobustnessRow& row : r.rows) {
+    const CalibrationPerturbation& p = row.perturbation;
+    rows.push_back({{"perturbation", p.name},
+                    {"focal_rel", p.focal_rel},
+                    {"baseline_rel", p.baseline_rel},
+                    {"vergence_deg", p.vergence_deg},
+                    {"head_shift_m", {p.head_shift_m.x(), p.head_shift_m.y(), p.head_shift_m.z()}},
+                    {"head_yaw_deg", p.head_yaw_deg},
+                    {"trials", row.trials},
+                    {"uncalibrated", to_json(row.uncalibrated)},
+                    {"calibrated_absolute", to_json(row.calibrated_absolute)},
+                    {"calibrated_relative", to_json(row.calibrated_relative)}});
+  }
+  return {{"robustness", rows},
+          {"config",
+           {{"trials", r.config.trials},
+            {"seed", r.config.seed},
+            {"focal_mm", r.focal_mm},
+            {"mode", "static"},
+            {"corners", to_string(r.config.corners)},
+            {"baseline_m", r.config.baseline_m},
+            {"depth_m", r.config.depth_m},
+            {"seconds", r.seconds}}}};
+}
+
+std::string to_markdown(const RobustnessResult& r, const std::string& command) {
+  std::ostringstream md;
+  md << std::fixed << std::setprecision(3);
+  md << "### Robustness to calibration error: uncalibrated servoing vs calibrated triangulation\n\n";
+  md << "Reproduce: `" << command << "`\n\n";
+  md << "Static cameras at " << std::setprecision(0) << r.focal_mm << std::setprecision(3) << " mm, corners "
+     << to_string(r.config.corners) << ", " << r.config.trials
+     << " trials, the same worlds in every row. The head is calibrated exactly, then the world changes "
+     << "as the row says. *Uncalibrated*: this module's servo loop on the changed head. *Calibrated "
+     << "absolute*: measure at the start focal length (both corners in view), triangulate T with the old calibration, map it into the robot frame with the old "
+     << "head-to-robot pose, command the reference point there (look-then-move). *Calibrated "
+     << "relative*: triangulate F and T, move by T − F. Final 3-D |error| in mm (rms / max over trials; "
+     << "n = trials with a result).\n\n";
+  md << "| after calibration | uncalibrated rms | max | n | calibrated absolute rms | max | calibrated relative rms | max |\n";
+  md << "|---|---|---|---|---|---|---|---|\n";
+  for (const RobustnessRow& row : r.rows) {
+    md << "| " << row.perturbation.name << " | " << row.uncalibrated.rms_mm << " | " << row.uncalibrated.max_mm << " | "
+       << row.uncalibrated.count << "/" << row.trials << " | " << row.calibrated_absolute.rms_mm << " | "
+       << row.calibrated_absolute.max_mm << " | " << row.calibrated_relative.rms_mm << " | "
+       << row.calibrated_relative.max_mm << " |\n";
+  }
+  md << "\n" << std::setprecision(1) << r.seconds << " s wall.\n";
+  return md.str();
 }
 
 nlohmann::json to_json(const HandeyeExperimentResult& r) {
@@ -483,17 +717,31 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
        << s.k_image_error_rms << " | " << std::setprecision(3) << s.tracking_rms_px << " | " << std::setprecision(1)
        << s.seconds << " |\n";
   }
-  // Text bar plot of max |error| against the one-pixel bound (Figs. 2–3 in one).
-  md << "\nMax |error| per axis (█ = 0.1 mm; | = one-pixel bound):\n\n```\n";
+  // Text bar plots in the style of the paper's Figs. 2–5: per axis the largest negative (left of
+  // 0) and positive (right) error, scaled so the brackets sit at ∓ the one-pixel bound; a bar
+  // beyond its bracket exceeds the bound. `m` marks the mean.
+  md << "\nLargest negative / positive error per axis, scaled to the one-pixel bound "
+     << "([ and ] = ∓ bound, 20 characters each; m = mean):\n\n```\n";
+  constexpr int kHalf = 20, kOver = 8;  // bars beyond the bound show up to kOver characters more
   for (const SettingResult& s : r.settings) {
     for (int i = 0; i < 3; ++i) {
-      const double m = std::max(s.axes[i].max_pos_mm, -s.axes[i].max_neg_mm);
-      const int bars = std::min(80, static_cast<int>(std::lround(m / 0.1)));
-      const int bound = std::min(80, static_cast<int>(std::lround(s.axes[i].expected_max_mm / 0.1)));
+      const AxisStats& a = s.axes[i];
+      const double scale = a.expected_max_mm > 0 ? kHalf / a.expected_max_mm : 0;
+      const int neg = std::min(kHalf + kOver, static_cast<int>(std::lround(-a.max_neg_mm * scale)));
+      const int pos = std::min(kHalf + kOver, static_cast<int>(std::lround(a.max_pos_mm * scale)));
+      const int mean = std::clamp(static_cast<int>(std::lround(a.mean_mm * scale)), -kHalf - kOver, kHalf + kOver);
       std::string line;
-      for (int k = 0; k < std::max(bars, bound + 1); ++k) line += k == bound ? "|" : (k < bars ? "█" : " ");
+      for (int k = -kHalf - kOver; k <= kHalf + kOver; ++k) {
+        const bool bar = (k < 0 && -k <= neg) || (k > 0 && k <= pos);
+        const char* c = bar ? "█" : " ";
+        if (!bar && (k == -kHalf - 1 || k == kHalf + 1)) c = k < 0 ? "[" : "]";
+        if (k == mean && k != 0) c = "m";
+        if (k == 0) c = "|";
+        line.append(c);
+      }
       md << std::setprecision(0) << std::setw(2) << s.focal_mm << "mm " << std::setw(8) << to_string(s.mode) << " "
-         << names[i] << " " << line << " " << std::setprecision(2) << m << "\n";
+         << names[i] << " " << std::setprecision(2) << std::setw(6) << a.max_neg_mm << " " << line << " "
+         << a.max_pos_mm << "  (bound " << a.expected_max_mm << ")\n";
     }
   }
   md << "```\n";

@@ -104,6 +104,12 @@ class SyntheticStairSensor {
   double rise_m_ = 0;
 };
 
+struct RecordedFrame {
+  cv::Mat overlay;          // left image with the detector's evidence drawn
+  bool found = false;
+  double distance_m = 0;    // true floor distance, camera foot point → baseline
+};
+
 // --- RenderedStairSensor: the real pipeline -----------------------------------------------------
 // Ray-casts the stereo pair from the walker's TRUE (swayed) left-camera pose and runs
 // stairs::detect_stairs with the ground plane the robot believes in (its head kinematics). To save
@@ -125,16 +131,35 @@ class RenderedStairSensor {
     }
   }
 
+  // Keep every view's detector overlay (for the docs' overlay strip).
+  void record_into(std::vector<RecordedFrame>* frames) { frames_ = frames; }
+
+  // Time spent so far (one trial's sensor: one thread).
+  double render_seconds() const { return render_s_; }
+  double detect_seconds() const { return detect_s_; }
+
   std::optional<navigation::StairMeasurement> operator()(const navigation::FloorInCamera& floor) {
     const Eigen::Isometry3d T_world_left = walker_.T_world_camera_true();
     sim::RenderOptions o = render_;
     o.seed = rng_();
     o.roi = roi(T_world_left);
     if (o.roi && o.roi->area() == 0) return std::nullopt;
+    const auto t0 = std::chrono::steady_clock::now();
     const sim::StereoImages images = sim::render_stereo(scene_, rig_, T_world_left, o);
+    const auto t1 = std::chrono::steady_clock::now();
     StereoRig believed = rig_;
     believed.ground = GroundPlane{floor.normal_left, floor.d_m};
     const stairs::StairObservation obs = stairs::detect_stairs(believed, images.left, images.right);
+    render_s_ += std::chrono::duration<double>(t1 - t0).count();
+    detect_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    if (frames_) {
+      RecordedFrame f;
+      f.overlay = stairs::draw_stair_overlay(images.left, obs);
+      f.found = obs.found && !obs.partial;
+      const Eigen::Vector3d cam_stair = scene_.stairs.front().T_world_stair.inverse() * T_world_left.translation();
+      f.distance_m = -cam_stair.x();
+      frames_->push_back(std::move(f));
+    }
     if (!obs.found || obs.partial) return std::nullopt;
     const std::optional<stairs::StairEstimate>& e =
         source_ == StairMeasurementSource::floor_constraint ? obs.floor_constraint
@@ -184,6 +209,8 @@ class RenderedStairSensor {
   sim::RenderOptions render_;
   std::mt19937_64 rng_;
   std::vector<Eigen::Vector3d> corners_world_;
+  double render_s_ = 0, detect_s_ = 0;
+  std::vector<RecordedFrame>* frames_ = nullptr;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -221,8 +248,19 @@ std::optional<StairMeasurementSource> stair_source_from_string(const std::string
 
 bool rendered_stair_perception_available() { return true; }
 
+namespace {
+StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial, MeasurementStrategy strategy,
+                            std::vector<RecordedFrame>* frames);
+}  // namespace
+
 StairTrialOutcome run_stair_approach_trial(const StairApproachExperimentConfig& cfg, int trial,
                                            MeasurementStrategy strategy) {
+  return run_trial(cfg, trial, strategy, nullptr);
+}
+
+namespace {
+StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial, MeasurementStrategy strategy,
+                            std::vector<RecordedFrame>* frames) {
   // Everything random about the trial comes from (seed, trial), independent of the strategy.
   std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -263,6 +301,7 @@ StairTrialOutcome run_stair_approach_trial(const StairApproachExperimentConfig& 
     sensor = [&](const navigation::FloorInCamera& f) { return (*synthetic)(f); };
   } else {
     rendered.emplace(walker, scene, rig, cfg.source, cfg.render, sensor_seed);
+    rendered->record_into(frames);
     sensor = [&](const navigation::FloorInCamera& f) { return (*rendered)(f); };
   }
 
@@ -289,6 +328,33 @@ StairTrialOutcome run_stair_approach_trial(const StairApproachExperimentConfig& 
   o.clearance_error_m = -toe_stair.x() - cc.target_clearance_m;
   o.yaw_error_deg = navigation::wrap_angle_rad(yaw_of(T_world_body) - stair_yaw) / kDeg;
   o.lateral_offset_m = toe_stair.y();
+  // Error budget of the closed-loop finish: how wrong the estimate was at the last look (believed
+  // minus true distance from the body to the baseline line), and how far the blind steps missed
+  // the planned distance (walking noise + gait-calibration error).
+  o.blind_steps = r.blind_steps;
+  o.blind_distance_m = r.blind_distance_m;
+  if (r.last_look_body && walker.stepped_up()) {
+    const auto& executed = walker.executed_steps();
+    const std::size_t first_blind = executed.size() - static_cast<std::size_t>(r.blind_steps);
+    Eigen::Isometry3d T_world_look = walker.T_world_body_before_step_up();
+    double walked_m = 0;
+    for (std::size_t i = executed.size(); i-- > first_blind;) {
+      T_world_look = T_world_look * robot::step_transform(executed[i]).inverse();
+      walked_m += executed[i].forward_m;
+    }
+    const Eigen::Vector3d n_world = stair.T_world_stair.linear().col(0);
+    const double true_line_m = (stair.T_world_stair.translation() - T_world_look.translation()).dot(n_world);
+    o.last_look_error_m = r.last_look_body->mid_m.dot(r.last_look_body->normal()) - true_line_m;
+    o.blind_walk_error_m = walked_m - r.blind_distance_m;
+  }
+  o.forward_scale_true = wc.error.forward_scale;
+  o.forward_scale_estimated = r.gait.forward_scale;
+  o.turn_bias_true_deg = wc.error.turn_bias_rad / kDeg;
+  o.turn_bias_estimated_deg = r.gait.turn_bias_rad / kDeg;
+  if (rendered) {
+    o.render_seconds = rendered->render_seconds();
+    o.detect_seconds = rendered->detect_seconds();
+  }
   o.success = r.status == navigation::ApproachStatus::stepped_up &&
               std::abs(o.clearance_error_m) <= cfg.success_clearance_m && std::abs(o.yaw_error_deg) <= cfg.success_yaw_deg;
   // Paths: truth from the executed steps; odometry anchored at the true start.
@@ -307,21 +373,61 @@ StairTrialOutcome run_stair_approach_trial(const StairApproachExperimentConfig& 
   return o;
 }
 
+}  // namespace
+
+cv::Mat overlay_strip(const StairApproachExperimentConfig& config, int trial, MeasurementStrategy strategy, int frames,
+                      int frame_width_px) {
+  SG_EXPECTS(frames >= 1 && frame_width_px >= 80);
+  if (config.perception != StairPerception::rendered) return {};
+  std::vector<RecordedFrame> recorded;
+  run_trial(config, trial, strategy, &recorded);
+  std::vector<const RecordedFrame*> found;
+  for (const RecordedFrame& f : recorded) {
+    if (f.found) found.push_back(&f);
+  }
+  if (found.empty()) return {};
+  // Evenly spaced over the approach, always including the first and the last look.
+  std::vector<cv::Mat> tiles;
+  const int n = std::min<int>(frames, static_cast<int>(found.size()));
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = n == 1 ? found.size() - 1 : (found.size() - 1) * static_cast<std::size_t>(i) / (n - 1);
+    cv::Mat tile;
+    const cv::Mat& src = found[k]->overlay;
+    cv::resize(src, tile, {frame_width_px, frame_width_px * src.rows / src.cols}, 0, 0, cv::INTER_AREA);
+    std::ostringstream label;
+    label << std::fixed << std::setprecision(2) << found[k]->distance_m << " m";
+    const cv::Point at(6, tile.rows - 8);  // bottom left: the overlay writes its numbers at the top
+    cv::putText(tile, label.str(), at, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
+    cv::putText(tile, label.str(), at, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    tiles.push_back(tile);
+  }
+  cv::Mat strip;
+  cv::hconcat(tiles, strip);
+  return strip;
+}
+
 StairStrategySummary summarize(const std::vector<StairTrialOutcome>& outcomes) {
   StairStrategySummary s;
   s.trials = static_cast<int>(outcomes.size());
   if (outcomes.empty()) return s;
-  std::vector<double> clearance, yaw;
+  std::vector<double> clearance, yaw, look, walk;
   int ok = 0;
   double steps = 0, meas = 0;
   for (const StairTrialOutcome& o : outcomes) {
     ok += o.success;
     clearance.push_back(std::abs(o.clearance_error_m));
     yaw.push_back(std::abs(o.yaw_error_deg));
+    if (o.last_look_error_m) look.push_back(std::abs(*o.last_look_error_m));
+    if (o.blind_walk_error_m) walk.push_back(std::abs(*o.blind_walk_error_m));
     steps += o.steps;
     meas += o.measurements;
+    s.render_seconds += o.render_seconds;
+    s.detect_seconds += o.detect_seconds;
+    s.sensor_calls += o.sensor_calls;
     ++s.status_counts[navigation::to_string(o.status)];
   }
+  s.p95_last_look_error_m = percentile(look, 0.95);
+  s.p95_blind_walk_error_m = percentile(walk, 0.95);
   const double n = static_cast<double>(outcomes.size());
   s.success_rate = ok / n;
   s.median_clearance_error_m = percentile(clearance, 0.5);
@@ -347,11 +453,13 @@ StairApproachExperimentResult run_stair_approach_experiment(const StairApproachE
   result.trials.resize(jobs);
   const int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
   std::vector<std::thread> pool;
   for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs))); ++t) {
     pool.emplace_back([&] {
       for (std::size_t j = next++; j < jobs; j = next++) {
         result.trials[j] = run_stair_approach_trial(cfg, static_cast<int>(j / per_trial), cfg.strategies[j % per_trial]);
+        if (cfg.progress) cfg.progress(++done, static_cast<int>(jobs));
       }
     });
   }
@@ -382,7 +490,19 @@ nlohmann::json to_json(const StairApproachExperimentResult& r) {
                       {"measurements", o.measurements},
                       {"sensor_calls", o.sensor_calls},
                       {"gated", o.gated},
-                      {"success", o.success}});
+                      {"success", o.success},
+                      {"blind_steps", o.blind_steps},
+                      {"blind_distance_m", o.blind_distance_m},
+                      {"forward_scale_true", o.forward_scale_true},
+                      {"forward_scale_estimated", o.forward_scale_estimated},
+                      {"turn_bias_true_deg", o.turn_bias_true_deg},
+                      {"turn_bias_estimated_deg", o.turn_bias_estimated_deg}});
+    if (o.last_look_error_m) trials.back()["last_look_error_m"] = *o.last_look_error_m;
+    if (o.blind_walk_error_m) trials.back()["blind_walk_error_m"] = *o.blind_walk_error_m;
+    if (r.config.perception == StairPerception::rendered) {
+      trials.back()["render_s"] = o.render_seconds;
+      trials.back()["detect_s"] = o.detect_seconds;
+    }
     if (!o.detail.empty()) trials.back()["detail"] = o.detail;
   }
   nlohmann::json summary = nlohmann::json::object();
@@ -394,6 +514,11 @@ nlohmann::json to_json(const StairApproachExperimentResult& r) {
                      {"p95_yaw_error_deg", s.p95_yaw_error_deg},
                      {"mean_steps", s.mean_steps},
                      {"mean_measurements", s.mean_measurements},
+                     {"p95_last_look_error_m", s.p95_last_look_error_m},
+                     {"p95_blind_walk_error_m", s.p95_blind_walk_error_m},
+                     {"sensor_calls", s.sensor_calls},
+                     {"render_s", s.render_seconds},
+                     {"detect_s", s.detect_seconds},
                      {"status_counts", s.status_counts}};
   }
   const StairApproachExperimentConfig& c = r.config;
@@ -408,7 +533,16 @@ nlohmann::json to_json(const StairApproachExperimentResult& r) {
                            {"start_distance_m", {c.min_start_distance_m, c.max_start_distance_m}},
                            {"max_start_yaw_deg", c.max_start_yaw_deg},
                            {"forward_scale_spread", c.forward_scale_spread},
-                           {"turn_bias_spread_deg", c.turn_bias_spread_deg}};
+                           {"turn_bias_spread_deg", c.turn_bias_spread_deg},
+                           {"min_measure_distance_m", c.controller.min_measure_distance_m},
+                           {"last_look_measurements", c.controller.last_look_measurements},
+                           {"calibrate_gait", c.controller.calibrate_gait},
+                           {"threads", c.threads}};
+  if (c.perception == StairPerception::rendered) {
+    config["render"] = {{"supersample", c.render.supersample},
+                        {"noise_sigma", c.render.noise_sigma},
+                        {"blur_sigma_px", c.render.blur_sigma_px}};
+  }
   return {{"trials", trials}, {"summary", summary}, {"config", config}, {"seconds", r.seconds}};
 }
 
@@ -420,7 +554,7 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
      << ", perception `" << to_string(c.perception) << "`"
      << (c.perception == StairPerception::synthetic ? " (SyntheticStairSensor: true end points through the lens "
                                                       "model + pixel noise, no rendering)"
-                                                    : " (rendered images → `stairs` pipeline)")
+                                                    : " (ray-cast stereo images → `stairs` pipeline)")
      << ", source `" << to_string(c.source) << "`, staged K = " << c.controller.stage_steps << ". Starts "
      << std::setprecision(0) << c.min_start_distance_m << "–" << c.max_start_distance_m << " m from the stair, ±"
      << c.max_start_yaw_deg << "° yaw; walker forward scale 1 ± " << std::setprecision(2) << c.forward_scale_spread
@@ -430,15 +564,39 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
      << c.success_clearance_m * 100 << " cm and |yaw| ≤ " << c.success_yaw_deg << "°. Run time "
      << std::setprecision(1) << r.seconds << " s.\n\n";
   md << "    " << command << "\n\n";
+  if (c.perception == StairPerception::rendered) {
+    md << "Rendering: " << c.render.supersample << "×" << c.render.supersample << " samples per pixel (chosen for speed), "
+       << std::setprecision(1) << "noise σ " << c.render.noise_sigma << " grey levels, blur σ "
+       << c.render.blur_sigma_px << " px, only the stair's neighbourhood rendered. ";
+    double render_s = 0, detect_s = 0;
+    int calls = 0;
+    for (const auto& [name, x] : r.summary) {
+      render_s += x.render_seconds;
+      detect_s += x.detect_seconds;
+      calls += x.sensor_calls;
+    }
+    md << "Sensor time summed over threads: render " << render_s << " s, detect " << detect_s << " s for " << calls
+       << " sensor calls (" << std::setprecision(0) << 1000 * render_s / std::max(1, calls) << " + "
+       << 1000 * detect_s / std::max(1, calls) << " ms per call).\n\n";
+  }
+  md << "Closed loop: the last look is taken with the camera " << std::setprecision(2)
+     << c.controller.min_measure_distance_m << " m from the baseline (" << c.controller.last_look_measurements
+     << " measurements standing), the rest walked blind with the learnt gait correction"
+     << (c.controller.calibrate_gait ? "" : " (off)") << "; see docs/navigation.md.\n\n";
   md << "| strategy | success | median \\|clearance err\\| (cm) | p95 (cm) | p95 \\|yaw err\\| (°) | mean steps | mean "
-        "measurements |\n|---|---|---|---|---|---|---|\n";
+        "measurements | p95 \\|last-look err\\| (cm) | p95 \\|blind-walk err\\| (cm) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (MeasurementStrategy s : c.strategies) {
     const auto it = r.summary.find(navigation::to_string(s));
     if (it == r.summary.end()) continue;
     const StairStrategySummary& x = it->second;
     md << "| " << it->first << " | " << std::setprecision(0) << x.success_rate * 100 << " % | " << std::setprecision(2)
        << x.median_clearance_error_m * 100 << " | " << x.p95_clearance_error_m * 100 << " | " << x.p95_yaw_error_deg
-       << " | " << std::setprecision(1) << x.mean_steps << " | " << x.mean_measurements << " |\n";
+       << " | " << std::setprecision(1) << x.mean_steps << " | " << x.mean_measurements << " | ";
+    if (it->first == "open_loop") {
+      md << "– | – |\n";
+    } else {
+      md << std::setprecision(2) << x.p95_last_look_error_m * 100 << " | " << x.p95_blind_walk_error_m * 100 << " |\n";
+    }
   }
   // Final error by start distance (1 m bins): mean |clearance error| per strategy.
   md << "\nMean |clearance error| (cm) by start distance:\n\n| start distance |";

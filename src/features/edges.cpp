@@ -53,19 +53,12 @@ cv::Mat canny_edges_in_region(const cv::Mat& gray, const cv::Rect& region, const
   return out;
 }
 
-std::vector<EdgePoint> subpixel_edge_points(const cv::Mat& gray, const cv::Mat& edges, const cv::Rect& region,
-                                            const EdgeOptions& options) {
-  SG_EXPECTS(gray.type() == CV_8UC1 && edges.type() == CV_8UC1 && gray.size() == edges.size());
+namespace {
+
+// Sub-pixel points of the edge pixels inside `roi` from the gradients of the crop `big`.
+std::vector<EdgePoint> points_from_gradients(const cv::Mat& edges, const cv::Rect& roi, const cv::Rect& big,
+                                             const cv::Mat& gx, const cv::Mat& gy, const cv::Mat& mag) {
   std::vector<EdgePoint> points;
-  const cv::Rect roi = clip(region, gray.size());
-  if (roi.empty()) return points;
-  const int m = margin_for(options);
-  const cv::Rect big = clip(cv::Rect(roi.x - m, roi.y - m, roi.width + 2 * m, roi.height + 2 * m), gray.size());
-  cv::Mat s = smoothed(gray(big), options);
-  cv::Mat gx, gy, mag;
-  cv::Sobel(s, gx, CV_32F, 1, 0, 3, 0.125);
-  cv::Sobel(s, gy, CV_32F, 0, 1, 3, 0.125);
-  cv::magnitude(gx, gy, mag);
   for (int v = roi.y; v < roi.y + roi.height; ++v) {
     const unsigned char* row = edges.ptr<unsigned char>(v);
     for (int u = roi.x; u < roi.x + roi.width; ++u) {
@@ -88,6 +81,63 @@ std::vector<EdgePoint> subpixel_edge_points(const cv::Mat& gray, const cv::Mat& 
       points.push_back(p);
     }
   }
+  return points;
+}
+
+}  // namespace
+
+std::vector<EdgePoint> subpixel_edge_points(const cv::Mat& gray, const cv::Mat& edges, const cv::Rect& region,
+                                            const EdgeOptions& options) {
+  SG_EXPECTS(gray.type() == CV_8UC1 && edges.type() == CV_8UC1 && gray.size() == edges.size());
+  const cv::Rect roi = clip(region, gray.size());
+  if (roi.empty()) return {};
+  const int m = margin_for(options);
+  const cv::Rect big = clip(cv::Rect(roi.x - m, roi.y - m, roi.width + 2 * m, roi.height + 2 * m), gray.size());
+  cv::Mat s = smoothed(gray(big), options);
+  cv::Mat gx, gy, mag;
+  cv::Sobel(s, gx, CV_32F, 1, 0, 3, 0.125);
+  cv::Sobel(s, gy, CV_32F, 0, 1, 3, 0.125);
+  cv::magnitude(gx, gy, mag);
+  return points_from_gradients(edges, roi, big, gx, gy, mag);
+}
+
+std::vector<EdgePoint> canny_subpixel_edge_points(const cv::Mat& gray, const cv::Rect& region, const EdgeOptions& options,
+                                                  cv::Mat* edges_out) {
+  SG_EXPECTS(gray.type() == CV_8UC1);
+  cv::Mat edges = cv::Mat::zeros(gray.size(), CV_8U);
+  const cv::Rect roi = clip(region, gray.size());
+  std::vector<EdgePoint> points;
+  if (!roi.empty()) {
+    const int m = margin_for(options);
+    const cv::Rect big = clip(cv::Rect(roi.x - m, roi.y - m, roi.width + 2 * m, roi.height + 2 * m), gray.size());
+    const cv::Mat s = smoothed(gray(big), options);
+    // Integer Sobel (what Canny computes internally, border replicated as in cv::Canny), shared.
+    cv::Mat dx, dy;
+    cv::Sobel(s, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+    cv::Sobel(s, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
+    cv::Mat e;
+    cv::Canny(dx, dy, e, options.canny_low, options.canny_high, true);
+    const cv::Rect inner(roi.x - big.x, roi.y - big.y, roi.width, roi.height);
+    e(inner).copyTo(edges(roi));
+    // Scaled gradients and their magnitude in one pass (the same values as convertTo(·, 0.125)
+    // and cv::magnitude: exact scaling, correctly rounded sqrt).
+    cv::Mat gx(dx.size(), CV_32F), gy(dx.size(), CV_32F), mag(dx.size(), CV_32F);
+    for (int y = 0; y < dx.rows; ++y) {
+      const short* px = dx.ptr<short>(y);
+      const short* py = dy.ptr<short>(y);
+      float* ox = gx.ptr<float>(y);
+      float* oy = gy.ptr<float>(y);
+      float* om = mag.ptr<float>(y);
+      for (int x = 0; x < dx.cols; ++x) {
+        const float a = static_cast<float>(px[x]) * 0.125f, b = static_cast<float>(py[x]) * 0.125f;
+        ox[x] = a;
+        oy[x] = b;
+        om[x] = std::sqrt(a * a + b * b);
+      }
+    }
+    points = points_from_gradients(edges, roi, big, gx, gy, mag);
+  }
+  if (edges_out) *edges_out = edges;
   return points;
 }
 

@@ -26,15 +26,54 @@ HoughAccumulator::HoughAccumulator(double rho_max_px, const HoughOptions& option
 }
 
 void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points) {
-  const double c = 0.5 * (votes_.rows - 1);
+  // Row index lround(ρ/Δρ + c); for arguments ≥ −0.5 (the only ones inside the grid) that is
+  // ⌊ρ/Δρ + c + 0.5⌋, i.e. a truncation of a non-negative number.
+  const double c = 0.5 * (votes_.rows - 1) + 0.5;
   const double inv = 1.0 / options_.rho_resolution_px;
-  const int n_theta = votes_.cols;
+  const int n_theta = votes_.cols, n_rho = votes_.rows;
+  std::vector<double> cs(cos_.size()), sn(sin_.size());
+  for (std::size_t j = 0; j < cs.size(); ++j) {
+    cs[j] = cos_[j] * inv;
+    sn[j] = sin_[j] * inv;
+  }
+  int* data = votes_.ptr<int>(0);
   points_.insert(points_.end(), points.begin(), points.end());
   for (const auto& q : points) {
     for (int j = 0; j < n_theta; ++j) {
-      const double rho = q.x() * cos_[j] + q.y() * sin_[j];
-      const int i = static_cast<int>(std::lround(rho * inv + c));
-      if (i >= 0 && i < votes_.rows) ++votes_.at<int>(i, j);
+      const double x = q.x() * cs[j] + q.y() * sn[j] + c;
+      if (x >= 0 && x < n_rho) ++data[static_cast<int>(x) * n_theta + j];
+    }
+  }
+}
+
+void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& gradient_dirs,
+                            double window_rad) {
+  SG_EXPECTS(points.size() == gradient_dirs.size() && window_rad > 0);
+  const int n_theta = votes_.cols, n_rho = votes_.rows;
+  const int w = static_cast<int>(std::ceil(window_rad / theta_step_));
+  if (2 * w + 1 >= n_theta) {
+    vote(points);
+    return;
+  }
+  const double c = 0.5 * (n_rho - 1) + 0.5;  // see vote(points)
+  const double inv = 1.0 / options_.rho_resolution_px;
+  std::vector<double> cs(cos_.size()), sn(sin_.size());
+  for (std::size_t j = 0; j < cs.size(); ++j) {
+    cs[j] = cos_[j] * inv;
+    sn[j] = sin_[j] * inv;
+  }
+  int* data = votes_.ptr<int>(0);
+  points_.insert(points_.end(), points.begin(), points.end());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& q = points[k];
+    double phi = std::atan2(gradient_dirs[k].y(), gradient_dirs[k].x());  // (−π, π]
+    if (phi < 0) phi += std::numbers::pi;                                   // the normal's θ, [0, π]
+    const int j0 = static_cast<int>(std::lround(phi / theta_step_));
+    for (int dj = -w; dj <= w; ++dj) {
+      int j = j0 + dj;
+      j = j < 0 ? j + n_theta : (j >= n_theta ? j - n_theta : j);  // θ ± π is the same line, ρ from cos/sin of θ_j
+      const double x = q.x() * cs[j] + q.y() * sn[j] + c;
+      if (x >= 0 && x < n_rho) ++data[static_cast<int>(x) * n_theta + j];
     }
   }
 }
@@ -72,16 +111,22 @@ int HoughAccumulator::wrapped(int i, int j) const {
   return cell ? votes_.at<int>(*cell) : 0;
 }
 
-cv::Mat HoughAccumulator::enhanced_response() const {
+cv::Mat HoughAccumulator::enhanced_response() const { return enhanced_response(nullptr); }
+
+cv::Mat HoughAccumulator::enhanced_response(double* max_response) const {
   static const double kDiag = std::numbers::sqrt2 / 2;  // cos 45°
-  cv::Mat r = cv::Mat::zeros(votes_.size(), CV_64F);
+  cv::Mat r(votes_.size(), CV_64F);  // every cell written below (one pass, no separate zeroing)
   const int n_theta = votes_.cols;
+  double max_r = 0;  // the responses are ≥ 0
   for (int i = 0; i < votes_.rows; ++i) {
     const int* row = votes_.ptr<int>(i);
     double* out = r.ptr<double>(i);
     for (int j = 0; j < n_theta; ++j) {
       const int z5 = row[j];
-      if (z5 == 0) continue;
+      if (z5 == 0) {
+        out[j] = 0;
+        continue;
+      }
       const bool interior = i > 0 && i + 1 < votes_.rows && j > 0 && j + 1 < n_theta;
       double s = 0;
       if (interior) {
@@ -98,8 +143,10 @@ cv::Mat HoughAccumulator::enhanced_response() const {
           }
       }
       out[j] = std::max(0.0, s);
+      max_r = std::max(max_r, out[j]);
     }
   }
+  if (max_response) *max_response = max_r;
   return r;
 }
 
@@ -112,23 +159,40 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, doub
   };
   std::vector<HoughLine> peaks;
   for (int i = 0; i < votes_.rows; ++i) {
+    const int* vrow = votes_.ptr<int>(i);
+    const double* srow = score.ptr<double>(i);
     for (int j = 0; j < n_theta; ++j) {
-      const double s = score.at<double>(i, j);
-      if (s < min_score || s <= 0 || votes_.at<int>(i, j) < options_.min_votes) continue;
+      if (vrow[j] < options_.min_votes) continue;  // the cheap test first: most cells fail it
+      const double s = srow[j];
+      if (s < min_score || s <= 0) continue;
       bool is_max = true;
       // Strict maximum against cells earlier in scan order, ≥ against later ones, so a plateau
       // yields exactly one peak; across the θ seam the folded cells take part the same way.
-      for (int di = -k; di <= k && is_max; ++di)
-        for (int dj = -k; dj <= k; ++dj) {
-          if (di == 0 && dj == 0) continue;
-          const double o = score_at(i + di, j + dj);
-          const int jj = j + dj;
-          const bool before = (jj < 0 || jj >= n_theta) ? (jj < 0) : (di < 0 || (di == 0 && dj < 0));
-          if (o > s || (before && o == s)) {
-            is_max = false;
-            break;
+      if (i >= k && i + k < votes_.rows && j >= k && j + k < n_theta) {  // interior: no folding
+        for (int di = -k; di <= k && is_max; ++di) {
+          const double* row = score.ptr<double>(i + di);
+          for (int dj = -k; dj <= k; ++dj) {
+            if (di == 0 && dj == 0) continue;
+            const double o = row[j + dj];
+            if (o > s || ((di < 0 || (di == 0 && dj < 0)) && o == s)) {
+              is_max = false;
+              break;
+            }
           }
         }
+      } else {
+        for (int di = -k; di <= k && is_max; ++di)
+          for (int dj = -k; dj <= k; ++dj) {
+            if (di == 0 && dj == 0) continue;
+            const double o = score_at(i + di, j + dj);
+            const int jj = j + dj;
+            const bool before = (jj < 0 || jj >= n_theta) ? (jj < 0) : (di < 0 || (di == 0 && dj < 0));
+            if (o > s || (before && o == s)) {
+              is_max = false;
+              break;
+            }
+          }
+      }
       if (!is_max) continue;
       HoughLine line;
       line.rho_px = rho_of(i);
@@ -173,6 +237,10 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, doub
           unclaimed += !claimed[m];
         }
       if (near.size() < 3 || pass == 2) break;
+      // A candidate with few unclaimed points near its own cell's line is a side lobe or a
+      // second copy of an accepted line; refits would only converge onto that line (saves the
+      // refits for most rejected candidates).
+      if (pass == 0 && unclaimed < options_.min_votes / 2) break;
       mean /= static_cast<double>(near.size());
       Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
       for (int m : near) S += (points_[m] - mean) * (points_[m] - mean).transpose();
@@ -193,9 +261,8 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, doub
 }
 
 std::vector<HoughLine> HoughAccumulator::peaks_enhanced() const {
-  const cv::Mat r = enhanced_response();
   double max_r = 0;
-  cv::minMaxLoc(r, nullptr, &max_r);
+  const cv::Mat r = enhanced_response(&max_r);
   return select_peaks(r, options_.min_response_ratio * max_r);
 }
 

@@ -41,20 +41,24 @@ cv::Rect around(const Eigen::Vector2d& q, int half) {
 }
 }  // namespace
 
-MeasurementOutcome PlateCornerTracker::measure() {
-  const robot::SensorSpec sensor = head_.sensor();
-  const cv::Rect full(0, 0, sensor.width_px, sensor.height_px);
+MeasurementOutcome PlateCornerTracker::measure(PointSet points) {
   std::vector<cv::Rect> lr, rr;
-  for (const TrackedCorner& c : corners_) {
+  std::vector<std::size_t> wanted;  // corner index of each requested patch
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    const TrackedCorner& c = corners_[i];
+    const bool key = c.id == reference_id_ || c.id == target_id_;
+    if (!key && points == PointSet::key) continue;
+    wanted.push_back(i);
     lr.push_back(around(c.left_px, options_.half_size_px));
     rr.push_back(around(c.right_px, options_.half_size_px));
   }
   const robot::StereoPatches patches = head_.capture_patches(lr, rr);
   std::vector<std::optional<CornerEstimate>> left(corners_.size()), right(corners_.size());
   std::vector<std::size_t> retry_l, retry_r;
-  for (std::size_t i = 0; i < corners_.size(); ++i) {
-    const auto& pl = patches.left[i];
-    const auto& pr = patches.right[i];
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const std::size_t i = wanted[k];
+    const auto& pl = patches.left[k];
+    const auto& pr = patches.right[k];
     if (pl.rect.area() > 0) {
       if (auto o = refine_corner(pl.image, pl.rect, corners_[i].left_px, options_.refine)) left[i] = o.value;
     }
@@ -84,13 +88,27 @@ MeasurementOutcome PlateCornerTracker::measure() {
         if (auto o = refine_corner(p.image, p.rect, corners_[retry_r[k]].right_px, wide)) right[retry_r[k]] = o.value;
     }
   }
-  (void)full;
   MeasurementOutcome out;
   StereoMeasurement m;
   bool lost_l = false, lost_r = false;
   double sigma_sum = 0;
+  // F's image motion relative to its prediction, for unmeasured corners of the reference plate.
+  Eigen::Vector2d f_shift_l = Eigen::Vector2d::Zero(), f_shift_r = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    if (corners_[i].id != reference_id_) continue;
+    if (left[i] && right[i]) {
+      f_shift_l = left[i]->q_px - corners_[i].left_px;
+      f_shift_r = right[i]->q_px - corners_[i].right_px;
+    }
+  }
   for (std::size_t i = 0; i < corners_.size(); ++i) {
     TrackedCorner& c = corners_[i];
+    const bool key = c.id == reference_id_ || c.id == target_id_;
+    if (!key && points == PointSet::key && c.reference_plate) {
+      c.left_px += f_shift_l;
+      c.right_px += f_shift_r;
+      continue;
+    }
     if (left[i]) c.left_px = left[i]->q_px;
     if (right[i]) c.right_px = right[i]->q_px;
     const bool key_f = c.id == reference_id_, key_t = c.id == target_id_;

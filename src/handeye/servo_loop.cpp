@@ -1,8 +1,6 @@
 #include "stereoguide/handeye/servo_loop.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <map>
 
@@ -74,6 +72,7 @@ class Run {
       : cfg_(cfg), arm_(arm), head_(head), src_(src) {
     const robot::SensorSpec s = head.sensor();
     centres_ = {Eigen::Vector2d(s.centre_u_px(), s.centre_v_px()), Eigen::Vector2d(s.centre_u_px(), s.centre_v_px())};
+    believed_focal_mm_ = head.focal_mm();
   }
 
   ServoResult go();
@@ -84,9 +83,14 @@ class Run {
     res_.reason = std::move(why);
     return false;
   }
-  std::optional<Sample> measure(int frames);
+  // Auxiliary corners only when they are used: the common_fit ratio or a zoom (image-size k).
+  std::optional<Sample> measure(int frames, bool auxiliary = false);
   bool move(const Eigen::Vector3d& d, bool hint = true);
-  bool probe(double delta_m);
+  bool probe(double delta_m, int frames);
+  bool probe_once(double delta_m, int frames);
+  // A zoom change nobody asked for (an operator, a lens fault): rescale M and the tracking
+  // Jacobian by the lens model's k (B Eq. 5) and tell the tracker. True if there was one.
+  bool absorb_unexpected_zoom();
   bool fixate();
   bool zoom(double focal_mm, const Sample& before);
   void hint_reference(const Eigen::Vector3d& d) {
@@ -107,15 +111,42 @@ class Run {
   std::optional<ImageRobotMap> map_;
   Jacobian43 J_ = Jacobian43::Zero();
   bool have_J_ = false;
+  double believed_focal_mm_ = 0;  // the focal length M is valid for
 };
 
-std::optional<Sample> Run::measure(int frames) {
+bool Run::absorb_unexpected_zoom() {
+  if (std::abs(head_.focal_mm() - believed_focal_mm_) <= 1e-9) return false;
+  const double k = head_.focal_mm() / believed_focal_mm_;
+  if (map_) map_->apply_zoom(k);
+  J_ *= k;
+  ImageMotion m;
+  m.centre_px = centres_.left_px;
+  m.scale = k;
+  src_.expect_motion(PointGroup::all, m, m);
+  believed_focal_mm_ = head_.focal_mm();
+  ++res_.unexpected_zoom_changes;
+  return true;
+}
+
+// A probe whose moves saw a zoom change has Δe from two focal lengths: redo it once.
+bool Run::probe(double delta_m, int frames) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    absorb_unexpected_zoom();
+    if (!probe_once(delta_m, frames)) return false;
+    if (!absorb_unexpected_zoom()) return true;
+  }
+  return fail(ServoStatus::map_singular, "zoom kept changing during the probe moves; no map");
+}
+
+std::optional<Sample> Run::measure(int frames, bool auxiliary) {
+  const PointSet points =
+      auxiliary || cfg_.rsd.ratio == RatioMode::common_fit ? PointSet::with_auxiliary : PointSet::key;
   StereoMeasurement sum;
   int got = 0;
   for (int f = 0; f < frames; ++f) {
     MeasurementOutcome o;
     for (int attempt = 0; attempt <= cfg_.reacquire_attempts; ++attempt) {
-      o = src_.measure();
+      o = src_.measure(points);
       ++res_.measurements;
       if (o) break;
     }
@@ -163,8 +194,8 @@ bool Run::move(const Eigen::Vector3d& d, bool hint) {
 }
 
 // Three orthogonal moves (+x, +y, +z, cumulative) and the return move: four (d, Δe) pairs.
-bool Run::probe(double delta_m) {
-  std::optional<Sample> prev = measure(cfg_.frames_fine);
+bool Run::probe_once(double delta_m, int frames) {
+  std::optional<Sample> prev = measure(frames);
   if (!prev) return false;
   std::vector<MapMove> moves;
   std::vector<Eigen::Vector4d> dq;
@@ -179,7 +210,7 @@ bool Run::probe(double delta_m) {
       r.shift_px = -cum.tail<2>();
       src_.expect_motion(PointGroup::reference, l, r);
     }
-    std::optional<Sample> cur = measure(cfg_.frames_fine);
+    std::optional<Sample> cur = measure(frames);
     if (!cur) return false;
     moves.push_back({d, cur->e - prev->e});
     dq.push_back(reference_pixels(cur->m) - reference_pixels(prev->m));
@@ -230,12 +261,13 @@ bool Run::zoom(double focal_mm, const Sample& before) {
   z.from_focal_mm = head_.focal_mm();
   head_.set_focal_mm(focal_mm);
   z.to_focal_mm = head_.focal_mm();
+  believed_focal_mm_ = z.to_focal_mm;
   z.k_lens_model = z.to_focal_mm / z.from_focal_mm;
   ImageMotion m;
   m.centre_px = centres_.left_px;
   m.scale = z.k_lens_model;
   src_.expect_motion(PointGroup::all, m, m);
-  std::optional<Sample> after = measure(cfg_.frames_fine);
+  std::optional<Sample> after = measure(cfg_.frames_fine, /*auxiliary=*/true);
   if (!after) return false;
   z.k_image_size = image_size_ratio(before.m, after->m);
   z.k_used = cfg_.zoom_source == ZoomFactorSource::image_size && z.k_image_size ? *z.k_image_size : z.k_lens_model;
@@ -248,12 +280,11 @@ bool Run::zoom(double focal_mm, const Sample& before) {
 ServoResult Run::go() {
   const Eigen::Vector3d w_goal(0, 0, -cfg_.vertical_offset_m);
   if (!measure(cfg_.frames_coarse)) return res_;
-  if (!probe(cfg_.coarse_probe_m)) return res_;
+  if (!probe(cfg_.coarse_probe_m, cfg_.frames_coarse)) return res_;
 
   enum class Stage { approach, fine };
   Stage stage = Stage::approach;
   bool near_done = false;
-  double believed_focal_mm = head_.focal_mm();
   double best = std::numeric_limits<double>::infinity();
   int bad = 0, fine_iterations = 0;
   std::optional<Eigen::Vector3d> pending_d;  // last move, for the feedback update
@@ -265,20 +296,15 @@ ServoResult Run::go() {
       fail(ServoStatus::iteration_limit, "no convergence within max_iterations");
       break;
     }
-    // A zoom change nobody asked for (e.g. an operator): compensate by the lens model (B Eq. 5).
-    if (std::abs(head_.focal_mm() - believed_focal_mm) > 1e-9) {
-      const double k = head_.focal_mm() / believed_focal_mm;
-      map_->apply_zoom(k);
-      J_ *= k;
-      ImageMotion m;
-      m.centre_px = centres_.left_px;
-      m.scale = k;
-      src_.expect_motion(PointGroup::all, m, m);
-      believed_focal_mm = head_.focal_mm();
+    if (absorb_unexpected_zoom()) {
       pending_d.reset();
+      prev.reset();
     }
     std::optional<Sample> s = measure(stage == Stage::fine ? cfg_.frames_fine : cfg_.frames_coarse);
     if (!s) break;
+    // The zoom moved while measuring: this sample may mix two focal lengths. Drop it; the next
+    // iteration rescales M and measures again.
+    if (std::abs(head_.focal_mm() - believed_focal_mm_) > 1e-9) continue;
     if (pending_d && prev && pending_d->norm() >= cfg_.min_update_step_m) {
       map_->update({*pending_d, s->e - prev->e}, cfg_.update);
       if (have_J_) {
@@ -295,15 +321,13 @@ ServoResult Run::go() {
         break;
       }
       reprobed_for_conditioning = true;
-      if (!probe(stage == Stage::fine ? cfg_.fine_probe_m : cfg_.coarse_probe_m)) break;
+      if (!(stage == Stage::fine ? probe(cfg_.fine_probe_m, cfg_.frames_fine) : probe(cfg_.coarse_probe_m, cfg_.frames_coarse))) break;
       prev.reset();
       continue;
     }
     Eigen::Vector3d d = *w - w_goal;
     const double r = d.norm();
     res_.residual_history_m.push_back(r);
-    if (std::getenv("SG_HANDEYE_DEBUG"))
-      std::fprintf(stderr, "it %d stage %d r %.6f d %.5f %.5f %.5f e %.2f %.2f %.2f rc %.3f\n", iter, static_cast<int>(stage), r, d.x(), d.y(), d.z(), s->e.x(), s->e.y(), s->e.z(), map_->rcond());
     if (r < best) {
       best = r;
       bad = 0;
@@ -318,16 +342,15 @@ ServoResult Run::go() {
         near_done = true;
         if (cfg_.fixate && !fixate()) break;
         if (cfg_.target_focal_mm && *cfg_.target_focal_mm > head_.focal_mm() + 1e-9) {
-          std::optional<Sample> before = measure(cfg_.frames_fine);
+          std::optional<Sample> before = measure(cfg_.frames_fine, /*auxiliary=*/true);
           if (!before || !zoom(*cfg_.target_focal_mm, *before)) break;
-          believed_focal_mm = head_.focal_mm();
         }
         prev.reset();
         best = std::numeric_limits<double>::infinity();
         continue;
       }
       if (near_done && r < cfg_.fine_trigger_m) {
-        if (!probe(cfg_.fine_probe_m)) break;
+        if (!probe(cfg_.fine_probe_m, cfg_.frames_fine)) break;
         stage = Stage::fine;
         prev.reset();
         continue;

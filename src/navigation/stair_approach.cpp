@@ -86,10 +86,23 @@ Eigen::Vector3d pose_xy_yaw(const Eigen::Isometry3d& T) {
 
 }  // namespace
 
+double measurement_sigma_m(const AveragingConfig& averaging, double camera_height_m, double range_m,
+                           std::optional<double> detector_sigma_m) {
+  SG_EXPECTS(camera_height_m > 0 && range_m >= 0);
+  const double h = camera_height_m;
+  const double kinematic = averaging.sigma_angle_rad * (h * h + range_m * range_m) / h + averaging.sigma_floor_m;
+  const double detector = detector_sigma_m.value_or(0.0);
+  return std::hypot(kinematic, detector);
+}
+
 StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sensor, const StairApproachConfig& config) {
-  SG_EXPECTS(config.stage_steps >= 1);
+  SG_EXPECTS(config.stage_steps >= 1 && config.min_measure_distance_m >= 0 && config.final_step_max_m > 0 &&
+             config.scan_looks >= 1);
   StairApproachResult r;
   StairFilter filter(config.averaging, config.gating);
+  GaitCalibration gait(config.gait);
+  std::vector<robot::StepCommand> since_look;  // commanded steps since the last fresh measurement
+  int looks_here = 0;                          // fresh measurements since the last step
   const robot::WalkerGeometry geometry = walker.geometry();
   const robot::StepLimits limits = walker.step_limits();
 
@@ -105,9 +118,16 @@ StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sen
     ++r.measurements;
     const StairBaseline s_body = baseline_in_body(*m, T_body_camera);
     const double range_m = (s_body.mid_m - T_body_camera.translation().head<2>()).norm();
+    const double h = T_body_camera.translation().z();
+    const double sigma_m = measurement_sigma_m(config.averaging, h, range_m, m->sigma_position_m);
     const StairBaseline s_odom = transform_baseline(walker.T_odom_body(), s_body);
-    const UpdateOutcome outcome = filter.update(s_odom, range_m, T_body_camera.translation().z(), m->sigma_position_m);
-    if (outcome == UpdateOutcome::gated) ++r.gated;
+    const UpdateOutcome outcome = filter.update(s_odom, range_m, h, sigma_m);
+    if (outcome == UpdateOutcome::gated) {
+      ++r.gated;
+    } else {
+      gait.add(s_body, range_m, sigma_m, config.averaging.sigma_yaw_rad, since_look);
+      since_look.clear();
+    }
     return outcome;
   };
 
@@ -117,7 +137,7 @@ StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sen
     const Eigen::Vector3d p_cam = walker.T_body_camera().translation();
     const Eigen::Vector2d to_stair = s.mid_m - p_cam.head<2>();
     const double pan = std::atan2(to_stair.y(), to_stair.x()) + pan_offset_rad;
-    const double tilt = std::atan2(p_cam.z(), std::max(to_stair.norm(), 1e-3));
+    const double tilt = std::max(config.min_follow_tilt_rad, std::atan2(p_cam.z(), std::max(to_stair.norm(), 1e-3)));
     walker.point_head(pan, tilt);
   };
 
@@ -125,18 +145,42 @@ StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sen
     r.log.push_back({pose_xy_yaw(walker.T_odom_body()), c, measured, outcome});
   };
 
+  auto take_step = [&](const robot::StepCommand& wanted, double range_m) {
+    const Eigen::Isometry3d T_odom_before = walker.T_odom_body();
+    const robot::StepCommand commanded = walker.step(wanted);
+    log_entry(commanded, false, std::nullopt);
+    if (config.calibrate_gait) {
+      // A still stair seen after the expected (not the commanded) step, in odom:
+      //   s ← O · step(c) · step(t̂)⁻¹ · O⁻¹ · s,  O = T_odom_body before the step, t̂ = expected motion.
+      const Eigen::Isometry3d T_drift = T_odom_before * robot::step_transform(commanded) *
+                                        robot::step_transform(gait.expected_motion(commanded)).inverse() *
+                                        T_odom_before.inverse();
+      filter.apply_drift(T_drift);
+    }
+    filter.predict(commanded, range_m);
+    since_look.push_back(commanded);
+    ++r.steps;
+    looks_here = 0;
+  };
+
   // --- acquisition: scan the head until the stair is found ---
-  const double initial_tilt = walker.head_tilt_rad();
+  const std::vector<double> tilts =
+      config.scan_tilt_rad.empty() ? std::vector<double>{walker.head_tilt_rad()} : config.scan_tilt_rad;
   std::optional<UpdateOutcome> first;
-  for (double pan : config.scan_pan_rad) {
-    walker.point_head(pan, initial_tilt);
-    first = measure_once();
-    if (first) break;
+  for (std::size_t i = 0; i < config.scan_pan_rad.size() && !first; ++i) {
+    for (std::size_t j = 0; j < tilts.size() && !first; ++j) {
+      for (int k = 0; k < config.scan_looks && !first; ++k) {
+        walker.point_head(config.scan_pan_rad[i], tilts[j]);
+        first = measure_once();
+      }
+    }
   }
   if (!first) {
     r.status = ApproachStatus::stair_not_found;
-    r.detail = "no stair in any of " + std::to_string(config.scan_pan_rad.size()) + " head directions; standing still";
+    r.detail = "no stair in " + std::to_string(r.sensor_calls) + " looks over " +
+               std::to_string(config.scan_pan_rad.size() * tilts.size()) + " head directions; standing still";
     log_entry({}, true, std::nullopt);
+    r.gait = gait.estimate();
     return r;
   }
   log_entry({}, true, first);
@@ -146,15 +190,31 @@ StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sen
   bool fresh = !closed_loop;  // closed loop: measure again now that the head is aimed at the stair
   int steps_since_measurement = 0;
 
+  // Closed loop: how far short of the goal the last look is taken (camera min_measure_distance_m
+  // from the baseline when the body faces the stair).
+  auto blind_distance_m = [&] {
+    if (!closed_loop || config.min_measure_distance_m <= 0) return 0.0;
+    const double camera_ahead_m = walker.T_body_camera().translation().x();
+    const double camera_at_goal_m = config.target_clearance_m + geometry.toe_forward_m - camera_ahead_m;
+    return std::max(0.0, config.min_measure_distance_m - camera_at_goal_m);
+  };
+
   while (true) {
+    const double blind_m = blind_distance_m();
+    StairApproachConfig phase = config;  // the measured phase heads for the last-look pose
+    if (blind_m > 0) {
+      phase.target_clearance_m += blind_m;
+      phase.arrive_forward_m = std::max(config.arrive_forward_m, config.last_look_tolerance_m);
+    }
     const StairBaseline s = stair_body();
-    const std::optional<robot::StepCommand> step = plan_step(s, limits, geometry, config);
-    const Eigen::Vector3d goal = goal_in_body(s, geometry, config.target_clearance_m);
+    const std::optional<robot::StepCommand> step = plan_step(s, limits, geometry, phase);
+    const Eigen::Vector3d goal = goal_in_body(s, geometry, phase.target_clearance_m);
     const bool in_final_approach = std::hypot(goal.x(), goal.y()) < config.final_approach_m;
 
     const bool due = config.strategy == MeasurementStrategy::every_step ||
                      steps_since_measurement >= config.stage_steps || in_final_approach || !step;
-    if (closed_loop && !fresh && due) {
+    const bool more_looks = !step && blind_m > 0 && looks_here < config.last_look_measurements;
+    if (closed_loop && due && (!fresh || more_looks)) {
       aim_head(0);
       std::optional<UpdateOutcome> outcome = measure_once();
       // The stair left the view (or the detector missed it): stop and re-acquire around the
@@ -176,11 +236,29 @@ StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sen
       }
       // A gated measurement leaves the estimate as it was: still not fresh, measure again.
       fresh = *outcome != UpdateOutcome::gated;
-      if (fresh) steps_since_measurement = 0;
+      if (fresh) {
+        steps_since_measurement = 0;
+        ++looks_here;
+      }
       continue;
     }
 
     if (!step) {
+      if (blind_m > 0) {
+        // Blind finish from the fresh estimate at the last look: the remaining forward distance in
+        // equal steps of at most final_step_max_m, the residual heading taken out on the first,
+        // every step pre-corrected by the learnt gait error.
+        r.last_look_body = stair_body();
+        const Eigen::Vector3d g = goal_in_body(*r.last_look_body, geometry, config.target_clearance_m);
+        const int n = std::max(1, static_cast<int>(std::ceil(std::abs(g.x()) / config.final_step_max_m)));
+        r.blind_distance_m = g.x();
+        for (int i = 0; i < n; ++i) {
+          robot::StepCommand wanted{g.x() / n, 0, i == 0 ? wrap_angle_rad(g.z()) : 0.0};
+          if (config.calibrate_gait) wanted = gait.correct(wanted);
+          take_step(wanted, stair_body().mid_m.norm());
+          ++r.blind_steps;
+        }
+      }
       walker.step_up(config.step_up_forward_m, filter.estimate_odom()->step_height_m.value_or(config.default_rise_m));
       r.status = ApproachStatus::stepped_up;
       log_entry({}, false, std::nullopt);
@@ -191,14 +269,12 @@ StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sen
       r.detail = "not arrived after " + std::to_string(r.steps) + " steps";
       break;
     }
-    const robot::StepCommand commanded = walker.step(*step);
-    log_entry(commanded, false, std::nullopt);
-    filter.predict(commanded, s.mid_m.norm());
-    ++r.steps;
+    take_step(*step, s.mid_m.norm());
     ++steps_since_measurement;
     fresh = false;
   }
   r.estimate_odom = filter.estimate_odom();
+  r.gait = gait.estimate();
   return r;
 }
 

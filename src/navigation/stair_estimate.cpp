@@ -70,6 +70,10 @@ void StairFilter::predict(const robot::StepCommand& commanded, double range_m) {
   var_yaw_rad2_ += c.odometry_yaw_sigma_rad * c.odometry_yaw_sigma_rad;
 }
 
+void StairFilter::apply_drift(const Eigen::Isometry3d& T_odom_drift) {
+  if (estimate_) estimate_ = transform_baseline(T_odom_drift, *estimate_);
+}
+
 std::optional<double> StairFilter::sigma_position_m() const {
   if (!estimate_ || averaging_.rule != FractionRule::variance_weighted) return std::nullopt;
   return std::sqrt(var_position_m2_);

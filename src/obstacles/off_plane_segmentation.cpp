@@ -1,6 +1,7 @@
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -14,20 +15,15 @@ namespace stereoguide::obstacles {
 
 namespace {
 
-// Median of the valid pixels of a CV_32F image (nth_element on a copy).
-double median_of(const cv::Mat& img, const cv::Mat& valid) {
-  std::vector<float> v;
-  v.reserve(static_cast<std::size_t>(img.total()));
-  for (int r = 0; r < img.rows; ++r) {
-    const float* p = img.ptr<float>(r);
-    const unsigned char* m = valid.ptr<unsigned char>(r);
-    for (int c = 0; c < img.cols; ++c)
-      if (m[c]) v.push_back(p[c]);
+// Median (the element at index ⌊N/2⌋ of the sorted values, as nth_element gives) of integer
+// values 0..bins−1 from their histogram; 0 if empty.
+int histogram_median(const std::vector<int>& hist, long total) {
+  long cum = 0;
+  for (int k = 0; k < static_cast<int>(hist.size()); ++k) {
+    cum += hist[k];
+    if (cum > total / 2) return k;
   }
-  if (v.empty()) return 0;
-  auto mid = v.begin() + static_cast<long>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+  return 0;
 }
 
 }  // namespace
@@ -39,59 +35,124 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   SG_EXPECTS(left_bgr.size() == rig.image_size() && right_bgr.size() == rig.image_size());
   OffPlaneResult res;
   const cv::Rect full(0, 0, left_bgr.cols, left_bgr.rows);
-  const cv::Rect r = options.region.empty() ? full : (options.region & full);
-  res.right_to_left = cv::Mat::zeros(left_bgr.size(), CV_8UC3);
-  res.valid = cv::Mat::zeros(left_bgr.size(), CV_8U);
-  res.difference = cv::Mat::zeros(left_bgr.size(), CV_32F);
-  res.mask = cv::Mat::zeros(left_bgr.size(), CV_8U);
+  const cv::Rect rf = options.region.empty() ? full : (options.region & full);
+  res.region = rf;
+  const int t = options.subsample;
+  SG_EXPECTS(t >= 1 && (t == 1 || (!options.full_size_outputs && !options.find_regions)));
+  // r: the processed grid (the region itself, or its every t-th pixel), with the region's origin.
+  const cv::Rect r(rf.x, rf.y, (rf.width + t - 1) / t, (rf.height + t - 1) / t);
+  const cv::Size out_size = options.full_size_outputs ? left_bgr.size() : r.size();
+  const cv::Rect out_r = options.full_size_outputs ? r : cv::Rect(0, 0, r.width, r.height);
+  res.right_to_left = cv::Mat::zeros(out_size, CV_8UC3);
+  res.valid = cv::Mat::zeros(out_size, CV_8U);
+  res.difference = cv::Mat::zeros(out_size, CV_32F);
+  res.mask = cv::Mat::zeros(out_size, CV_8U);
   if (r.empty()) return res;
   // Everything below works on the region's crop only.
-  const FloorWarpMaps maps = floor_warp_maps(rig, r);
+  const FloorWarpMaps maps = floor_warp_maps_cropped(rig, rf, options.warp_grid_px, t);
   cv::Mat warped, valid;
-  cv::remap(right_bgr, warped, maps.map_u(r), maps.map_v(r), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
-  valid = (maps.map_u(r) >= 0) & (maps.map_u(r) <= right_bgr.cols - 1) & (maps.map_v(r) >= 0) &
-          (maps.map_v(r) <= right_bgr.rows - 1);
+  cv::remap(right_bgr, warped, maps.map_u, maps.map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  valid.create(r.size(), CV_8U);
+  {
+    const float u_max = static_cast<float>(right_bgr.cols - 1), v_max = static_cast<float>(right_bgr.rows - 1);
+    for (int y = 0; y < r.height; ++y) {
+      const float* mu = maps.map_u.ptr<float>(y);
+      const float* mv = maps.map_v.ptr<float>(y);
+      unsigned char* m = valid.ptr<unsigned char>(y);
+      for (int x = 0; x < r.width; ++x)
+        m[x] = (mu[x] >= 0 && mu[x] <= u_max && mv[x] >= 0 && mv[x] <= v_max) ? 255 : 0;
+    }
+  }
   cv::erode(valid, valid, cv::Mat(), cv::Point(-1, -1), 2);
-  warped.copyTo(res.right_to_left(r));
-  valid.copyTo(res.valid(r));
+  warped.copyTo(res.right_to_left(out_r));
+  valid.copyTo(res.valid(out_r));
 
   // Photometric normalisation: right' = a·right + b per channel, (a, b) from the medians and
-  // MADs of the two images over the valid area (robust to the off-plane part).
-  cv::Mat lf, rf;
-  left_bgr(r).convertTo(lf, CV_32F);
-  warped.convertTo(rf, CV_32F);
-  std::vector<cv::Mat> lc, rc;
-  cv::split(lf, lc);
-  cv::split(rf, rc);
-  cv::Mat diff = cv::Mat::zeros(r.size(), CV_32F);
-  for (int ch = 0; ch < 3; ++ch) {
-    const double ml = median_of(lc[ch], valid), mr = median_of(rc[ch], valid);
-    cv::Mat dl, dr;
-    cv::absdiff(lc[ch], cv::Scalar(ml), dl);
-    cv::absdiff(rc[ch], cv::Scalar(mr), dr);
-    const double sl = median_of(dl, valid), sr = median_of(dr, valid);
-    const double a = sr > 1e-6 ? sl / sr : 1.0;
-    cv::Mat rn = rc[ch] * a + (ml - a * mr), d;
-    cv::absdiff(lc[ch], rn, d);
-    diff += d / 3.0;
+  // MADs of the two images over the valid area (robust to the off-plane part). The channels are
+  // 8-bit, so medians and MADs come exactly from 256-bin histograms (O(N), no sorting).
+  cv::Mat left_r = left_bgr(rf);
+  if (t > 1) {
+    cv::Mat sub(r.size(), CV_8UC3);
+    for (int y = 0; y < r.height; ++y) {
+      const cv::Vec3b* src = left_r.ptr<cv::Vec3b>(t * y);
+      cv::Vec3b* dst = sub.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < r.width; ++x) dst[x] = src[t * x];
+    }
+    left_r = sub;
   }
-  diff.setTo(0, valid == 0);
-  if (options.smoothing_px > 0) cv::GaussianBlur(diff, diff, cv::Size(0, 0), options.smoothing_px);
-  diff.copyTo(res.difference(r));
+  std::array<std::vector<int>, 3> hl, hr;
+  for (int ch = 0; ch < 3; ++ch) {
+    hl[ch].assign(256, 0);
+    hr[ch].assign(256, 0);
+  }
+  long n_valid = 0;
+  for (int y = 0; y < r.height; ++y) {
+    const unsigned char* pl = left_r.ptr<unsigned char>(y);
+    const unsigned char* pr = warped.ptr<unsigned char>(y);
+    const unsigned char* m = valid.ptr<unsigned char>(y);
+    for (int x = 0; x < r.width; ++x) {
+      if (!m[x]) continue;
+      ++n_valid;
+      for (int ch = 0; ch < 3; ++ch) {
+        ++hl[ch][pl[3 * x + ch]];
+        ++hr[ch][pr[3 * x + ch]];
+      }
+    }
+  }
+  std::array<float, 3> gain{1, 1, 1}, bias{0, 0, 0};
+  for (int ch = 0; ch < 3; ++ch) {
+    const int ml = histogram_median(hl[ch], n_valid), mr = histogram_median(hr[ch], n_valid);
+    std::vector<int> dl(256, 0), dr(256, 0);  // histograms of |x − median|
+    for (int k = 0; k < 256; ++k) {
+      dl[std::abs(k - ml)] += hl[ch][k];
+      dr[std::abs(k - mr)] += hr[ch][k];
+    }
+    const double sl = histogram_median(dl, n_valid), sr = histogram_median(dr, n_valid);
+    const double a = sr > 1e-6 ? sl / sr : 1.0;
+    gain[ch] = static_cast<float>(a);
+    bias[ch] = static_cast<float>(ml - a * mr);
+  }
+  cv::Mat diff(r.size(), CV_32F);
+  for (int y = 0; y < r.height; ++y) {
+    const unsigned char* pl = left_r.ptr<unsigned char>(y);
+    const unsigned char* pr = warped.ptr<unsigned char>(y);
+    const unsigned char* m = valid.ptr<unsigned char>(y);
+    float* d = diff.ptr<float>(y);
+    for (int x = 0; x < r.width; ++x) {  // branch-free (vectorisable); invalid pixels → 0
+      const float s = std::abs(pl[3 * x] - (gain[0] * pr[3 * x] + bias[0])) +
+                      std::abs(pl[3 * x + 1] - (gain[1] * pr[3 * x + 1] + bias[1])) +
+                      std::abs(pl[3 * x + 2] - (gain[2] * pr[3 * x + 2] + bias[2]));
+      d[x] = m[x] ? s * (1.0f / 3.0f) : 0.0f;
+    }
+  }
+  if (options.smoothing_px > 0) cv::GaussianBlur(diff, diff, cv::Size(0, 0), options.smoothing_px / t);
+  diff.copyTo(res.difference(out_r));
   // Most pixels of a region agree with the floor warp (on the floor, or inside uniform paint whose
-  // displaced copy has the same colour), so the median difference is the noise level.
-  const double med = median_of(diff, valid);
+  // displaced copy has the same colour), so the median difference is the noise level. Median
+  // from a histogram of 1/64 grey-level bins (the threshold needs nothing finer).
+  constexpr int kBinsPerLevel = 64;
+  std::vector<int> hd(256 * kBinsPerLevel + 1, 0);
+  for (int y = 0; y < r.height; ++y) {
+    const float* d = diff.ptr<float>(y);
+    const unsigned char* m = valid.ptr<unsigned char>(y);
+    for (int x = 0; x < r.width; ++x)
+      if (m[x]) ++hd[static_cast<std::size_t>(std::clamp(static_cast<int>(d[x] * kBinsPerLevel), 0, 256 * kBinsPerLevel))];
+  }
+  const double med = (histogram_median(hd, n_valid) + 0.5) / kBinsPerLevel;
   res.threshold = std::max(options.min_threshold, options.threshold_factor * med);
   cv::Mat mask = (diff > res.threshold) & valid;
+  const int close_px = t == 1 ? options.close_px : std::max(3, (options.close_px / t) | 1);
   if (options.close_px > 1) {
-    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(options.close_px, options.close_px));
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(close_px, close_px));
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
-    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+    if (t == 1)
+      cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   }
-  mask.copyTo(res.mask(r));
+  mask.copyTo(res.mask(out_r));
+  if (!options.find_regions) return res;
 
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
   const Eigen::Vector3d foot = -rig.ground->d_m * rig.ground->normal_left;
   for (int l = 1; l < n; ++l) {
     const int area = stats.at<int>(l, cv::CC_STAT_AREA);
@@ -129,7 +190,10 @@ cv::Mat draw_off_plane_overlay(const cv::Mat& left_bgr, const OffPlaneResult& re
   cv::Mat tint(out.size(), CV_8UC3, cv::Scalar(0, 0, 255));
   cv::Mat blended;
   cv::addWeighted(out, 0.6, tint, 0.4, 0, blended);
-  blended.copyTo(out, result.mask);
+  if (result.mask.size() == out.size())
+    blended.copyTo(out, result.mask);
+  else if (result.mask.size() == result.region.size())  // region-sized result (full_size_outputs = false)
+    blended(result.region).copyTo(out(result.region), result.mask);
   for (const auto& r : result.regions) {
     cv::rectangle(out, r.bbox_px, cv::Scalar(0, 255, 255), 2);
     char buf[64];

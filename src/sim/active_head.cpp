@@ -48,8 +48,9 @@ Eigen::Isometry3d ActiveHead::T_world_camera(robot::HeadCamera which) const {
   const bool right = which == robot::HeadCamera::right;
   const double tilt = pt.tilt_rad + (right ? config_.tilt_difference_rad : 0.0);
   const double roll = right ? config_.cyclotorsion_rad : 0.0;
+  const double pan = pt.pan_rad + (right ? config_.pan_difference_rad : 0.0);
   // R_head_camera = Rz(pan) · Ry(−tilt) · Rx(roll) · R_forward (body x forward → OpenCV axes).
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(pt.pan_rad, Eigen::Vector3d::UnitZ()) *
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ()) *
                              Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix() *

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "stereoguide/sim/procedural_texture.hpp"
 
 namespace stereoguide::sim::detail {
 
@@ -25,8 +24,10 @@ LocalFrame make_frame(const Eigen::Isometry3d& T_world_local, const Eigen::Vecto
 // box for t in [max_i t_i,near, min_i t_i,far] with t_i = (lo_i − o_i)/d_i, (hi_i − o_i)/d_i.
 // Returns the entry distance and the entry face's outward normal (±e_axis). A ray starting inside
 // the box is not reported (the simulator never puts a camera inside a solid).
-bool slab_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
-                const Eigen::Vector3d& hi, double t_max, double& t_hit, Eigen::Vector3d& n) {
+// inv_d holds 1/d_i (computed once per ray and primitive, shared by a staircase's blocks).
+bool slab_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& inv_d,
+                const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double t_max, double& t_hit,
+                Eigen::Vector3d& n) {
   double t0 = -kInf, t1 = kInf;
   int axis = -1;
   double sign = 0;
@@ -35,7 +36,7 @@ bool slab_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen:
       if (o[i] < lo[i] || o[i] > hi[i]) return false;
       continue;
     }
-    const double inv = 1.0 / d[i];
+    const double inv = inv_d[i];
     double ta = (lo[i] - o[i]) * inv, tb = (hi[i] - o[i]) * inv;
     double s = -1;  // entering through lo (normal −e_i) when d_i > 0
     if (ta > tb) {
@@ -55,6 +56,31 @@ bool slab_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen:
   n = Eigen::Vector3d::Zero();
   n[axis] = sign;
   return true;
+}
+
+// 1/d_i for the slab tests (0 where d_i = 0: those axes are handled by a containment test).
+inline Eigen::Vector3d inverse_direction(const Eigen::Vector3d& d) {
+  return {d.x() != 0.0 ? 1.0 / d.x() : 0.0, d.y() != 0.0 ? 1.0 / d.y() : 0.0, d.z() != 0.0 ? 1.0 / d.z() : 0.0};
+}
+
+// Can the ray enter the box [lo, hi] at some t in (kEps, t_max)? The same slab arithmetic as
+// slab_entry, so for a box inside [lo, hi] a miss here implies a miss there (rounding is monotonic):
+// a staircase tests its bounding box once before its blocks.
+bool slab_overlaps(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& inv_d,
+                   const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double t_max) {
+  double t0 = -kInf, t1 = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0.0) {
+      if (o[i] < lo[i] || o[i] > hi[i]) return false;
+      continue;
+    }
+    double ta = (lo[i] - o[i]) * inv_d[i], tb = (hi[i] - o[i]) * inv_d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return t1 > kEps && t0 < t_max;
 }
 
 // The parameter interval where the 2-D line o + s d lies inside the rounded rectangle
@@ -130,11 +156,10 @@ bool rounded_rect_interval(const Eigen::Vector2d& o, const Eigen::Vector2d& d, d
   return s0 < s1;
 }
 
-// Ray–sphere: |o + t d − c|² = r² with |d| = 1 → t = −b ∓ √(b² − (|o−c|² − r²)), b = d·(o − c).
-bool sphere_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c, double r,
-                  double t_max, double& t_hit) {
-  const Eigen::Vector3d oc = o - c;
-  const double b = d.dot(oc), cc = oc.squaredNorm() - r * r;
+// Ray–sphere: |o + t d − c|² = r² with |d| = 1 → t = −b ∓ √(b² − (|o−c|² − r²)), b = d·(o − c);
+// oc = o − c and cc = |o−c|² − r² depend on the origin only and are computed once per scene.
+bool sphere_entry(const Eigen::Vector3d& d, const Eigen::Vector3d& oc, double cc, double t_max, double& t_hit) {
+  const double b = d.dot(oc);
   const double disc = b * b - cc;
   if (!(disc >= 0)) return false;
   const double t = -b - std::sqrt(disc);
@@ -169,6 +194,10 @@ constexpr double kBoardWhite = 0.92, kBoardBlack = 0.06, kBoardBack = 0.45;
 PreparedScene::PreparedScene(const Scene& scene, const Eigen::Vector3d& origin_world)
     : scene_(scene), origin_world_(origin_world) {
   light_world_ = scene.lighting.direction_to_light_world.normalized();
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::Vector3d n = side == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+    floor_light_[side] = scene.lighting.ambient + scene.lighting.diffuse * std::max(0.0, n.dot(light_world_));
+  }
   if (scene.wall) {
     const Eigen::Vector3d n = scene.wall->normal_world.normalized();
     Eigen::Vector3d e1 = n.cross(Eigen::Vector3d::UnitZ());
@@ -178,6 +207,15 @@ PreparedScene::PreparedScene(const Scene& scene, const Eigen::Vector3d& origin_w
     R_wall_world_.row(0) = e1.transpose();
     R_wall_world_.row(1) = e2.transpose();
     R_wall_world_.row(2) = n.transpose();
+  }
+  if (scene.wall) {
+    wall_normal_world_ = R_wall_world_.row(2).transpose();
+    wall_numerator_ = scene.wall->offset_m - wall_normal_world_.dot(origin_world);
+  }
+  for (const Sphere& s : scene.spheres) {
+    const Eigen::Vector3d oc = origin_world - s.center_world;
+    sphere_oc_.push_back(oc);
+    sphere_cc_.push_back(oc.squaredNorm() - s.radius_m * s.radius_m);
   }
   auto bound = [&](const Eigen::Vector3d& c, double r) {
     return Bound{c, r * r, (origin_world - c).squaredNorm() <= r * r};
@@ -206,9 +244,21 @@ PreparedScene::PreparedScene(const Scene& scene, const Eigen::Vector3d& origin_w
     const double r = 0.5 * std::hypot(x1 - x0, y1 - y0);
     board_bounds_.push_back(bound(b.T_world_board * c_local, r * (1 + 1e-9)));
   }
+  object_bounds_ = box_bounds_;
+  object_bounds_.insert(object_bounds_.end(), stair_bounds_.begin(), stair_bounds_.end());
+  for (const Sphere& s : scene.spheres) object_bounds_.push_back(bound(s.center_world, s.radius_m * (1 + 1e-9)));
+  object_bounds_.insert(object_bounds_.end(), plate_bounds_.begin(), plate_bounds_.end());
+  object_bounds_.insert(object_bounds_.end(), board_bounds_.begin(), board_bounds_.end());
 }
 
 std::optional<Intersection> PreparedScene::intersect(const Eigen::Vector3d& d, double t_max) const {
+  const NearestHit h = nearest(d, t_max);
+  if (h.index < 0) return std::nullopt;
+  return Intersection{h.t, h.kind, h.index, h.n_local, local_point(h.kind, h.index, h.t, d)};
+}
+
+PreparedScene::NearestHit PreparedScene::nearest(const Eigen::Vector3d& d, double t_max,
+                                                 const std::uint8_t* active) const {
   const Eigen::Vector3d& o = origin_world_;
   double t_best = t_max;
   // Candidates only record (t, primitive, normal); the hit point in the primitive's frame is
@@ -230,14 +280,20 @@ std::optional<Intersection> PreparedScene::intersect(const Eigen::Vector3d& d, d
   }
   // Wall n·p = offset: t = (offset − n·o) / (n·d).
   if (scene_.wall) {
-    const Eigen::Vector3d n = R_wall_world_.row(2).transpose();
-    const double nd = n.dot(d);
+    const double nd = wall_normal_world_.dot(d);
     if (nd != 0.0) {
-      const double t = (scene_.wall->offset_m - n.dot(o)) / nd;
+      const double t = wall_numerator_ / nd;
       if (t > kEps && t < t_best) take(t, PrimitiveKind::wall, 0, Eigen::Vector3d::UnitZ());
     }
   }
+  // `active` (culling of a batch of rays, see shade_batch) skips objects none of them can reach.
+  const std::uint8_t* const box_active = active;
+  const std::uint8_t* const stair_active = active ? box_active + boxes_.size() : nullptr;
+  const std::uint8_t* const sphere_active = active ? stair_active + stairs_.size() : nullptr;
+  const std::uint8_t* const plate_active = active ? sphere_active + scene_.spheres.size() : nullptr;
+  const std::uint8_t* const board_active = active ? plate_active + plates_.size() : nullptr;
   for (std::size_t i = 0; i < boxes_.size(); ++i) {
+    if (box_active && !box_active[i]) continue;
     const Bound& b = box_bounds_[i];
     if (!may_hit(o, d, b.center_world, b.radius_sq, b.origin_inside, t_best)) continue;
     const LocalFrame& f = boxes_[i];
@@ -245,36 +301,43 @@ std::optional<Intersection> PreparedScene::intersect(const Eigen::Vector3d& d, d
     const Eigen::Vector3d half = 0.5 * scene_.boxes[i].size_m;
     double t = 0;
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    if (slab_entry(f.origin_local, dl, -half, half, t_best, t, n))
+    if (slab_entry(f.origin_local, dl, inverse_direction(dl), -half, half, t_best, t, n))
       take(t, PrimitiveKind::box, static_cast<int>(i), n);
   }
   // Staircase: the union of the step blocks x ∈ [i·tread, depth], |y| ≤ w/2, z ∈ [i·rise, (i+1)·rise]
   // (scene.hpp); they do not overlap, so the nearest block entry is the staircase's entry.
   for (std::size_t i = 0; i < stairs_.size(); ++i) {
+    if (stair_active && !stair_active[i]) continue;
     const Bound& b = stair_bounds_[i];
     if (!may_hit(o, d, b.center_world, b.radius_sq, b.origin_inside, t_best)) continue;
     const LocalFrame& f = stairs_[i];
     const Staircase& s = scene_.stairs[i];
     const Eigen::Vector3d dl = f.R_local_world * d;
+    const Eigen::Vector3d inv = inverse_direction(dl);
     const double depth = stair_extent(s).x();
+    if (!slab_overlaps(f.origin_local, dl, inv, Eigen::Vector3d(0, -0.5 * s.width_m, 0),
+                       Eigen::Vector3d(depth, 0.5 * s.width_m, s.steps * s.rise_m), t_best))
+      continue;
     for (int k = 0; k < s.steps; ++k) {
       const Eigen::Vector3d lo(k * s.tread_m, -0.5 * s.width_m, k * s.rise_m);
       const Eigen::Vector3d hi(depth, 0.5 * s.width_m, (k + 1) * s.rise_m);
       double t = 0;
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
-      if (slab_entry(f.origin_local, dl, lo, hi, t_best, t, n))
+      if (slab_entry(f.origin_local, dl, inv, lo, hi, t_best, t, n))
         take(t, PrimitiveKind::stair, static_cast<int>(i), n);
     }
   }
   for (std::size_t i = 0; i < scene_.spheres.size(); ++i) {
+    if (sphere_active && !sphere_active[i]) continue;
     const Sphere& s = scene_.spheres[i];
     double t = 0;
-    if (sphere_entry(o, d, s.center_world, s.radius_m, t_best, t)) {
+    if (sphere_entry(d, sphere_oc_[i], sphere_cc_[i], t_best, t)) {
       take(t, PrimitiveKind::sphere, static_cast<int>(i), (o + t * d - s.center_world) / s.radius_m);
     }
   }
   // Plate: the rounded rectangle [0, w] × [0, h] (corner radius r) extruded over z ∈ [−thickness, 0].
   for (std::size_t i = 0; i < plates_.size(); ++i) {
+    if (plate_active && !plate_active[i]) continue;
     const Bound& b = plate_bounds_[i];
     if (!may_hit(o, d, b.center_world, b.radius_sq, b.origin_inside, t_best)) continue;
     const LocalFrame& f = plates_[i];
@@ -314,6 +377,7 @@ std::optional<Intersection> PreparedScene::intersect(const Eigen::Vector3d& d, d
   }
   // Chessboard: the plane z = 0 of the board frame within the board's outline.
   for (std::size_t i = 0; i < chessboards_.size(); ++i) {
+    if (board_active && !board_active[i]) continue;
     const Bound& b = board_bounds_[i];
     if (!may_hit(o, d, b.center_world, b.radius_sq, b.origin_inside, t_best)) continue;
     const LocalFrame& f = chessboards_[i];
@@ -328,8 +392,7 @@ std::optional<Intersection> PreparedScene::intersect(const Eigen::Vector3d& d, d
     if (pl.x() < x0 || pl.x() > x1 || pl.y() < y0 || pl.y() > y1) continue;
     take(t, PrimitiveKind::chessboard, static_cast<int>(i), Eigen::Vector3d(0, 0, -1));
   }
-  if (best_index < 0) return std::nullopt;
-  return Intersection{t_best, best_kind, best_index, best_n, local_point(best_kind, best_index, t_best, d)};
+  return NearestHit{t_best, best_kind, best_index, best_n};
 }
 
 Eigen::Vector3d PreparedScene::local_point(PrimitiveKind kind, int index, double t, const Eigen::Vector3d& d) const {
@@ -362,31 +425,31 @@ Eigen::Vector3d PreparedScene::local_point(PrimitiveKind kind, int index, double
 }
 
 void PreparedScene::describe(const Intersection& x, const Eigen::Vector3d& d, Eigen::Vector3d& normal_world,
-                             Eigen::Vector3d& albedo) const {
+                             Eigen::Vector3d& albedo, ShadeCache* cache) const {
   switch (x.kind) {
     case PrimitiveKind::floor:
       normal_world = Eigen::Vector3d::UnitZ();
-      albedo = textured_albedo(scene_.floor.material, x.p_local, x.n_local);
+      albedo = textured_albedo(scene_.floor.material, x.p_local, x.n_local, cache ? &cache->floor : nullptr);
       break;
     case PrimitiveKind::wall:
       normal_world = R_wall_world_.row(2).transpose();
-      albedo = textured_albedo(scene_.wall->material, x.p_local, x.n_local);
+      albedo = textured_albedo(scene_.wall->material, x.p_local, x.n_local, cache ? &cache->wall : nullptr);
       break;
     case PrimitiveKind::box:
       normal_world = boxes_[static_cast<std::size_t>(x.index)].R_world_local * x.n_local;
-      albedo = textured_albedo(scene_.boxes[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local);
+      albedo = textured_albedo(scene_.boxes[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
       break;
     case PrimitiveKind::stair:
       normal_world = stairs_[static_cast<std::size_t>(x.index)].R_world_local * x.n_local;
-      albedo = textured_albedo(scene_.stairs[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local);
+      albedo = textured_albedo(scene_.stairs[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
       break;
     case PrimitiveKind::sphere:
       normal_world = x.n_local;
-      albedo = textured_albedo(scene_.spheres[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local);
+      albedo = textured_albedo(scene_.spheres[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
       break;
     case PrimitiveKind::plate:
       normal_world = plates_[static_cast<std::size_t>(x.index)].R_world_local * x.n_local;
-      albedo = textured_albedo(scene_.plates[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local);
+      albedo = textured_albedo(scene_.plates[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
       break;
     case PrimitiveKind::chessboard: {
       const LocalFrame& f = chessboards_[static_cast<std::size_t>(x.index)];
@@ -407,13 +470,109 @@ void PreparedScene::describe(const Intersection& x, const Eigen::Vector3d& d, Ei
   if (normal_world.dot(d) > 0) normal_world = -normal_world;  // two-sided surfaces face the viewer
 }
 
-Eigen::Vector3d PreparedScene::shade(const Eigen::Vector3d& d) const {
+Eigen::Vector3d PreparedScene::shade(const Eigen::Vector3d& d, ShadeCache* cache) const {
   const auto x = intersect(d);
   if (!x) return scene_.background_rgb;
+  return shade_hit(*x, d, cache);
+}
+
+Eigen::Vector3d PreparedScene::shade_hit(const Intersection& x, const Eigen::Vector3d& d, ShadeCache* cache) const {
   Eigen::Vector3d n, albedo;
-  describe(*x, d, n, albedo);
+  describe(x, d, n, albedo, cache);
   const double lambert = std::max(0.0, n.dot(light_world_));
   return albedo * (scene_.lighting.ambient + scene_.lighting.diffuse * lambert);
+}
+
+void PreparedScene::shade_batch(const Eigen::Vector3d* d, std::size_t count, Eigen::Vector3d* rgb,
+                                ShadeCache& cache, const RayCone* cone) const {
+  // Culling: a ray within angle α of the cone axis a can reach a bounding sphere (centre c, radius
+  // r, seen from the origin at distance L > r under the half-angle β = asin(r/L)) only if the angle
+  // θ between a and c − o is at most α + β. The 1e-9 rad margin covers the rounding of the angles;
+  // a culled object is one every ray would miss, so the image is the same as without culling.
+  const std::uint8_t* active = nullptr;
+  bool any_object = !object_bounds_.empty();
+  if (cone && any_object) {
+    cache.active.assign(object_bounds_.size(), 1);
+    any_object = false;
+    for (std::size_t k = 0; k < object_bounds_.size(); ++k) {
+      const Bound& b = object_bounds_[k];
+      if (b.origin_inside) {
+        any_object = true;
+        continue;
+      }
+      const Eigen::Vector3d v = b.center_world - origin_world_;
+      const double L = v.norm(), r = std::sqrt(b.radius_sq);
+      const double theta = std::acos(std::clamp(cone->axis_world.dot(v) / L, -1.0, 1.0));
+      const double beta = std::asin(std::min(1.0, r / L));
+      const bool reach = theta <= cone->half_angle_rad + beta + 1e-9;
+      cache.active[k] = reach ? 1 : 0;
+      any_object = any_object || reach;
+    }
+    active = cache.active.data();
+  }
+  cache.hits.resize(count);
+  cache.floor_samples.clear();
+  if (!any_object) {
+    // Floor and wall only: nearest() inlined for them (the same arithmetic and comparisons).
+    const bool floor_on = scene_.floor.enabled, wall_on = scene_.wall.has_value();
+    const double oz = origin_world_.z();
+    for (std::size_t i = 0; i < count; ++i) {
+      NearestHit h;
+      double t_best = 1e30;
+      if (floor_on && d[i].z() != 0.0) {
+        const double t = -oz / d[i].z();
+        if (t > kEps && t < t_best) {
+          t_best = t;
+          h.index = 0;
+        }
+      }
+      if (wall_on) {
+        const double nd = wall_normal_world_.dot(d[i]);
+        if (nd != 0.0) {
+          const double t = wall_numerator_ / nd;
+          if (t > kEps && t < t_best) {
+            t_best = t;
+            h.index = 0;
+            h.kind = PrimitiveKind::wall;
+          }
+        }
+      }
+      h.t = t_best;
+      h.n_local = Eigen::Vector3d::UnitZ();
+      cache.hits[i] = h;
+      if (h.index < 0) {
+        rgb[i] = scene_.background_rgb;
+      } else if (h.kind == PrimitiveKind::floor) {
+        cache.floor_samples.push_back(static_cast<std::uint32_t>(i));
+      } else {
+        const Intersection x{h.t, h.kind, h.index, h.n_local, local_point(h.kind, h.index, h.t, d[i])};
+        rgb[i] = shade_hit(x, d[i], &cache);
+      }
+    }
+  } else {
+    for (std::size_t i = 0; i < count; ++i) {
+      const NearestHit h = nearest(d[i], 1e30, active);
+      cache.hits[i] = h;
+      if (h.index < 0) {
+        rgb[i] = scene_.background_rgb;
+      } else if (h.kind == PrimitiveKind::floor) {
+        cache.floor_samples.push_back(static_cast<std::uint32_t>(i));
+      } else {
+        const Intersection x{h.t, h.kind, h.index, h.n_local, local_point(h.kind, h.index, h.t, d[i])};
+        rgb[i] = shade_hit(x, d[i], &cache);
+      }
+    }
+  }
+  // Floor hits in a tight loop of their own (the renderer's bulk): the same arithmetic as
+  // describe() + shade_hit() for the floor, whose normal is +z turned toward the viewer, so the
+  // Lambert term takes one of two precomputed values.
+  const Material& m = scene_.floor.material;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (const std::uint32_t i : cache.floor_samples) {
+    const Eigen::Vector3d p = origin_world_ + cache.hits[i].t * d[i];
+    const Eigen::Vector3d albedo = textured_albedo(m, p, up, &cache.floor);
+    rgb[i] = albedo * floor_light_[d[i].z() > 0 ? 1 : 0];
+  }
 }
 
 std::optional<RayHit> PreparedScene::hit(const Eigen::Vector3d& d) const {
@@ -422,7 +581,7 @@ std::optional<RayHit> PreparedScene::hit(const Eigen::Vector3d& d) const {
   RayHit h;
   h.distance_m = x->t;
   h.point_world = origin_world_ + x->t * d;
-  describe(*x, d, h.normal_world, h.albedo_rgb);
+  describe(*x, d, h.normal_world, h.albedo_rgb, nullptr);
   return h;
 }
 

@@ -1,5 +1,7 @@
 #include "ray_table.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <list>
 #include <mutex>
@@ -26,7 +28,38 @@ CameraKey key_of(const BrownCamera& c, int n) {
 }
 
 std::size_t bytes_of(const RayTable& t) {
-  return t.direction_camera.size() * (sizeof(Eigen::Vector3f) + 1);
+  return t.direction_camera.size() * (sizeof(Eigen::Vector3f) + 1) + t.cones.size() * sizeof(RayTable::Cone);
+}
+
+// The cones of a table's row segments: axis = normalised sum of the rays (as the renderer reads
+// them: float to double), half-angle = acos of the smallest cosine to it, plus a margin for acos's
+// rounding.
+void compute_cones(RayTable& table) {
+  const int n = table.supersample, nn = n * n, w = table.region.width;
+  table.cones_per_row = (w + RayTable::kConeWidth - 1) / RayTable::kConeWidth;
+  table.cones.assign(static_cast<std::size_t>(table.cones_per_row) * static_cast<std::size_t>(table.region.height), {});
+  for (int v = 0; v < table.region.height; ++v) {
+    for (int c = 0; c < table.cones_per_row; ++c) {
+      const int u0 = c * RayTable::kConeWidth, u1 = std::min(w, u0 + RayTable::kConeWidth);
+      const std::size_t k0 = (static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u0)) *
+                             static_cast<std::size_t>(nn);
+      const std::size_t k1 = k0 + static_cast<std::size_t>(u1 - u0) * static_cast<std::size_t>(nn);
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (std::size_t k = k0; k < k1; ++k)
+        if (table.valid[k]) sum += table.direction_camera[k].cast<double>();
+      RayTable::Cone& cone = table.cones[static_cast<std::size_t>(v) * static_cast<std::size_t>(table.cones_per_row) +
+                                         static_cast<std::size_t>(c)];
+      if (!(sum.norm() > 0)) continue;
+      cone.axis_camera = sum.normalized();
+      double min_cos = 1.0;
+      for (std::size_t k = k0; k < k1; ++k) {
+        if (!table.valid[k]) continue;
+        const Eigen::Vector3d d = table.direction_camera[k].cast<double>();
+        min_cos = std::min(min_cos, cone.axis_camera.dot(d) / d.norm());
+      }
+      cone.half_angle_rad = std::acos(std::clamp(min_cos, -1.0, 1.0)) + 1e-9;
+    }
+  }
 }
 
 // Budget for all cached tables; one 640×480 table at 2×2 takes 15 MB.
@@ -69,6 +102,7 @@ std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int
       }
     }
   }
+  compute_cones(*table);
   return table;
 }
 

@@ -22,6 +22,16 @@ struct RayTable {
   // image of a real lens); such samples see the background.
   std::vector<Eigen::Vector3f> direction_camera;
   std::vector<std::uint8_t> valid;
+  // For culling (PreparedScene::shade_batch): each row of the region in segments of
+  // kConeWidth pixels (the last one shorter), the cone that holds the segment's valid rays: unit
+  // axis and the largest angle to it, in the camera frame (half_angle_rad < 0: no valid ray).
+  static constexpr int kConeWidth = 16;
+  struct Cone {
+    Eigen::Vector3d axis_camera = Eigen::Vector3d::UnitZ();
+    double half_angle_rad = -1;
+  };
+  int cones_per_row = 0;
+  std::vector<Cone> cones;
 };
 
 // Sample s = (i, j), i, j ∈ [0, n): offset ((j n + i + ½)/n² − ½, (i n + j + ½)/n² − ½) from the

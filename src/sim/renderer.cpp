@@ -39,24 +39,54 @@ cv::Mat render_region(const Scene& scene, const BrownCamera& camera, const Eigen
   const double inv_nn = 255.0 / nn;
   const Eigen::Vector3d background = scene.background_rgb;
   cv::Mat out(region.size(), CV_32FC3);
+  detail::ShadeCache cache;
+  // Batches of rays: one segment of a table row (RayTable::kConeWidth pixels) at a time, its rays
+  // in the world frame shaded together (objects outside the segment's cone are not tested), then
+  // averaged per pixel in sample order (so the sums are the ones of one ray at a time).
+  const int seg = detail::RayTable::kConeWidth;
+  const std::size_t max_samples = static_cast<std::size_t>(seg) * static_cast<std::size_t>(nn);
+  std::vector<Eigen::Vector3d> directions(max_samples), rgb(max_samples), segment_rgb(max_samples);
+  std::vector<std::uint32_t> traced;
+  traced.reserve(max_samples);
+  const int tx0 = table->region.x;
   for (int v = region.y; v < region.y + region.height; ++v) {
     auto* row = out.ptr<cv::Vec3f>(v - region.y);
-    for (int u = region.x; u < region.x + region.width; ++u) {
-      const std::size_t base =
-          (static_cast<std::size_t>(v - table->region.y) * static_cast<std::size_t>(table->region.width) +
-           static_cast<std::size_t>(u - table->region.x)) *
+    const int tv = v - table->region.y;
+    for (int u0 = region.x; u0 < region.x + region.width;) {
+      const int c = (u0 - tx0) / seg;
+      const int u1 = std::min(region.x + region.width, tx0 + (c + 1) * seg);
+      const std::size_t first =
+          (static_cast<std::size_t>(tv) * static_cast<std::size_t>(table->region.width) + static_cast<std::size_t>(u0 - tx0)) *
           static_cast<std::size_t>(nn);
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (int s = 0; s < nn; ++s) {
-        if (!table->valid[base + static_cast<std::size_t>(s)]) {
-          sum += background;
-          continue;
+      const std::size_t samples = static_cast<std::size_t>(u1 - u0) * static_cast<std::size_t>(nn);
+      const detail::RayTable::Cone& cone_camera =
+          table->cones[static_cast<std::size_t>(tv) * static_cast<std::size_t>(table->cones_per_row) + static_cast<std::size_t>(c)];
+      // Gathered sample-major (every pixel's sample 0, then sample 1, …): consecutive rays then
+      // run along one sub-row, so they mostly share the texture cell of the previous ray.
+      traced.clear();
+      const std::size_t pixels = static_cast<std::size_t>(u1 - u0);
+      for (std::size_t s = 0; s < static_cast<std::size_t>(nn); ++s) {
+        for (std::size_t p = 0; p < pixels; ++p) {
+          const std::size_t k = p * static_cast<std::size_t>(nn) + s;
+          if (!table->valid[first + k]) continue;
+          directions[traced.size()] = R * table->direction_camera[first + k].cast<double>();
+          traced.push_back(static_cast<std::uint32_t>(k));
         }
-        const Eigen::Vector3d d = R * table->direction_camera[base + static_cast<std::size_t>(s)].cast<double>();
-        sum += prepared.shade(d);
       }
-      row[u - region.x] = cv::Vec3f(static_cast<float>(sum.z() * inv_nn), static_cast<float>(sum.y() * inv_nn),
-                                    static_cast<float>(sum.x() * inv_nn));
+      if (!traced.empty()) {
+        const detail::RayCone cone{R * cone_camera.axis_camera, cone_camera.half_angle_rad};
+        prepared.shade_batch(directions.data(), traced.size(), rgb.data(), cache, &cone);
+      }
+      if (traced.size() < samples) std::fill(segment_rgb.begin(), segment_rgb.begin() + static_cast<std::ptrdiff_t>(samples), background);
+      for (std::size_t j = 0; j < traced.size(); ++j) segment_rgb[traced[j]] = rgb[j];
+      for (int u = u0; u < u1; ++u) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        const std::size_t base = static_cast<std::size_t>(u - u0) * static_cast<std::size_t>(nn);
+        for (int s = 0; s < nn; ++s) sum += segment_rgb[base + static_cast<std::size_t>(s)];
+        row[u - region.x] = cv::Vec3f(static_cast<float>(sum.z() * inv_nn), static_cast<float>(sum.y() * inv_nn),
+                                      static_cast<float>(sum.x() * inv_nn));
+      }
+      u0 = u1;
     }
   }
   return out;

@@ -63,20 +63,72 @@ std::optional<double> height_on_riser(const StereoRig& rig, const Eigen::Vector3
   return sum / k;
 }
 
-double mask_fraction_along(const cv::Mat& mask, const BrownCamera& cam, const features::RefinedLine& line,
-                           double offset_px) {
+// Fraction of samples along a line (ideal pixels), offset along its normal, that fall on the mask.
+// `mask` covers the image rectangle `mask_rect` (a region-sized mask); samples outside it count
+// as off the mask when inside the image, and are skipped outside the image.
+double mask_fraction_along(const cv::Mat& mask, const cv::Rect& mask_rect, const BrownCamera& cam,
+                           const features::RefinedLine& line, double offset_px) {
   int hit = 0, n = 0;
   const int samples = 24;
   for (int s = 1; s < samples; ++s) {
     const double t = line.t_min + (line.t_max - line.t_min) * s / samples;
     const Eigen::Vector2d q = to_distorted(cam, line.point_at(t) + offset_px * line.normal);
     const int u = static_cast<int>(std::lround(q.x())), v = static_cast<int>(std::lround(q.y()));
-    if (u < 0 || v < 0 || u >= mask.cols || v >= mask.rows) continue;
+    if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
     ++n;
-    hit += mask.at<unsigned char>(v, u) != 0;
+    const int x = u - mask_rect.x, y = v - mask_rect.y;
+    hit += x >= 0 && y >= 0 && x < mask.cols && y < mask.rows && mask.at<unsigned char>(y, x) != 0;
   }
   return n ? static_cast<double>(hit) / n : 0.0;
 }
+
+// Ideal pixels of distorted left-image pixels inside a region, fast: exact undistortion at grid
+// nodes `step` px apart, bilinear interpolation between them (error ≈ step²/8 · |∂²q_ideal/∂q²|,
+// ~0.1–0.2 px at 32 px on the humanoid lenses), then one Newton step on distort(x) = x_d, which
+// squares the (normalised) error: below 1e-4 px. Points whose cell has an undefined node, or whose
+// interpolated start is far off, fall back to the exact iterative undistortion.
+class RegionUndistorter {
+ public:
+  RegionUndistorter(const BrownCamera& cam, const cv::Rect& region, int step = 32) : cam_(cam), region_(region), step_(step) {
+    nx_ = region.width / step + 2;
+    ny_ = region.height / step + 2;
+    nodes_.resize(static_cast<std::size_t>(nx_ * ny_));
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i)
+        nodes_[static_cast<std::size_t>(j * nx_ + i)] =
+            cam.undistort(cam.pixel_to_normalized({region.x + i * step, region.y + j * step}));
+  }
+
+  std::optional<Eigen::Vector2d> ideal_px(const Eigen::Vector2d& q_px) const {
+    const Eigen::Vector2d xd = cam_.pixel_to_normalized(q_px);
+    const double gx = (q_px.x() - region_.x) / step_, gy = (q_px.y() - region_.y) / step_;
+    const int i = static_cast<int>(std::floor(gx)), j = static_cast<int>(std::floor(gy));
+    if (i >= 0 && j >= 0 && i + 1 < nx_ && j + 1 < ny_) {
+      const auto& n00 = nodes_[static_cast<std::size_t>(j * nx_ + i)];
+      const auto& n10 = nodes_[static_cast<std::size_t>(j * nx_ + i + 1)];
+      const auto& n01 = nodes_[static_cast<std::size_t>((j + 1) * nx_ + i)];
+      const auto& n11 = nodes_[static_cast<std::size_t>((j + 1) * nx_ + i + 1)];
+      if (n00 && n10 && n01 && n11) {
+        const double a = gx - i, b = gy - j;
+        Eigen::Vector2d x = (1 - b) * ((1 - a) * *n00 + a * *n10) + b * ((1 - a) * *n01 + a * *n11);
+        Eigen::Matrix2d J;
+        const Eigen::Vector2d f = cam_.distort(x, &J) - xd;
+        if (f.norm() < 1e-3 && std::abs(J.determinant()) > 1e-12) {
+          x -= J.inverse() * f;
+          return cam_.normalized_to_pixel(x);
+        }
+      }
+    }
+    return to_ideal(cam_, q_px);
+  }
+
+ private:
+  const BrownCamera& cam_;
+  cv::Rect region_;
+  int step_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::optional<Eigen::Vector2d>> nodes_;
+};
 
 LineSegmentPx segment_px(const BrownCamera& cam, const features::RefinedLine& l) {
   return {to_distorted(cam, l.start()), to_distorted(cam, l.end())};
@@ -121,14 +173,49 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     return obs;
   };
 
-  // 1. Colour candidates.
+  // 1. Colour candidates. The largest blob is found on a 4× subsampled image (1/16 of the
+  // colour conversions), then the mask is recomputed at full resolution only around it.
   auto t0 = Clock::now();
-  cv::Mat hsv, mask;
-  cv::cvtColor(left_bgr, hsv, cv::COLOR_BGR2HSV);
-  cv::inRange(hsv, options.hsv_low, options.hsv_high, mask);
+  constexpr int kCoarse = 4;
+  const cv::Rect image_rect(0, 0, left_bgr.cols, left_bgr.rows);
+  auto colour_mask = [&](const cv::Mat& bgr) {
+    cv::Mat hsv, m;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, options.hsv_low, options.hsv_high, m);
+    return m;
+  };
+  cv::Rect search;
+  {
+    // Every kCoarse-th pixel (what INTER_NEAREST resizing picks, without its set-up cost).
+    cv::Mat small(left_bgr.rows / kCoarse, left_bgr.cols / kCoarse, CV_8UC3);
+    for (int y = 0; y < small.rows; ++y) {
+      const cv::Vec3b* src = left_bgr.ptr<cv::Vec3b>(kCoarse * y);
+      cv::Vec3b* dst = small.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < small.cols; ++x) dst[x] = src[kCoarse * x];
+    }
+    const cv::Mat m = colour_mask(small);
+    cv::Mat labels, stats, centroids;
+    const int n_cc = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
+    int best = -1;
+    for (int l = 1; l < n_cc; ++l)
+      if (kCoarse * kCoarse * stats.at<int>(l, cv::CC_STAT_AREA) >= options.min_blob_area_px &&
+          (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)))
+        best = l;
+    if (best < 0) {
+      obs.timing.colour_ms = ms_since(t0);
+      return not_found("no region of the stair colour");
+    }
+    const int pad = 2 * kCoarse;  // full-resolution pixels between the subsampled ones, and the opening
+    search = cv::Rect(kCoarse * stats.at<int>(best, cv::CC_STAT_LEFT) - pad,
+                      kCoarse * stats.at<int>(best, cv::CC_STAT_TOP) - pad,
+                      kCoarse * stats.at<int>(best, cv::CC_STAT_WIDTH) + 2 * pad,
+                      kCoarse * stats.at<int>(best, cv::CC_STAT_HEIGHT) + 2 * pad) &
+             image_rect;
+  }
+  cv::Mat mask = colour_mask(left_bgr(search));
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   cv::Mat labels, stats, centroids;
-  const int n_cc = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const int n_cc = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
   int best = -1;
   for (int l = 1; l < n_cc; ++l)
     if (stats.at<int>(l, cv::CC_STAT_AREA) >= options.min_blob_area_px &&
@@ -136,13 +223,24 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       best = l;
   obs.timing.colour_ms = ms_since(t0);
   if (best < 0) return not_found("no region of the stair colour");
-  const cv::Rect blob(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+  const cv::Rect blob(search.x + stats.at<int>(best, cv::CC_STAT_LEFT), search.y + stats.at<int>(best, cv::CC_STAT_TOP),
                       stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
-  const cv::Mat blob_mask = labels == best;
   const int margin = 8;
-  const cv::Rect roi = cv::Rect(blob.x - margin, blob.y - margin, blob.width + 2 * margin, blob.height + 2 * margin) &
-                       cv::Rect(0, 0, left_bgr.cols, left_bgr.rows);
+  const cv::Rect roi =
+      cv::Rect(blob.x - margin, blob.y - margin, blob.width + 2 * margin, blob.height + 2 * margin) & image_rect;
   obs.candidate_px = roi;
+  // The blob's mask over the candidate region (region-sized; the blob lies inside `search`).
+  cv::Mat blob_mask = cv::Mat::zeros(roi.size(), CV_8U);
+  {
+    const cv::Rect overlap = roi & search;
+    const cv::Mat lab = labels(overlap - search.tl());
+    cv::Mat dst = blob_mask(overlap - roi.tl());
+    for (int y = 0; y < overlap.height; ++y) {
+      const int* lr = lab.ptr<int>(y);
+      unsigned char* d = dst.ptr<unsigned char>(y);
+      for (int x = 0; x < overlap.width; ++x) d[x] = lr[x] == best ? 255 : 0;
+    }
+  }
 
   // 2. Off the floor plane (METHODS A3): a flat patch of the colour painted on the floor is no stair.
   if (options.require_off_plane) {
@@ -150,23 +248,59 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     obstacles::OffPlaneOptions oo;
     oo.region = roi;
     oo.min_area_px = 1;
+    oo.full_size_outputs = false;
+    oo.find_regions = false;
+    // Half resolution: the question is only whether the blob's outline is displaced, which a
+    // quarter of the pixels answers as well (stairs tests), at a quarter of the cost.
+    constexpr int kSub = 2;
+    oo.subsample = kSub;
     const auto off = obstacles::segment_off_plane(rig, left_bgr, right_bgr, oo);
     // Uniform paint shows parallax only where its outline is displaced, so count off-plane pixels
-    // in the blob dilated by a few pixels, relative to the blob's area.
+    // in the blob dilated by a few pixels, relative to the blob's area (both on the same grid).
+    cv::Mat blob_sub(off.mask.size(), CV_8U);
+    for (int y = 0; y < blob_sub.rows; ++y) {
+      const unsigned char* src = blob_mask.ptr<unsigned char>(kSub * y);
+      unsigned char* dst = blob_sub.ptr<unsigned char>(y);
+      for (int x = 0; x < blob_sub.cols; ++x) dst[x] = src[kSub * x];
+    }
     cv::Mat near_blob;
-    cv::dilate(blob_mask, near_blob, cv::getStructuringElement(cv::MORPH_RECT, {2 * margin + 1, 2 * margin + 1}));
+    const int m_sub = margin / kSub;
+    cv::dilate(blob_sub, near_blob, cv::getStructuringElement(cv::MORPH_RECT, {2 * m_sub + 1, 2 * m_sub + 1}));
     const double frac =
-        static_cast<double>(cv::countNonZero(off.mask & near_blob)) / std::max(1, cv::countNonZero(blob_mask));
+        static_cast<double>(cv::countNonZero(off.mask & near_blob)) / std::max(1, cv::countNonZero(blob_sub));
     obs.timing.off_plane_ms = ms_since(t0);
     if (frac < options.min_off_plane_fraction) return not_found("the colour region lies on the floor plane");
   }
 
   // 3. Colour-contrast image: projection on the chroma of (stair colour − surroundings colour).
   t0 = Clock::now();
-  cv::Mat ring;
-  cv::dilate(blob_mask, ring, cv::getStructuringElement(cv::MORPH_RECT, {9, 9}));
-  ring = ring & ~blob_mask;
-  const cv::Scalar c_in = cv::mean(left_bgr, blob_mask), c_out = cv::mean(left_bgr, ring);
+  const cv::Mat left_roi = left_bgr(roi);
+  cv::Mat dilated;
+  cv::dilate(blob_mask, dilated, cv::getStructuringElement(cv::MORPH_RECT, {9, 9}));
+  // Mean colour of the blob and of the ring around it (dilated − blob), in one pass.
+  cv::Scalar c_in, c_out;
+  {
+    std::array<long, 3> s_in{}, s_out{};
+    long n_in = 0, n_out = 0;
+    for (int y = 0; y < roi.height; ++y) {
+      const unsigned char* px = left_roi.ptr<unsigned char>(y);
+      const unsigned char* b = blob_mask.ptr<unsigned char>(y);
+      const unsigned char* d = dilated.ptr<unsigned char>(y);
+      for (int x = 0; x < roi.width; ++x) {
+        if (b[x]) {
+          ++n_in;
+          for (int ch = 0; ch < 3; ++ch) s_in[ch] += px[3 * x + ch];
+        } else if (d[x]) {
+          ++n_out;
+          for (int ch = 0; ch < 3; ++ch) s_out[ch] += px[3 * x + ch];
+        }
+      }
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+      c_in[ch] = n_in ? static_cast<double>(s_in[ch]) / static_cast<double>(n_in) : 0.0;
+      c_out[ch] = n_out ? static_cast<double>(s_out[ch]) / static_cast<double>(n_out) : 0.0;
+    }
+  }
   Eigen::Vector3d w(c_in[0] - c_out[0], c_in[1] - c_out[1], c_in[2] - c_out[2]);
   w -= Eigen::Vector3d::Constant(w.mean());  // remove the grey component: brightness texture of a grey floor → 0
   if (w.norm() < 1e-6) return not_found("the colour region has no chroma contrast");
@@ -174,20 +308,23 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   const double contrast = std::abs(w.normalized().dot(cin - cout));
   const double scale = 150.0 / std::max(contrast, 1.0);  // stair ↔ surroundings ≈ 150 grey levels
   const Eigen::Vector3d ws = w.normalized() * scale;
-  cv::Mat proj_f;
-  cv::Mat big_roi = left_bgr(roi);
-  cv::transform(big_roi, proj_f, cv::Matx13f(static_cast<float>(ws[0]), static_cast<float>(ws[1]), static_cast<float>(ws[2])));
   const double offset = 128.0 - ws.dot(0.5 * (cin + cout));
   cv::Mat proj_roi;
-  proj_f.convertTo(proj_roi, CV_8U, 1.0, offset);
-  cv::Mat proj = cv::Mat::zeros(left_bgr.size(), CV_8U);
-  proj_roi.copyTo(proj(roi));
-  const cv::Mat edges = features::canny_edges_in_region(proj, roi, options.edges);
-  const auto edge_pts = features::subpixel_edge_points(proj, edges, roi, options.edges);
+  cv::transform(left_roi, proj_roi,
+                cv::Matx14f(static_cast<float>(ws[0]), static_cast<float>(ws[1]), static_cast<float>(ws[2]),
+                            static_cast<float>(offset)));
+  proj_roi.convertTo(proj_roi, CV_8U);
+  // Edges of the region's crop only (smoothing and gradients replicate its border, so the crop's
+  // outline makes no edge).
+  const cv::Rect crop(0, 0, roi.width, roi.height);
+  const auto edge_pts = features::canny_subpixel_edge_points(proj_roi, crop, options.edges);
   std::vector<Eigen::Vector2d> pts, grads;
   pts.reserve(edge_pts.size());
+  grads.reserve(edge_pts.size());
+  const Eigen::Vector2d roi_origin(roi.x, roi.y);
+  const RegionUndistorter undistorter(rig.left, roi);
   for (const auto& e : edge_pts) {
-    const auto qi = to_ideal(rig.left, e.q_px);
+    const auto qi = undistorter.ideal_px(e.q_px + roi_origin);
     if (!qi) continue;
     pts.push_back(*qi);
     grads.push_back(e.gradient_dir);
@@ -197,19 +334,41 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
 
   // 4. Hough + enhanced peaks; families.
   t0 = Clock::now();
-  double rho_max = 1.0;  // the accumulator only needs to span the points' |ρ| ≤ |q|
-  for (const auto& q : pts) rho_max = std::max(rho_max, q.norm() + 2.0);
+  // Vote in coordinates centred on the points' bounding box, so the accumulator spans only the
+  // region's half-diagonal in ρ (not the image's), then move the lines back: n·(q − c) = ρ ⇔
+  // n·q = ρ + n·c.
+  Eigen::Vector2d lo = pts[0], hi = pts[0];
+  for (const auto& q : pts) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Eigen::Vector2d centre = (0.5 * (lo + hi)).array().round();
+  std::vector<Eigen::Vector2d> pts_c(pts.size());
+  double rho_max = 1.0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    pts_c[k] = pts[k] - centre;
+    rho_max = std::max(rho_max, pts_c[k].norm() + 2.0);
+  }
   features::HoughAccumulator acc(rho_max, options.hough);
-  acc.vote(pts);
-  const auto lines = options.peak_detector == PeakDetector::enhanced ? acc.peaks_enhanced() : acc.peaks_nms();
+  acc.vote(pts_c, grads, options.hough_gradient_window_deg / kRadToDeg);
+  auto lines = options.peak_detector == PeakDetector::enhanced ? acc.peaks_enhanced() : acc.peaks_nms();
+  for (auto& l : lines) l.rho_px += l.normal().dot(centre);
   obs.hough_lines = static_cast<int>(lines.size());
   obs.timing.hough_ms = ms_since(t0);
   if (lines.size() < 2) return not_found("fewer than two lines in the colour region");
 
   // 5. Refine, classify against the colour mask, choose the baseline.
   t0 = Clock::now();
+  // Lines are refined lazily, when a test below needs them (the steep outline sides never are).
   std::vector<std::optional<features::RefinedLine>> refined(lines.size());
-  for (std::size_t k = 0; k < lines.size(); ++k) refined[k] = features::refine_line(pts, lines[k], options.refine, &grads);
+  std::vector<char> refined_done(lines.size(), 0);
+  auto refined_line = [&](int k) -> const std::optional<features::RefinedLine>& {
+    if (!refined_done[k]) {
+      refined[k] = features::refine_line(pts, lines[k], options.refine, &grads);
+      refined_done[k] = 1;
+    }
+    return refined[k];
+  };
   const auto families = features::group_line_families(lines, options.family_angle_tol_deg / kRadToDeg);
   struct Candidate {
     int line = -1;
@@ -219,7 +378,10 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   std::optional<Candidate> base;
   for (int f = 0; f < static_cast<int>(families.size()); ++f) {
     for (int k : families[f]) {
-      if (!refined[k]) continue;
+      // The refit moves a line by a fraction of a degree, so a Hough line steeper than ~66° cannot
+      // pass the 60° test below: skip its refit.
+      if (std::abs(std::sin(lines[k].theta_rad)) < 0.4) continue;
+      if (!refined_line(k)) continue;
       const auto& L = *refined[k];
       // Orient the normal downward in the image (toward larger v: the floor side below the baseline).
       features::RefinedLine Lo = L;
@@ -232,8 +394,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
         Lo.t_max = -Lo.t_max;
       }
       if (std::abs(Lo.normal.y()) < 0.5) continue;  // the baseline is not steeper than 60° in the image
-      const double above = mask_fraction_along(blob_mask, rig.left, Lo, -options.side_probe_px);
-      const double below = mask_fraction_along(blob_mask, rig.left, Lo, options.side_probe_px);
+      const double above = mask_fraction_along(blob_mask, roi, rig.left, Lo, -options.side_probe_px);
+      const double below = mask_fraction_along(blob_mask, roi, rig.left, Lo, options.side_probe_px);
       if (above < 0.7 || below > 0.3) continue;
       if (!base || Lo.length_px() > base->length) base = Candidate{k, f, Lo.length_px()};
     }
@@ -253,13 +415,13 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   double top_gap = 1e300;
   const Eigen::Vector2d down = B.normal.y() > 0 ? B.normal : Eigen::Vector2d(-B.normal);
   for (int k : families[base->family]) {
-    if (k == base->line || !refined[k]) continue;
+    if (k == base->line || !refined_line(k)) continue;
     const auto& L = *refined[k];
     obs.family_lines_px.push_back(segment_px(rig.left, L));
     const double gap = -down.dot(L.centroid - B.centroid);  // > 0: above the baseline
     if (gap < 2.0) continue;
-    const double a = mask_fraction_along(blob_mask, rig.left, L, options.side_probe_px);
-    const double b = mask_fraction_along(blob_mask, rig.left, L, -options.side_probe_px);
+    const double a = mask_fraction_along(blob_mask, roi, rig.left, L, options.side_probe_px);
+    const double b = mask_fraction_along(blob_mask, roi, rig.left, L, -options.side_probe_px);
     if (a < 0.7 || b < 0.7) continue;
     if (gap < top_gap) {
       top_gap = gap;
@@ -318,17 +480,44 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
 
   // 6 + 7b. ROI SAD matching of the end points and triangulation.
   t0 = Clock::now();
-  cv::Mat lg, rg;
-  cv::cvtColor(left_bgr, lg, cv::COLOR_BGR2GRAY);
-  cv::cvtColor(right_bgr, rg, cv::COLOR_BGR2GRAY);
-  std::array<std::optional<StereoPoint>, 2> tri;
-  std::array<Eigen::Vector2d, 2> q_right;
+  // Grey images only where the blocks are read: full-size images whose rows are converted only in
+  // bands around the left end points and around the right search curves (SAD ROIs).
+  cv::Mat lg(left_bgr.size(), CV_8U, cv::Scalar(0)), rg(right_bgr.size(), CV_8U, cv::Scalar(0));
+  auto grey_rows = [](const cv::Mat& bgr, cv::Mat& grey, double v_lo, double v_hi) {
+    const int pad = 4;
+    const int a = std::clamp(static_cast<int>(std::floor(v_lo)) - pad, 0, bgr.rows);
+    const int b = std::clamp(static_cast<int>(std::ceil(v_hi)) + pad + 1, 0, bgr.rows);
+    if (b > a) cv::cvtColor(bgr.rowRange(a, b), grey.rowRange(a, b), cv::COLOR_BGR2GRAY);
+  };
+  std::array<features::SadOptions, 2> sad_options;
   for (int e = 0; e < 2; ++e) {
     // Search depths bracketing the floor-constraint point (a small ROI along the epipolar curve).
-    features::SadOptions so = options.sad;
+    features::SadOptions& so = sad_options[e];
+    so = options.sad;
     const double z = fc.endpoints_left_m[e].z();
     so.min_depth_m = std::max(so.min_depth_m, 0.6 * z);
     so.max_depth_m = std::min(so.max_depth_m, 1.6 * z);
+    const double h = so.half_window_px + 1;
+    grey_rows(left_bgr, lg, ends_px[e].y() - h, ends_px[e].y() + h);
+    if (so.max_depth_m <= so.min_depth_m) continue;
+    // The right curve's rows between the depth limits (its v is monotonic in depth for a
+    // near-parallel rig; sampled at a few depths for the distortion's bend).
+    const auto ray = rig.left.unproject(ends_px[e]);
+    if (!ray) continue;
+    double v_lo = 1e300, v_hi = -1e300;
+    for (int k = 0; k <= 8; ++k) {
+      const double depth = so.min_depth_m + (so.max_depth_m - so.min_depth_m) * k / 8.0;
+      if (const auto q = rig.right.project_if_in_front(rig.T_right_left * (*ray * (depth / ray->z())))) {
+        v_lo = std::min(v_lo, q->y());
+        v_hi = std::max(v_hi, q->y());
+      }
+    }
+    if (v_hi >= v_lo) grey_rows(right_bgr, rg, v_lo - h, v_hi + h);
+  }
+  std::array<std::optional<StereoPoint>, 2> tri;
+  std::array<Eigen::Vector2d, 2> q_right;
+  for (int e = 0; e < 2; ++e) {
+    const features::SadOptions& so = sad_options[e];
     if (so.max_depth_m <= so.min_depth_m) continue;
     const auto m = features::match_point_sad(rig, lg, rg, ends_px[e], so);
     if (!m || m->at_search_limit) continue;

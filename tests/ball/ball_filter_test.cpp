@@ -110,5 +110,93 @@ TEST(BallFilter, GateRejectsAFarMeasurementAndAcceptsANearOne) {
   EXPECT_NEAR(f.predict_position(0.1).x(), 0.11 + 0.03, 0.01);
 }
 
+TEST(BallFilter, TransformFrameFollowsAMovingCameraAndRoundTrips) {
+  // A ball moving at 0.3 m/s along x seen by a camera that turns by 0.2 rad between frames: after
+  // transform_frame the state is the same ball in the new camera's coordinates.
+  BallFilter f;
+  const Eigen::Matrix3d R = 1e-6 * Eigen::Matrix3d::Identity();
+  f.initialise({0.1, 0.0, 2.0}, R);
+  for (int k = 1; k <= 10; ++k) {
+    f.predict(1.0 / 30);
+    f.update({0.1 + 0.01 * k, 0, 2}, R);
+  }
+  const Eigen::Vector3d p0 = f.position(), v0 = f.velocity();
+  const Eigen::Matrix3d P0 = f.position_covariance();
+  Eigen::Isometry3d T_new_old = Eigen::Isometry3d::Identity();
+  T_new_old.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T_new_old.translation() = Eigen::Vector3d(0.01, -0.02, 0.03);
+  f.transform_frame(T_new_old);
+  EXPECT_LT((f.position() - T_new_old * p0).norm(), 1e-12);
+  EXPECT_LT((f.velocity() - T_new_old.linear() * v0).norm(), 1e-12);
+  EXPECT_NEAR(f.position_covariance().trace(), P0.trace(), 1e-15);  // rotation keeps the trace
+  BallFilter back = f;
+  back.transform_frame(T_new_old.inverse());
+  EXPECT_LT((back.position() - p0).norm(), 1e-12);
+  EXPECT_LT((back.position_covariance() - P0).norm(), 1e-15);
+  // The next measurement of the same ball, in the new frame, passes the gate; the untransformed
+  // track would reject it (the camera's turn moved the ball by ≈ 0.4 m in camera coordinates).
+  f.predict(1.0 / 30);
+  const Eigen::Vector3d z_new = T_new_old * Eigen::Vector3d(0.1 + 0.01 * 11, 0, 2);
+  EXPECT_TRUE(f.gate(z_new, R));
+  BallFilter naive;
+  naive.initialise(p0, P0);
+  EXPECT_FALSE(naive.gate(z_new, R));
+}
+
+TEST(BallFilter, ManoeuvreGateAcceptsABounceAndStillRejectsASecondObject) {
+  BallFilterOptions o;
+  o.manoeuvre_velocity_sigma_mps = 1.0;
+  BallFilter f(o);
+  const Eigen::Matrix3d R = 1e-6 * Eigen::Matrix3d::Identity();
+  const double dt = 1.0 / 30;
+  f.initialise({0, 0, 2}, R);
+  for (int k = 1; k <= 30; ++k) {
+    f.predict(dt);
+    f.update({0.5 * dt * k, 0, 2}, R);  // 0.5 m/s along x for 1 s
+  }
+  // Bounce just after the last fix: the ball comes back at 0.5 m/s, 33 mm from the prediction.
+  f.predict(dt);
+  const Eigen::Vector3d z_bounce(0.5 - 0.5 * dt, 0, 2);
+  EXPECT_FALSE(f.gate(z_bounce, R));  // the plain gate drops it …
+  EXPECT_TRUE(f.manoeuvre_gate(z_bounce, R, dt));
+  EXPECT_FALSE(f.manoeuvre_gate({0.5 + 0.3, 0, 2}, R, dt));  // … a red object 0.3 m away stays out
+  EXPECT_FALSE(f.gate_or_manoeuvre({0.5 + 0.3, 0, 2}, R, dt));
+  ASSERT_TRUE(f.gate_or_manoeuvre(z_bounce, R, dt));
+  f.update(z_bounce, R);
+  // With the velocity re-opened the track turns within a few frames.
+  for (int k = 2; k <= 4; ++k) {
+    f.predict(dt);
+    const Eigen::Vector3d z(0.5 - 0.5 * dt * k, 0, 2);
+    ASSERT_TRUE(f.gate_or_manoeuvre(z, R, dt)) << k;
+    f.update(z, R);
+  }
+  EXPECT_NEAR(f.velocity().x(), -0.5, 0.1);
+  // Plain options: no manoeuvre.
+  BallFilter plain;
+  plain.initialise({0, 0, 2}, R);
+  EXPECT_FALSE(plain.manoeuvre_gate({0.05, 0, 2}, R, dt));
+}
+
+TEST(BallFilter, ReflectMirrorsPositionAndVelocity) {
+  BallFilter f;
+  const Eigen::Matrix3d R = 1e-6 * Eigen::Matrix3d::Identity();
+  f.initialise({0.9, 0.1, 0.74}, R);
+  for (int k = 1; k <= 10; ++k) {
+    f.predict(1.0 / 30);
+    f.update({0.9 + 0.01 * k, 0.1 - 0.005 * k, 0.74}, R);
+  }
+  const Eigen::Vector3d p = f.position(), v = f.velocity();
+  const Eigen::Matrix3d P = f.position_covariance();
+  f.reflect(0, 0.95);
+  EXPECT_NEAR(f.position().x(), 2 * 0.95 - p.x(), 1e-12);
+  EXPECT_NEAR(f.position().y(), p.y(), 1e-12);
+  EXPECT_NEAR(f.velocity().x(), -v.x(), 1e-12);
+  EXPECT_NEAR(f.velocity().y(), v.y(), 1e-12);
+  EXPECT_NEAR(f.position_covariance().trace(), P.trace(), 1e-15);
+  f.reflect(0, 0.95);  // twice: back where it was
+  EXPECT_LT((f.position() - p).norm(), 1e-12);
+  EXPECT_LT((f.velocity() - v).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace stereoguide::ball::testing

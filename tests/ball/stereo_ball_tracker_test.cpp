@@ -24,10 +24,11 @@ struct SequenceStats {
 
 // Tracks a ball along `path` (world positions, one per frame) and compares with the truth.
 // fresh_each_frame: a new tracker per frame (positions far apart: per-frame accuracy only).
-SequenceStats run_sequence(const std::vector<Eigen::Vector3d>& path, std::uint64_t seed, bool fresh_each_frame = false) {
+SequenceStats run_sequence(const std::vector<Eigen::Vector3d>& path, std::uint64_t seed, bool fresh_each_frame = false,
+                           const BallTrackerOptions& options = {}) {
   const StereoRig rig = ball_test_rig();
   const Eigen::Isometry3d T = ball_test_pose();
-  StereoBallTracker tracker(rig);
+  StereoBallTracker tracker(rig, options);
   SequenceStats s;
   for (std::size_t k = 0; k < path.size(); ++k) {
     const auto img = render_around_spheres(ball_scene(path[k]), rig, T, ball_render_options(seed + 2 * k));
@@ -63,6 +64,24 @@ TEST(StereoBallTracker, SequenceAt2mMeetsTheAccuracyTargetAndBeatsTheCrudeBaseli
   EXPECT_GE(s.found, static_cast<int>(std::ceil(0.98 * s.frames)));
   EXPECT_LE(s.rms_mm(), 3.0);
   EXPECT_LT(s.rms_mm(), s.crude_rms_mm());
+}
+
+TEST(StereoBallTracker, HueHistogramLearntFromTheFirstFixTracksAsWellAsTheHsvBox) {
+  // The same kind of 2 m sequence (12 frames); the histogram replaces the HSV box after frame 0.
+  std::vector<Eigen::Vector3d> path;
+  for (int k = 0; k < 12; ++k) path.push_back(ball_in_view(2.0, -0.15 + 0.026 * k, 0.1 * std::sin(k / 4.0)));
+  BallTrackerOptions options;
+  options.learn_hue_histogram_bins = 30;
+  const StereoRig rig = ball_test_rig();
+  const SequenceStats s = run_sequence(path, 71, false, options);
+  std::printf("[ball] 2 m, hue histogram: found %d/%d, RMS %.2f mm\n", s.found, s.frames, s.rms_mm());
+  EXPECT_EQ(s.found, s.frames);
+  EXPECT_LE(s.rms_mm(), 3.0);
+  // And the model really switched.
+  StereoBallTracker tracker(rig, options);
+  const auto img = render_around_spheres(ball_scene(path[0]), rig, ball_test_pose(), ball_render_options(5));
+  ASSERT_TRUE(tracker.process(img.left, img.right, 0).found());
+  EXPECT_EQ(tracker.color_model().kind(), ColorModelKind::hue_histogram);
 }
 
 TEST(StereoBallTracker, AccuracyAt1mAnd3m) {

@@ -13,6 +13,7 @@
 #include "calib/sample_corners.hpp"
 #include "calib/synthetic_views.hpp"
 #include "stereoguide/calib/stereo_calibration.hpp"
+#include "stereoguide/geometry/rigid_transform.hpp"
 
 namespace stereoguide::calib {
 namespace {
@@ -23,7 +24,7 @@ using stereoguide::testing::sample_corners;
 TEST(QuaternionRotation, MatchesEigenForUnitQuaternion) {
   const Eigen::Quaterniond qe(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 0.5).normalized()));
   const Eigen::Vector4d q(qe.w(), qe.x(), qe.y(), qe.z());
-  EXPECT_TRUE(rotation_from_quaternion(q).isApprox(qe.toRotationMatrix(), 1e-12));
+  EXPECT_TRUE(rotation_from_quaternion(q[0], q[1], q[2], q[3]).isApprox(qe.toRotationMatrix(), 1e-12));
 }
 
 TEST(QuaternionRotation, JacobianMatchesNumerical) {
@@ -34,7 +35,9 @@ TEST(QuaternionRotation, JacobianMatchesNumerical) {
     Eigen::Vector4d qp = q, qm = q;
     qp[k] += 1e-6;
     qm[k] -= 1e-6;
-    const Eigen::Vector3d num = (rotation_from_quaternion(qp) * p - rotation_from_quaternion(qm) * p) / 2e-6;
+    const Eigen::Vector3d num = (rotation_from_quaternion(qp[0], qp[1], qp[2], qp[3]) * p -
+                                 rotation_from_quaternion(qm[0], qm[1], qm[2], qm[3]) * p) /
+                                2e-6;
     EXPECT_LT((num - J.col(k)).norm(), 1e-8) << k;
   }
 }

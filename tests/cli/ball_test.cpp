@@ -84,6 +84,24 @@ TEST(CliBall, TracksARenderedBallAndReportsLostFramesAsNotFound) {
   std::stringstream ss;
   ss << f.rdbuf();
   EXPECT_EQ(parse_lines(ss.str()).size(), 4u);
+  // The back-projected hue histogram (learnt from the first fix) finds the same ball.
+  const auto r3 = run_cli({"ball", "--rig", rig, "--left", (dir / "L_*.png").string(), "--right",
+                           (dir / "R_*.png").string(), "--color-model", "hue-histogram", "--hist-bins", "24"});
+  ASSERT_EQ(r3.exit_code, 0) << r3.err;
+  const auto hist_lines = parse_lines(r3.out);
+  ASSERT_EQ(hist_lines.size(), 4u);
+  for (int k = 0; k < 3; ++k) {
+    const auto& j = hist_lines[static_cast<std::size_t>(k)];
+    ASSERT_TRUE(j["found"].get<bool>()) << j.dump();
+    const auto p_true = truth[static_cast<std::size_t>(k)]["spheres"][0]["center"]["p_left_m"];
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["position_m"][i].get<double>(), p_true[i].get<double>(), 0.003);
+  }
+  EXPECT_FALSE(hist_lines[3]["found"].get<bool>());
+  // An unknown colour model is an error.
+  const auto r4 = run_cli({"ball", "--rig", rig, "--left", (dir / "L_*.png").string(), "--right",
+                           (dir / "R_*.png").string(), "--color-model", "ultraviolet"});
+  EXPECT_EQ(r4.exit_code, 1) << r4.err;
+  EXPECT_EQ(r4.err.rfind("error: ", 0), 0u) << r4.err;
 }
 
 TEST(CliBall, BadInputIsAnErrorAndWritesNothing) {

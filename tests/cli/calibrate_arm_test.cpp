@@ -1,4 +1,5 @@
 // `stereoguide calibrate-arm` contract: a good moves file, NaN / too few / degenerate → exit 1.
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -42,16 +43,24 @@ TEST(CalibrateArmCli, BadMovesAreClearErrors) {
       {"{not json", "JSON"}};
   for (const auto& [text, expected] : cases) {
     std::ofstream(dir / "m.json") << text;
-    const auto r = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string()});
+    const auto out = dir / "result.json";
+    const auto r = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string(), "--json", out.string()});
     EXPECT_EQ(r.exit_code, 1) << text;
+    EXPECT_FALSE(std::filesystem::exists(out)) << text;  // no output file on error
     EXPECT_NE(r.err.find("error: "), std::string::npos);
     EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
   }
 }
 
 TEST(CalibrateArmCli, HandEyeStudyPrintsAllMethods) {
-  const auto r = run_cli({"calibrate-arm", "--hand-eye-study", "--trials", "10"});
+  ScratchDir dir;
+  const auto r = run_cli({"calibrate-arm", "--hand-eye-study", "--trials", "10", "--results", (dir / "results.md").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream doc(dir / "results.md");
+  const std::string md((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("<!-- BEGIN hand_eye_study -->"), std::string::npos) << md;
+  for (const char* m : {"tsai", "park", "horaud", "andreff", "daniilidis"})
+    EXPECT_NE(md.find(m), std::string::npos) << m << "\n" << md;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["hand_eye_study"].size(), 5u);
   for (const auto& m : j["hand_eye_study"]) EXPECT_LT(m["rotation_mean_deg"].get<double>(), 0.5) << m["method"];

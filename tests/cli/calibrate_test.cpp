@@ -54,8 +54,17 @@ TEST(CalibrateCli, EkfMethodOnSampleSet) {
   ScratchDir dir;
   const auto rig = dir / "rig.yaml";
   const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
-                          samples("right*.jpg"), "-o", rig.string(), "--method", "ekf"});
+                          samples("right*.jpg"), "-o", rig.string(), "--method", "ekf", "--results-doc",
+                          (dir / "results.md").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // --results-doc: both methods side by side in the `calibration` section, with issue 3's checks.
+  std::ifstream doc(dir / "results.md");
+  const std::string md((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("<!-- BEGIN calibration -->"), std::string::npos) << md;
+  EXPECT_NE(md.find("| rms stereo (px) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("≤ 1.02: **pass**"), std::string::npos) << md;
+  EXPECT_EQ(md.find("**FAIL**"), std::string::npos) << md;
+  EXPECT_NE(md.find("| left fx |"), std::string::npos) << md;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "ekf");
   EXPECT_LT(j["rms_stereo_px"].get<double>(), 1.02 * 0.447);

@@ -1,5 +1,10 @@
-// `stereoguide ground` contract: kinematic mode writes ground_plane into the rig; bad input → exit 1.
+// `stereoguide ground` contract: kinematic mode writes ground_plane into the rig; a rendered board
+// on the floor gives the exact plane; the stereo-only floor fit notices a bumped camera; bad input
+// → exit 1.
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -58,6 +63,99 @@ TEST(GroundCli, BadInputIsAnErrorAndWritesNothing) {
     EXPECT_NE(r.exit_code, 0) << extra[0];
     EXPECT_NE(r.err.find("error: "), std::string::npos);
     EXPECT_FALSE(fs::exists(out)) << extra[0];
+  }
+}
+
+// A scene for `stereoguide sim render`: the humanoid-like head (f 600 px, baseline 0.09 m, mild
+// distortion) `height_m` above a textured floor, pitched down by `pitch_deg`; optionally a 9x6 board
+// with 50 mm squares lying face up on the floor 1 mm above it (the board's thickness).
+void write_floor_scene(const fs::path& p, double height_m, double pitch_deg, bool board) {
+  std::ofstream f(p);
+  f << "%YAML:1.0\n---\n"
+       "rig:\n  image_width: 640\n  image_height: 480\n"
+       "  M1: [600, 0, 319.5, 0, 600, 239.5, 0, 0, 1]\n  D1: [-0.05, 0.01, 0.0, 0.0, 0.0]\n"
+       "  M2: [600, 0, 319.5, 0, 600, 239.5, 0, 0, 1]\n  D2: [-0.05, 0.01, 0.0, 0.0, 0.0]\n"
+       "  R: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n  T: [-0.09, 0, 0]\n"
+    << "camera: { position_m: [0.0, 0.045, " << height_m << "], pitch_down_deg: " << pitch_deg << " }\n"
+    << "render: { supersample: 2, noise_sigma: 1.0, blur_sigma_px: 0.5, seed: 0 }\n";
+  if (board) {
+    // Board frame = OpenCV object points, z into the board: face up means board z = −world z.
+    f << "chessboards:\n  - { position_m: [1.0, 0.2, 0.001], rpy_deg: [180.0, 0.0, 0.0], cols: 9, rows: 6, "
+         "square_m: 0.05 }\n";
+  }
+}
+
+// Renders the scene into `dir` with the CLI (left.png, right.png, rig.yaml with the exact plane).
+void render_scene(const ScratchDir& dir, double height_m, double pitch_deg, bool board) {
+  write_floor_scene(dir / "scene.yaml", height_m, pitch_deg, board);
+  const auto r = run_cli({"sim", "render", "--scene", (dir / "scene.yaml").string(), "--out", (dir / "sim").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+cv::Mat ground_plane_of(const fs::path& rig) {
+  cv::FileStorage f(rig.string(), cv::FileStorage::READ);
+  cv::Mat g;
+  f["ground_plane"] >> g;
+  return g;
+}
+
+TEST(GroundCli, BoardOnTheRenderedFloorGivesTheTruePlane) {
+  ScratchDir dir;
+  render_scene(dir, 1.2, 40.0, true);
+  const cv::Mat truth = ground_plane_of(dir / "sim" / "rig.yaml");  // the exact plane of the pose
+  ASSERT_EQ(truth.total(), 4u);
+  const auto out = dir / "out.yaml";
+  const auto r = run_cli({"ground", "--rig", (dir / "sim" / "rig.yaml").string(), "--left", (dir / "sim" / "left.png").string(),
+                          "--right", (dir / "sim" / "right.png").string(), "--board", "9x6", "--square", "0.05", "-o",
+                          out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const cv::Mat g = ground_plane_of(out);
+  ASSERT_EQ(g.total(), 4u);
+  const double cos_angle = g.at<double>(0) * truth.at<double>(0) + g.at<double>(1) * truth.at<double>(1) +
+                           g.at<double>(2) * truth.at<double>(2);
+  const double angle_deg = std::acos(std::min(1.0, cos_angle)) * 180 / M_PI;
+  // The board's face is 1 mm above the floor: the plane through its corners is 1 mm nearer.
+  const double height_error_m = g.at<double>(3) - (truth.at<double>(3) - 0.001);
+  std::printf("[calib-result] ground from rendered board: normal %.4f deg off, height %.5f m (truth %.5f, error %+.5f m); "
+              "left/right disagreement %.4f deg, %.5f m\n",
+              angle_deg, g.at<double>(3), truth.at<double>(3), height_error_m, j["normal_angle_deg"].get<double>(),
+              j["offset_difference_m"].get<double>());
+  std::fflush(stdout);  // before the next run_cli forks
+  EXPECT_LT(angle_deg, 0.3);
+  EXPECT_LT(std::abs(height_error_m), 0.005);
+  EXPECT_LT(j["normal_angle_deg"].get<double>(), 0.5);
+}
+
+// The stereo-only floor fit (RANSAC on SAD-matched floor points) against the plane the user gives:
+// it agrees when the head's kinematics are right and notices a camera bumped by 3 degrees.
+TEST(GroundCli, StereoFloorCheckNoticesABumpedCamera) {
+  for (const double true_pitch_deg : {28.0, 31.0}) {
+    ScratchDir dir;
+    render_scene(dir, 1.6, true_pitch_deg, false);
+    const auto out = dir / "out.yaml";
+    // The kinematics say 28 degrees: right for the first render, 3 degrees off for the second.
+    const auto r = run_cli({"ground", "--rig", (dir / "sim" / "rig.yaml").string(), "--left", (dir / "sim" / "left.png").string(),
+                            "--right", (dir / "sim" / "right.png").string(), "--height", "1.6", "--pitch-deg", "28", "-o",
+                            out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j["stereo_floor_fit"].contains("normal_angle_deg")) << j.dump();
+    const double angle_deg = j["stereo_floor_fit"]["normal_angle_deg"].get<double>();
+    std::printf("[calib-result] stereo floor check, camera pitched %.0f deg, kinematics say 28: %.3f deg, %.4f m, agrees %d\n",
+                true_pitch_deg, angle_deg, j["stereo_floor_fit"]["height_difference_m"].get<double>(),
+                j["stereo_floor_fit"]["agrees"].get<bool>());
+    std::fflush(stdout);
+    if (true_pitch_deg == 28.0) {
+      EXPECT_LT(angle_deg, 1.0);
+      EXPECT_TRUE(j["stereo_floor_fit"]["agrees"].get<bool>());
+      EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+    } else {
+      EXPECT_NEAR(angle_deg, 3.0, 1.0);
+      EXPECT_FALSE(j["stereo_floor_fit"]["agrees"].get<bool>());
+      EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+    }
+    EXPECT_TRUE(fs::exists(out));  // the user's plane is still written; the check only warns
   }
 }
 

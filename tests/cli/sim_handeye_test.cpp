@@ -47,3 +47,25 @@ TEST(SimHandeyeCli, BadArgumentsFailWithoutOutput) {
   EXPECT_NE(r2.err.find("error"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(json_path));
 }
+
+TEST(SimHandeyeCli, RobustnessWritesItsTableAndJson) {
+  ScratchDir dir;
+  const auto json_path = dir / "rob.json";
+  const auto md = dir / "results.md";
+  const auto r = run_cli({"sim", "handeye", "--robustness", "--trials", "2", "--seed", "3", "--focal-mm", "45",
+                          "--corners", "analytic", "--json", json_path.string(), "--results-md", md.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(json_path);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.at("robustness").size(), 8u);
+  for (const auto& row : j.at("robustness")) {
+    for (const char* k : {"uncalibrated", "calibrated_absolute", "calibrated_relative"}) {
+      EXPECT_TRUE(row.at(k).at("rms_mm").is_number()) << k;
+      EXPECT_TRUE(row.at(k).at("max_mm").is_number()) << k;
+    }
+  }
+  std::ifstream doc(md);
+  std::string text((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("BEGIN sim-handeye-robustness"), std::string::npos);
+  EXPECT_NE(text.find("vergence +0.5 deg"), std::string::npos);
+}

@@ -58,18 +58,25 @@ TEST(SimRenderCli, MissingOutIsAUsageError) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
-TEST(DemoCli, RendersTheDefaultSceneAndSaysWhere) {
+// The full demo runs in DemoReport.OpensInHeadlessChromium (tests/report/browser_test.sh); here
+// only what must fail fast: an output path that cannot be a directory.
+TEST(DemoCli, RefusesAnOutputPathThatIsAFile) {
   ScratchDir dir;
-  const auto r = run_cli({"demo", "--out", (dir / "report").string()});
+  const auto file = dir / "not_a_directory";
+  { std::ofstream(file) << "x"; }
+  const auto r = run_cli({"demo", "--quick", "--out", file.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(file.parent_path() / "index.html"));
+}
+
+TEST(DemoCli, HelpNamesEveryStage) {
+  const auto r = run_cli({"demo", "--help"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* name : {"left.png", "right.png", "rig.yaml", "truth.json", "scene.yaml"}) {
-    EXPECT_TRUE(fs::is_regular_file(dir / "report" / name)) << name;
-    EXPECT_NE(r.out.find(name), std::string::npos) << r.out;
+  for (const char* word : {"calibrate", "stair", "grasp", "hand-eye", "--quick", "index.html"}) {
+    EXPECT_NE(r.out.find(word), std::string::npos) << word << "\n" << r.out;
   }
-  // The scene.yaml it leaves renders again through `sim render`.
-  const auto again = run_cli({"sim", "render", "--scene", (dir / "report" / "scene.yaml").string(), "--out",
-                              (dir / "again").string()});
-  EXPECT_EQ(again.exit_code, 0) << again.err;
 }
 
 }  // namespace

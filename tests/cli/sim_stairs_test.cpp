@@ -42,7 +42,7 @@ TEST(SimStairsCli, WritesTrialsAndSummaryForEveryStrategy) {
   text << in.rdbuf();
   EXPECT_NE(text.str().find("<!-- BEGIN sim stairs (synthetic) -->"), std::string::npos);
   EXPECT_NE(text.str().find("stereoguide sim stairs --trials 3 --seed 2"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(dir / "results" / "sim_stairs_trajectory.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "results" / "sim_stairs_trajectory_synthetic.png"));
 }
 
 TEST(SimStairsCli, OneStrategyToStdout) {

@@ -53,6 +53,15 @@ TEST(StairsCli, MeasuresTheDefaultSceneAgainstTruth) {
   EXPECT_LT(j["endpoints_m"][0][0].get<double>(), j["endpoints_m"][1][0].get<double>());
   EXPECT_TRUE(j["method_estimates"].contains("floor_constraint"));
   EXPECT_TRUE(j["method_estimates"].contains("triangulation"));
+  // The per-stage timing breakdown (issue 4 "Speed"): every stage, and they add up to ≤ the total.
+  double sum = 0;
+  for (const char* stage : {"colour", "off_plane", "edges", "hough", "lines", "matching"}) {
+    ASSERT_TRUE(j["timing_ms"].contains(stage)) << stage;
+    EXPECT_GE(j["timing_ms"][stage].get<double>(), 0.0) << stage;
+    sum += j["timing_ms"][stage].get<double>();
+  }
+  EXPECT_LE(sum, j["timing_ms"]["total"].get<double>() + 1e-6);
+  EXPECT_FALSE(j["partial"].get<bool>());
 }
 
 TEST(StairsCli, RigWithoutGroundPlaneSaysHowToAddOne) {

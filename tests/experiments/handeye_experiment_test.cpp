@@ -33,15 +33,19 @@ TEST(HandeyeExperiment, AnalyticCornersAt45mmMeetTheTargets) {
   }
 }
 
-// Known failure, kept visible rather than loosened: with corners found in rendered images only 2
-// of these 4 trials converge (a corner is lost during the approach); issue 7's note has the numbers.
-TEST(HandeyeExperiment, DISABLED_RenderedCornersConvergeWithinTheOnePixelBound) {
-  const auto r = run_handeye_experiment(small(CornerMode::rendered, 45, HeadMode::static_cameras, 4));
+// Corners found in rendered images (ray-cast ROI patches, plate-corner tracker). Every trial must
+// converge; the per-axis errors stay within the one-pixel bound; the tracking error against the
+// true front-face corners is dominated by the 1 mm plate edge seen obliquely (docs/handeye.md).
+TEST(HandeyeExperiment, RenderedCornersConvergeWithinTheOnePixelBound) {
+  auto c = small(CornerMode::rendered, 45, HeadMode::static_cameras, 4);
+  c.threads = 2;
+  const auto r = run_handeye_experiment(c);
   const SettingResult& s = r.settings[0];
-  EXPECT_GE(s.converged, 3);
-  for (int i = 0; i < 3; ++i) EXPECT_LE(std::max(s.axes[i].max_pos_mm, -s.axes[i].max_neg_mm), 2 * s.axes[i].expected_max_mm);
+  EXPECT_EQ(s.converged, s.trials);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::max(s.axes[i].max_pos_mm, -s.axes[i].max_neg_mm), s.axes[i].expected_max_mm) << "axis " << i;
+  EXPECT_LE(std::max(s.axes[2].max_pos_mm, -s.axes[2].max_neg_mm), 1.0);
   EXPECT_GT(s.tracking_rms_px, 0.0);
-  EXPECT_LT(s.tracking_rms_px, 0.5);
+  EXPECT_LT(s.tracking_rms_px, 0.35);
 }
 
 TEST(HandeyeExperiment, ResultsDoNotDependOnThreadCount) {
@@ -62,4 +66,31 @@ TEST(HandeyeExperiment, OnePixelBoundShrinksWithFocalLength) {
   const double f_px = 45.0 / (8.8 / 768);
   EXPECT_NEAR(b45[1], 2.05 / f_px * 1e3, 0.05);
   EXPECT_GT(b45[2], b45[0]);
+}
+
+// Issue 7 robustness target: after the world changes under a calibration, the uncalibrated loop's
+// final error stays where it was (within noise) while calibrated triangulation's grows. Analytic
+// corners (σ 0.05 px) keep it fast; the rendered table is in docs/results.md.
+TEST(HandeyeExperiment, UncalibratedErrorIsUnchangedWhileCalibratedGrowsUnderCalibrationErrors) {
+  auto c = small(CornerMode::analytic, 45, HeadMode::static_cameras, 6);
+  std::vector<CalibrationPerturbation> p = default_perturbations();
+  ASSERT_EQ(p.front().name, "none");
+  const auto r = run_robustness_experiment(c, p);
+  ASSERT_EQ(r.rows.size(), p.size());
+  const RobustnessRow& none = r.rows.front();
+  ASSERT_EQ(none.uncalibrated.count, 6);
+  ASSERT_EQ(none.calibrated_absolute.count, 6);
+  // With an exact calibration both methods are sub-millimetre.
+  EXPECT_LT(none.calibrated_absolute.max_mm, 0.5);
+  EXPECT_LT(none.uncalibrated.max_mm, 0.5);
+  for (std::size_t k = 1; k < r.rows.size(); ++k) {
+    const RobustnessRow& row = r.rows[k];
+    EXPECT_EQ(row.uncalibrated.count, 6) << row.perturbation.name;
+    // Unchanged within noise: rms within 0.1 mm of the unperturbed rms (its trial-to-trial
+    // spread is ≈ 0.1 mm here).
+    EXPECT_NEAR(row.uncalibrated.rms_mm, none.uncalibrated.rms_mm, 0.1) << row.perturbation.name;
+    // Calibrated absolute positioning: at least 0.5 mm and 4× worse than with its exact calibration.
+    EXPECT_GT(row.calibrated_absolute.rms_mm, std::max(0.5, 4 * none.calibrated_absolute.rms_mm)) << row.perturbation.name;
+    EXPECT_GT(row.calibrated_absolute.rms_mm, 2 * row.uncalibrated.rms_mm) << row.perturbation.name;
+  }
 }

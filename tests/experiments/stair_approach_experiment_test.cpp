@@ -80,5 +80,28 @@ TEST(StairApproachExperiment, TriangulationSourceAlsoRuns) {
   for (const auto& o : r.trials) EXPECT_NE(o.status, navigation::ApproachStatus::stair_not_found) << o.detail;
 }
 
+TEST(StairApproachExperiment, RenderedLoopStepsUpWithinTolerance) {
+  // The full loop: ray-cast stereo pairs from the swaying head → the `stairs` detector → fusion →
+  // walking; three staged trials (2.4–5.4 m starts) must all step up within the tolerances.
+  StairApproachExperimentConfig c;
+  c.trials = 3;
+  c.seed = 1;
+  c.perception = StairPerception::rendered;
+  c.strategies = {MeasurementStrategy::staged};
+  const StairApproachExperimentResult r = run_stair_approach_experiment(c);
+  ASSERT_EQ(r.trials.size(), 3u);
+  for (const StairTrialOutcome& o : r.trials) {
+    EXPECT_EQ(o.status, navigation::ApproachStatus::stepped_up) << o.detail;
+    EXPECT_LE(std::abs(o.clearance_error_m), 0.015) << "trial " << o.trial;
+    EXPECT_LE(std::abs(o.yaw_error_deg), 2.0) << "trial " << o.trial;
+    EXPECT_GT(o.blind_steps, 0);
+    ASSERT_TRUE(o.last_look_error_m);
+    EXPECT_LT(std::abs(*o.last_look_error_m), 0.015);
+    EXPECT_GT(o.render_seconds, 0);
+    EXPECT_GT(o.detect_seconds, 0);
+  }
+  EXPECT_EQ(to_json(r)["config"]["perception"], "rendered");
+}
+
 }  // namespace
 }  // namespace stereoguide::experiments

@@ -64,3 +64,21 @@ TEST(Edges, SubpixelPointsLieOnTheTrueEdge) {
     EXPECT_LT(std::abs(mean), sum_abs_int / pts.size());
   }
 }
+
+TEST(Edges, OnePassCannyAndSubpixelEqualTheTwoSteps) {
+  const Eigen::Vector2d n = Eigen::Vector2d(0.3, 1.0).normalized();
+  cv::Mat img = step_image(n, 90.3);
+  cv::circle(img, {60, 40}, 15, cv::Scalar(220), -1);
+  const cv::Rect roi(30, 20, 120, 100);
+  cv::Mat edges;
+  const auto pts = sgf::canny_subpixel_edge_points(img, roi, {}, &edges);
+  const cv::Mat e = sgf::canny_edges_in_region(img, roi);
+  EXPECT_EQ(cv::countNonZero(edges != e), 0);
+  const auto ref = sgf::subpixel_edge_points(img, e, roi);
+  ASSERT_EQ(pts.size(), ref.size());
+  ASSERT_GT(pts.size(), 100u);
+  double max_d = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) max_d = std::max(max_d, (pts[k].q_px - ref[k].q_px).norm());
+  // Same positions (the gradients differ only in the border mode, outside the region's margin).
+  EXPECT_LT(max_d, 1e-6);
+}

@@ -165,3 +165,34 @@ TEST(LineFit, FamiliesGroupParallelLinesAcrossTheSeam) {
   EXPECT_EQ(fam[0].size(), 3u);
   EXPECT_EQ(fam[1].size(), 2u);
 }
+
+TEST(Hough, GradientWindowVotingFindsTheSamePeaks) {
+  // Three lines (one near the θ seam); each point's gradient is its line's normal, with 3° noise.
+  const std::vector<std::pair<double, double>> truth{{120, 0.3}, {-80, 1.9}, {60, std::numbers::pi - 0.004}};
+  std::vector<Eigen::Vector2d> pts, grads;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> ang(0, 3.0 * std::numbers::pi / 180);
+  for (const auto& [rho, theta] : truth) {
+    // Centred coordinates: points of the line within |q| ≤ 200.
+    const Eigen::Vector2d nrm(std::cos(theta), std::sin(theta)), dir(-nrm.y(), nrm.x());
+    for (double t = -150; t <= 150; t += 1.0) {
+      pts.push_back(rho * nrm + t * dir);
+      const double a = theta + ang(rng) + (t > 0 ? std::numbers::pi : 0.0);  // either sign of the gradient
+      grads.emplace_back(std::cos(a), std::sin(a));
+    }
+  }
+  sgf::HoughOptions o;
+  o.min_votes = 40;
+  sgf::HoughAccumulator full(300, o), windowed(300, o);
+  full.vote(pts);
+  windowed.vote(pts, grads, 15.0 * std::numbers::pi / 180);
+  const auto a = full.peaks_enhanced(), b = windowed.peaks_enhanced();
+  for (const auto& [rho, theta] : truth) {
+    EXPECT_EQ(count_near(a, rho, theta, 1.5, 0.02), 1) << rho;
+    EXPECT_EQ(count_near(b, rho, theta, 1.5, 0.02), 1) << rho;
+  }
+  // At the true cells both accumulators hold the same votes (all of the line's points vote there).
+  EXPECT_EQ(a.size(), b.size());
+  // Windowed voting touches about 61 of 360 θ cells per point.
+  EXPECT_LT(cv::sum(windowed.votes())[0], 0.2 * cv::sum(full.votes())[0]);
+}

@@ -1,4 +1,6 @@
 // Servo loop (METHODS B2–B3) on a linear stand-in world: stopping rules and faults.
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "stereoguide/handeye/servo_loop.hpp"
@@ -15,9 +17,15 @@ class LinearWorld final : public StereoCornerSource {
   LinearWorld(const sim::CartesianArm& arm, Eigen::Vector3d T, Eigen::Matrix<double, 2, 3> Kl,
               Eigen::Matrix<double, 2, 3> Kr)
       : arm_(arm), T_(std::move(T)), Kl_(Kl), Kr_(Kr) {}
-  MeasurementOutcome measure() override {
+  MeasurementOutcome measure(PointSet) override {
     ++calls;
     MeasurementOutcome o;
+    if (head && zoom_at_call && calls == *zoom_at_call) head->set_focal_mm(zoom_to_mm);  // an operator zooms
+    if (lose_calls.count(calls)) {
+      o.failure = MeasurementFailure::lost_in_left;
+      o.detail = to_string(*o.failure);
+      return o;
+    }
     if (lose_after && calls > *lose_after) {
       if (!lost_at) lost_at = arm_.commanded_position();
       o.failure = MeasurementFailure::lost_in_right;
@@ -26,7 +34,9 @@ class LinearWorld final : public StereoCornerSource {
     }
     StereoMeasurement m;
     const Eigen::Vector2d c(383.5, 287.5);
-    auto pix = [&](const Eigen::Vector3d& p) { return StereoPixel{c + Kl_ * p, c + Kr_ * p}; };
+    // Image scale follows the zoom (about the image centre) when a head is attached.
+    const double k = head ? head->focal_mm() / 25.0 : 1.0;
+    auto pix = [&](const Eigen::Vector3d& p) { return StereoPixel{c + k * Kl_ * p, c + k * Kr_ * p}; };
     m.reference = pix(arm_.true_position());
     m.target = pix(T_);
     o.value = m;
@@ -34,6 +44,10 @@ class LinearWorld final : public StereoCornerSource {
   }
   int calls = 0;
   std::optional<int> lose_after;
+  std::set<int> lose_calls;            // transient loss: these calls fail (in the left image)
+  robot::ActiveStereoHead* head = nullptr;
+  std::optional<int> zoom_at_call;
+  double zoom_to_mm = 35;
   std::optional<Eigen::Vector3d> lost_at;
 
  private:
@@ -103,6 +117,65 @@ TEST(ServoLoop, NearSingularMapRefusesToMove) {
   const ServoResult r = ServoLoop(ServoConfig{}).run(rig.arm, rig.head, world);
   EXPECT_EQ(r.status, ServoStatus::map_singular) << r.reason;
   EXPECT_LT((rig.arm.true_position() - start).norm(), 1e-9);  // probes returned, no servo move
+}
+
+// Records every commanded move so tests can check that no move was wild.
+class RecordingArm final : public robot::Arm {
+ public:
+  explicit RecordingArm(sim::CartesianArm& inner) : inner_(inner) {}
+  std::optional<robot::ArmRefusal> move_to(const Eigen::Vector3d& p) override {
+    max_move_m = std::max(max_move_m, (p - inner_.commanded_position()).norm());
+    return inner_.move_to(p);
+  }
+  Eigen::Vector3d commanded_position() const override { return inner_.commanded_position(); }
+  Eigen::Vector3d reported_position() const override { return inner_.reported_position(); }
+  bool motion_done() const override { return inner_.motion_done(); }
+  void advance(double dt) override { inner_.advance(dt); }
+  void open_gripper() override { inner_.open_gripper(); }
+  void close_gripper() override { inner_.close_gripper(); }
+  robot::GripperState gripper() const override { return inner_.gripper(); }
+  robot::ArmLimits limits() const override { return inner_.limits(); }
+  robot::ArmWorkspace workspace() const override { return inner_.workspace(); }
+  double max_move_m = 0;
+
+ private:
+  sim::CartesianArm& inner_;
+};
+
+TEST(ServoLoop, TransientCornerLossIsReacquiredWithoutMovingOnIt) {
+  const Eigen::Vector3d T(0.6, 0.02, 0.25);
+  Rig rig(T + Eigen::Vector3d(0.08, -0.1, 0.12));
+  LinearWorld world(rig.arm, T, rig.Kl, rig.Kr);
+  world.lose_calls = {14, 15};  // two failed measurements in a row, within reacquire_attempts
+  RecordingArm arm(rig.arm);
+  const ServoResult r = ServoLoop(ServoConfig{}).run(arm, rig.head, world);
+  ASSERT_EQ(r.status, ServoStatus::converged) << r.reason;
+  EXPECT_LT((rig.arm.true_position() - T).norm(), 1e-5);
+  EXPECT_LE(arm.max_move_m, ServoConfig{}.max_step_m + 1e-9);
+  // One more loss than the loop retries: it stops where it is.
+  Rig rig2(T + Eigen::Vector3d(0.08, -0.1, 0.12));
+  LinearWorld world2(rig2.arm, T, rig2.Kl, rig2.Kr);
+  world2.lose_calls = {14, 15, 16};
+  const ServoResult r2 = ServoLoop(ServoConfig{}).run(rig2.arm, rig2.head, world2);
+  EXPECT_EQ(r2.status, ServoStatus::corner_lost);
+  EXPECT_NE(r2.reason.find("left"), std::string::npos) << r2.reason;
+}
+
+TEST(ServoLoop, ZoomChangeMidApproachIsAbsorbedWithoutAWildMove) {
+  const Eigen::Vector3d T(0.6, 0.02, 0.25);
+  for (int zoom_call : {3, 8, 12, 20}) {  // during the probe, and at several points of the approach
+    Rig rig(T + Eigen::Vector3d(0.08, -0.1, 0.12));
+    LinearWorld world(rig.arm, T, rig.Kl, rig.Kr);
+    world.head = &rig.head;
+    world.zoom_at_call = zoom_call;
+    world.zoom_to_mm = 40;
+    RecordingArm arm(rig.arm);
+    const ServoResult r = ServoLoop(ServoConfig{}).run(arm, rig.head, world);
+    ASSERT_EQ(r.status, ServoStatus::converged) << "zoom at call " << zoom_call << ": " << r.reason;
+    EXPECT_EQ(r.unexpected_zoom_changes, 1) << zoom_call;
+    EXPECT_LT((rig.arm.true_position() - T).norm(), 1e-5) << zoom_call;
+    EXPECT_LE(arm.max_move_m, ServoConfig{}.max_step_m + 1e-9) << zoom_call;
+  }
 }
 
 TEST(CartesianArm, RespectsSpeedLimitLatencyAndRepeatability) {

@@ -101,5 +101,72 @@ TEST(SimWalker, StepUpRaisesTheBodyAndRemembersWhereItStood) {
   EXPECT_NEAR(w.T_world_body_true().translation().z(), 0.1, 1e-12);
 }
 
+TEST(SimWalker, LateralDriftAndTurnNoiseHaveTheStatedSizes) {
+  SimWalkerConfig c;
+  c.error = {1.0, 1.0, 1.0, 0.0, 0.01, 0.0, 0.0, 0.003, 0.004};
+  c.seed = 8;
+  SimWalker w(c);
+  const int n = 4000;
+  double lat = 0, lat_sq = 0, turn_sq = 0;
+  for (int i = 0; i < n; ++i) {
+    w.step({0.2, 0, 0});
+    const robot::StepCommand& t = w.executed_steps().back();
+    lat += t.lateral_m / n;
+    lat_sq += std::pow(t.lateral_m - 0.01 * 0.2, 2) / n;
+    turn_sq += t.turn_rad * t.turn_rad / n;
+  }
+  EXPECT_NEAR(lat, 0.01 * 0.2, 0.0002);  // drift: 1 cm per metre walked
+  EXPECT_NEAR(std::sqrt(lat_sq), 0.003, 0.05 * 0.003);
+  EXPECT_NEAR(std::sqrt(turn_sq), 0.004, 0.05 * 0.004);
+  // Standing still does not drift.
+  const Eigen::Isometry3d before = w.T_world_body_true();
+  w.step({0, 0, 0});
+  EXPECT_TRUE(w.T_world_body_true().isApprox(before, 0));
+}
+
+TEST(SimWalker, HeadSwayHasTheStatedSpreadAndIsRedrawnByEveryHeadCommand) {
+  SimWalkerConfig c;
+  c.seed = 11;
+  SimWalker w(c);
+  const int n = 3000;
+  Eigen::Vector3d rot_sq = Eigen::Vector3d::Zero(), trans_sq = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d previous = w.T_world_camera_true();
+  int changed = 0;
+  for (int i = 0; i < n; ++i) {
+    w.point_head(0.1, 0.5);
+    // Sway in the camera frame: T_nominal⁻¹ · T_true (the body has not moved).
+    const Eigen::Isometry3d T_world_nominal = w.T_world_body_true() * w.T_body_camera();
+    const Eigen::Isometry3d sway = T_world_nominal.inverse() * w.T_world_camera_true();
+    const Eigen::AngleAxisd aa(sway.linear());
+    const Eigen::Vector3d r = aa.angle() * aa.axis();
+    rot_sq += r.cwiseProduct(r) / n;
+    trans_sq += sway.translation().cwiseProduct(sway.translation()) / n;
+    changed += !w.T_world_camera_true().isApprox(previous, 0);
+    previous = w.T_world_camera_true();
+  }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(std::sqrt(rot_sq[k]), c.sway.rotation_sigma_rad, 0.06 * c.sway.rotation_sigma_rad) << "axis " << k;
+    EXPECT_NEAR(std::sqrt(trans_sq[k]), c.sway.translation_sigma_m, 0.06 * c.sway.translation_sigma_m) << "axis " << k;
+  }
+  EXPECT_EQ(changed, n);
+}
+
+TEST(SimWalker, DefaultsDescribeAOnePointEightMetreHumanoid) {
+  // Paper A's LOCH is 1.8 m tall; eyes at ≈ 1.6 m, steps ≤ 25 cm, turns ≤ 20° per step, a head that
+  // pans ±60° and tilts down to 80°, a few per cent of systematic stride error.
+  const SimWalkerConfig c;
+  SimWalker w(c);
+  EXPECT_DOUBLE_EQ(w.T_body_camera().translation().z(), 1.6);
+  EXPECT_DOUBLE_EQ(c.step_limits.max_forward_m, 0.25);
+  EXPECT_NEAR(c.step_limits.max_turn_rad, 20 * kDeg, 0.1 * kDeg);
+  EXPECT_NEAR(c.head_limits.max_pan_rad, 60 * kDeg, 0.5 * kDeg);
+  EXPECT_NEAR(c.head_limits.max_tilt_rad, 80 * kDeg, 0.5 * kDeg);
+  EXPECT_GT(c.error.forward_scale, 1.0);
+  EXPECT_LT(c.error.forward_scale, 1.1);
+  EXPECT_GT(c.error.turn_bias_rad, 0.0);
+  EXPECT_GT(c.sway.rotation_sigma_rad, 0.0);
+  EXPECT_LT(c.sway.rotation_sigma_rad, 1 * kDeg);
+}
+
 }  // namespace
 }  // namespace stereoguide::sim

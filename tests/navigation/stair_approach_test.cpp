@@ -148,7 +148,8 @@ TEST(StairApproachFaults, StairNeverFoundStopsWithoutStepping) {
   EXPECT_EQ(o.result.steps, 0);
   EXPECT_FALSE(o.success);
   EXPECT_FALSE(o.result.detail.empty());
-  EXPECT_EQ(o.result.sensor_calls, static_cast<int>(StairApproachConfig{}.scan_pan_rad.size()));
+  const StairApproachConfig defaults;
+  EXPECT_EQ(o.result.sensor_calls, static_cast<int>(defaults.scan_pan_rad.size() * defaults.scan_tilt_rad.size() * defaults.scan_looks));
 }
 
 TEST(StairApproachFaults, StairOutsideTheInitialViewIsFoundByScanning) {
@@ -208,6 +209,74 @@ TEST(StairApproachFaults, WithoutGatingOutliersDoHarm) {
   const Outcome gated = run(wc, cc, so);
   EXPECT_GT(gated.result.gated, 0);
   EXPECT_LT(std::abs(gated.truth.clearance_error_m), std::abs(ungated.truth.clearance_error_m));
+}
+
+TEST(StairApproachFaults, TheStairBrieflyOutOfViewIsReacquiredByStoppingAndLookingAgain) {
+  sim::SimWalkerConfig wc = walker_at(4.0, 5 * kDeg, 10 * kDeg, 6);
+  SyntheticSensorOptions so;
+  so.hidden_from_call = 4;  // two looks during the approach see nothing
+  so.hidden_calls = 2;
+  StairApproachConfig cc;
+  const Outcome o = run(wc, cc, so);
+  EXPECT_GT(o.result.reacquisitions, 0);
+  EXPECT_EQ(o.result.sensor_calls, o.result.measurements + 2);
+  EXPECT_TRUE(o.success) << to_string(o.result.status) << " " << o.result.detail;
+}
+
+TEST(StairApproach, NeverMeasuresCloserThanTheDetectorCanAndFinishesBlindAndAccurately) {
+  // The sensor, like the rendered detector, sees nothing closer than 0.2 m; the controller takes
+  // its last look at 0.25 m and walks the last ≈ 0.16 m on gait-corrected odometry.
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> dist(2, 6), yaw(-30 * kDeg, 30 * kDeg), scale(0.94, 1.06);
+  const StairApproachConfig cc;
+  int ok = 0;
+  const int trials = 12;
+  for (int t = 0; t < trials; ++t) {
+    sim::SimWalkerConfig wc = walker_at(dist(rng), 0.0, yaw(rng), 300 + t);
+    wc.error.forward_scale = scale(rng);
+    SyntheticSensorOptions so;
+    so.min_distance_m = 0.20;
+    so.seed = 900 + t;
+    sim::SimWalker walker(wc);
+    SyntheticStairTruth truth;
+    SyntheticStairSensor sensor(walker, truth, so);
+    const StairApproachResult r = approach_stair(walker, [&](const FloorInCamera& f) { return sensor(f); }, cc);
+    const testing::ApproachTruth at = approach_truth(walker, truth, cc.target_clearance_m);
+    ASSERT_EQ(r.status, ApproachStatus::stepped_up) << r.detail;
+    // No look from inside the detector's blind zone (last look within its tolerance + sway).
+    EXPECT_GE(sensor.closest_m(), cc.min_measure_distance_m - cc.last_look_tolerance_m - 0.01);
+    EXPECT_GT(r.blind_steps, 0);
+    EXPECT_NEAR(r.blind_distance_m, 0.16, 0.03);
+    ASSERT_TRUE(r.last_look_body);
+    ok += std::abs(at.clearance_error_m) <= 0.015 && std::abs(at.yaw_error_rad) <= 2 * kDeg;
+  }
+  EXPECT_GE(ok, trials - 1);
+}
+
+TEST(StairApproach, GaitCalibrationMakesTheBlindFinishAccurateWithALongStride) {
+  // Steps 6 % long: without the learnt correction the blind 0.16 m overshoots by ≈ 1 cm on top of
+  // the lagging estimate; with it the mean error is much smaller.
+  double with = 0, without = 0;
+  const int trials = 8;
+  for (int t = 0; t < trials; ++t) {
+    sim::SimWalkerConfig wc = walker_at(3.0 + 0.3 * t, 0.0, 10 * kDeg, 500 + t);
+    wc.error.forward_scale = 1.06;
+    SyntheticSensorOptions so;
+    so.seed = 40 + t;
+    StairApproachConfig cc;
+    with += std::abs(run(wc, cc, so).truth.clearance_error_m) / trials;
+    cc.calibrate_gait = false;
+    without += std::abs(run(wc, cc, so).truth.clearance_error_m) / trials;
+  }
+  EXPECT_LT(with, 0.6 * without) << "with " << with << " without " << without;
+  EXPECT_LT(with, 0.008);
+}
+
+TEST(MeasurementSigma, CombinesTheDetectorAndTheHeadKinematics) {
+  const AveragingConfig a;
+  const double kin = measurement_sigma_m(a, 1.6, 2.0, std::nullopt);
+  EXPECT_NEAR(kin, a.sigma_angle_rad * (1.6 * 1.6 + 4.0) / 1.6 + a.sigma_floor_m, 1e-15);
+  EXPECT_NEAR(measurement_sigma_m(a, 1.6, 2.0, 0.01), std::hypot(kin, 0.01), 1e-15);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // with the floor plane the controller passes in (its nominal belief) — the floor-constraint
 // measurement's error model without rendering. Visibility: both end points inside a pinhole field
 // of view. Options inject outliers and blind spells (fault tests).
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -28,6 +29,11 @@ struct SyntheticSensorOptions {
   double outlier_probability = 0.0;
   double outlier_offset_m = 0.8;
   int blind_after_calls = -1;           // from this call on, never sees the stair (−1: never blind)
+  int hidden_from_call = -1;            // calls hidden_from_call .. + hidden_calls − 1 see nothing
+  int hidden_calls = 0;                 // (the stair briefly out of view; −1: never)
+  // Like the rendered detector, nothing is found when the camera's foot point is closer than this
+  // to the baseline (floor distance, perpendicular to it).
+  double min_distance_m = 0.0;
   std::uint64_t seed = 1;
 };
 
@@ -39,7 +45,16 @@ class SyntheticStairSensor {
   std::optional<navigation::StairMeasurement> operator()(const navigation::FloorInCamera& floor) {
     ++calls_;
     if (options_.blind_after_calls >= 0 && calls_ > options_.blind_after_calls) return std::nullopt;
-    const Eigen::Isometry3d T_camera_world = walker_.T_world_camera_true().inverse();
+    if (options_.hidden_from_call >= 0 && calls_ > options_.hidden_from_call &&
+        calls_ <= options_.hidden_from_call + options_.hidden_calls) {
+      return std::nullopt;
+    }
+    const Eigen::Isometry3d T_world_camera = walker_.T_world_camera_true();
+    const Eigen::Vector3d camera_stair = truth_.T_world_stair.inverse() * T_world_camera.translation();
+    const double distance_m = -camera_stair.x();  // the stair's x axis is its normal, up the stair
+    closest_m_ = std::min(closest_m_, distance_m);
+    if (distance_m < options_.min_distance_m) return std::nullopt;
+    const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
     navigation::StairMeasurement m;
     std::normal_distribution<double> n(0.0, options_.ray_sigma_rad);
     Eigen::Vector3d ends[2];
@@ -68,6 +83,8 @@ class SyntheticStairSensor {
   }
 
   int calls() const { return calls_; }
+  // The closest camera-to-baseline floor distance of any call (not hidden).
+  double closest_m() const { return closest_m_; }
 
  private:
   const sim::SimWalker& walker_;
@@ -75,6 +92,7 @@ class SyntheticStairSensor {
   SyntheticSensorOptions options_;
   std::mt19937_64 rng_;
   int calls_ = 0;
+  double closest_m_ = 1e9;
 };
 
 // Truth of the final pose: toe clearance to the riser minus the target, and heading error.

@@ -70,3 +70,43 @@ TEST(FloorPlaneFit, AgreesWithTheTruePlane) {
   EXPECT_LT(*fit->normal_angle_deg, 1.0);
   EXPECT_LT(std::abs(*fit->height_difference_m), 0.02);
 }
+
+TEST(FloorWarp, GridInterpolatedMapsMatchTheExactOnes) {
+  // Random test heads (focal 500–750 px, k1 scaled 0.5–2×).
+  for (std::uint64_t seed : {21u, 24u, 25u}) {
+    const auto head = sg::testing::random_head(seed);
+    const cv::Rect region(0, 150, 640, 330);
+    const auto exact = sg::obstacles::floor_warp_maps_cropped(head.rig, region, 1);
+    const auto grid = sg::obstacles::floor_warp_maps_cropped(head.rig, region, 16);
+    ASSERT_EQ(exact.map_u.size(), region.size());
+    double max_err = 0;
+    for (int y = 0; y < region.height; ++y)
+      for (int x = 0; x < region.width; ++x) {
+        if (exact.map_u.at<float>(y, x) < 0) continue;
+        max_err = std::max({max_err, static_cast<double>(std::abs(exact.map_u.at<float>(y, x) - grid.map_u.at<float>(y, x))),
+                            static_cast<double>(std::abs(exact.map_v.at<float>(y, x) - grid.map_v.at<float>(y, x)))});
+      }
+    EXPECT_LT(max_err, 0.05) << "seed " << seed;
+    // The full-size map is the cropped one placed in the image.
+    const auto full = sg::obstacles::floor_warp_maps(head.rig, region, 16);
+    EXPECT_EQ(full.map_u.at<float>(region.y + 7, 33), grid.map_u.at<float>(7, 33));
+    EXPECT_EQ(full.map_u.at<float>(10, 10), -1.0f);
+  }
+}
+
+TEST(OffPlane, RegionSizedResultEqualsTheFullSizeOne) {
+  const auto head = sg::testing::random_head(22);
+  const auto img = sg::testing::render(sg::sim::default_stair_scene(2.0, 10.0, 3), head, 1);
+  sg::obstacles::OffPlaneOptions o;
+  o.region = cv::Rect(150, 150, 300, 250);
+  const auto full = sg::obstacles::segment_off_plane(head.rig, img.left, img.right, o);
+  o.full_size_outputs = false;
+  o.find_regions = false;
+  const auto crop = sg::obstacles::segment_off_plane(head.rig, img.left, img.right, o);
+  ASSERT_EQ(crop.mask.size(), o.region.size());
+  EXPECT_EQ(crop.region, o.region);
+  EXPECT_EQ(cv::countNonZero(crop.mask != full.mask(o.region)), 0);
+  EXPECT_GT(cv::countNonZero(crop.mask), 100);
+  EXPECT_TRUE(crop.regions.empty());
+  EXPECT_FALSE(full.regions.empty());
+}

@@ -24,14 +24,52 @@ struct PositiveCase {
   sg::sim::StairMeasurementTruth truth;
   sg::stairs::StairObservation obs;
   sg::stairs::StairObservation obs_nms;  // same images, plain non-maximum suppression peaks
+  // Stair edges (baseline, riser tops) in view: how many detected lines lie on each.
+  std::vector<int> matches_enhanced, matches_nms;
 };
 
-// Scene i: distance and yaw drawn from (seed, i); redrawn until both baseline ends are visible in
-// the left image (a stair whose baseline is out of view is the partial case, tested separately).
+// Distorted left-image segments of the stair's straight edges (baseline, then riser tops) with
+// both ends in view and unoccluded.
+std::vector<sg::stairs::LineSegmentPx> true_stair_edges_px(const sg::sim::Scene& scene, const HeadSample& h) {
+  const auto kp = sg::sim::stair_key_points(scene.stairs[0]);
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> edges{{kp.baseline_left_world, kp.baseline_right_world}};
+  for (const auto& e : kp.riser_top_edges_world) edges.push_back(e);
+  std::vector<sg::stairs::LineSegmentPx> out;
+  for (const auto& [a, b] : edges) {
+    const auto pa = sg::sim::project_point(scene, h.rig.left, h.T_world_left, a, 1e-3);
+    const auto pb = sg::sim::project_point(scene, h.rig.left, h.T_world_left, b, 1e-3);
+    if (pa.q_px && pb.q_px && h.rig.left.contains(*pa.q_px, 5) && h.rig.left.contains(*pb.q_px, 5))
+      out.push_back({*pa.q_px, *pb.q_px});
+  }
+  return out;
+}
+
+// A detected segment lies on a true edge: directions within 2°, the true edge's midpoint within
+// 1.5 px of the detected line and inside its extent.
+bool on_edge(const sg::stairs::LineSegmentPx& det, const sg::stairs::LineSegmentPx& truth) {
+  const Eigen::Vector2d d = (det.b - det.a).normalized(), t = (truth.b - truth.a).normalized();
+  if (std::abs(d.x() * t.y() - d.y() * t.x()) > std::sin(2.0 * M_PI / 180)) return false;
+  const Eigen::Vector2d m = 0.5 * (truth.a + truth.b) - det.a;
+  const double along = m.dot(d);
+  return std::abs(m.x() * d.y() - m.y() * d.x()) < 1.5 && along > 0 && along < (det.b - det.a).norm();
+}
+
+std::vector<int> count_matches(const sg::stairs::StairObservation& o, const std::vector<sg::stairs::LineSegmentPx>& truth) {
+  std::vector<sg::stairs::LineSegmentPx> det = o.family_lines_px;
+  if (o.baseline_px) det.push_back(*o.baseline_px);
+  std::vector<int> n(truth.size(), 0);
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    for (const auto& l : det) n[k] += on_edge(l, truth[k]);
+  return n;
+}
+
+// Scene i: lens i mod kLenses, height/pitch/baseline, distance 1–3.6 m and yaw ±30° drawn from
+// (seed, i); redrawn until both baseline ends are visible in the left image (a stair whose baseline
+// is out of view is the partial case, tested separately).
 PositiveCase make_positive(std::uint64_t i) {
   for (std::uint64_t attempt = 0;; ++attempt) {
     PositiveCase c;
-    c.head = sg::testing::random_head(7000 + 31 * i + attempt);
+    c.head = sg::testing::random_head_for_lens(7000 + 31 * i + attempt, static_cast<int>(i));
     std::mt19937_64 rng(9000 + 31 * i + attempt);
     const double dist = std::uniform_real_distribution<double>(1.0, 3.6)(rng);
     const double yaw = std::uniform_real_distribution<double>(-30, 30)(rng);
@@ -49,6 +87,9 @@ PositiveCase make_positive(std::uint64_t i) {
     sg::stairs::StairOptions nms;
     nms.peak_detector = sg::stairs::PeakDetector::nms;
     c.obs_nms = sg::stairs::detect_stairs(c.head.rig, img.left, img.right, nms);
+    const auto edges = true_stair_edges_px(c.scene, c.head);
+    c.matches_enhanced = count_matches(c.obs, edges);
+    c.matches_nms = count_matches(c.obs_nms, edges);
     return c;
   }
 }
@@ -68,17 +109,26 @@ auto parallel_map(int n, F f) {
 
 }  // namespace
 
+// Issue 4 "Accuracy": 24 rendered positives over the full head and stair ranges; detection on
+// ≥ 95 % (at most one miss), distance ≤ 0.5 %, yaw ≤ 0.5°, step height ≤ 5 mm, end points ≤ 1 %
+// of their range. Also the METHODS A4 comparison on the same images: plain NMS peaks, and how
+// often a stair edge is missed or doubled by each detector.
 TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
-  const int n = 10;
+  const int n = 24;
   const auto cases = parallel_map(n, [](int i) { return make_positive(static_cast<std::uint64_t>(i)); });
   int found = 0;
-  double max_dist_rel = 0, max_yaw = 0, max_h = 0, max_ep_rel = 0;
+  double max_dist_rel = 0, max_yaw = 0, max_h = 0, max_ep_rel = 0, min_d = 1e9, max_d = 0, min_yaw = 1e9, max_yaw_t = -1e9;
   for (int i = 0; i < n; ++i) {
     const auto& c = cases[i];
     const auto& o = c.obs;
-    std::printf("scene %d: truth d %.3f yaw %.2f | found %d %s | d %.4f yaw %.3f h %.4f | tri %s | %.1f ms\n", i,
-                c.truth.distance_m, c.truth.yaw_deg, o.found, o.reason.c_str(), o.combined.distance_m, o.combined.yaw_deg,
-                o.combined.step_height_m.value_or(-1), o.triangulation ? "yes" : "no", o.timing.total_ms);
+    min_d = std::min(min_d, c.truth.distance_m);
+    max_d = std::max(max_d, c.truth.distance_m);
+    min_yaw = std::min(min_yaw, c.truth.yaw_deg);
+    max_yaw_t = std::max(max_yaw_t, c.truth.yaw_deg);
+    std::printf("scene %2d: f %.0f truth d %.3f yaw %6.2f | found %d %s | d %.4f yaw %7.3f h %.4f | tri %s | %.1f ms\n",
+                i, c.head.rig.left.fx, c.truth.distance_m, c.truth.yaw_deg, o.found, o.reason.c_str(),
+                o.combined.distance_m, o.combined.yaw_deg, o.combined.step_height_m.value_or(-1),
+                o.triangulation ? "yes" : "no", o.timing.total_ms);
     if (!o.found) continue;
     ++found;
     const double dr = std::abs(o.combined.distance_m - c.truth.distance_m) / c.truth.distance_m;
@@ -97,39 +147,51 @@ TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
       EXPECT_LT(rel, 0.01) << "scene " << i << " endpoint " << e;
       max_ep_rel = std::max(max_ep_rel, rel);
     }
-    // The reported 1σ is a real number and the combined estimate lies between or near the methods.
+    EXPECT_FALSE(o.partial) << "scene " << i;
+    // The reported 1σ is a real number and small.
     EXPECT_GT(o.uncertainty.distance_m, 0);
     EXPECT_LT(o.uncertainty.distance_m, 0.05);
   }
-  // Plain NMS peaks on the same images (METHODS A4 comparison): detections and worst errors.
-  int found_nms = 0, riser_nms = 0, riser_enh = 0;
+  // Plain NMS peaks on the same images (METHODS A4 comparison): detections, worst errors, and
+  // missed / doubled stair edges for both detectors.
+  int found_nms = 0, edges = 0, missed_enh = 0, doubled_enh = 0, missed_nms = 0, doubled_nms = 0;
   double max_d_nms = 0, max_h_nms = 0;
   for (const auto& c : cases) {
-    riser_enh += c.obs.found && c.obs.combined.step_height_m.has_value();
+    for (std::size_t k = 0; k < c.matches_enhanced.size(); ++k) {
+      ++edges;
+      missed_enh += c.matches_enhanced[k] == 0;
+      doubled_enh += c.matches_enhanced[k] > 1;
+      missed_nms += c.matches_nms[k] == 0;
+      doubled_nms += c.matches_nms[k] > 1;
+    }
     if (!c.obs_nms.found) continue;
     ++found_nms;
     max_d_nms = std::max(max_d_nms, std::abs(c.obs_nms.combined.distance_m - c.truth.distance_m) / c.truth.distance_m);
-    if (c.obs_nms.combined.step_height_m) {
-      ++riser_nms;
+    if (c.obs_nms.combined.step_height_m)
       max_h_nms = std::max(max_h_nms, std::abs(*c.obs_nms.combined.step_height_m - c.truth.step_height_m));
-    }
   }
-  std::printf("NMS peaks: found %d/%d, riser edge %d/%d (enhanced %d/%d); max |distance err| %.3f %%, max |step err| %.1f mm\n",
-              found_nms, n, riser_nms, n, riser_enh, n, 100 * max_d_nms, 1000 * max_h_nms);
+  std::printf("ranges covered: distance %.2f–%.2f m, yaw %.1f–%.1f deg\n", min_d, max_d, min_yaw, max_yaw_t);
+  std::printf("stair edges in view: %d | enhanced: missed %d, doubled %d | NMS: missed %d, doubled %d\n", edges,
+              missed_enh, doubled_enh, missed_nms, doubled_nms);
+  std::printf("NMS peaks: found %d/%d; max |distance err| %.3f %%, max |step err| %.1f mm\n", found_nms, n,
+              100 * max_d_nms, 1000 * max_h_nms);
   std::printf("found %d/%d; max |distance err| %.3f %%, max |yaw err| %.3f deg, max |step err| %.1f mm, max endpoint %.2f %%\n",
               found, n, 100 * max_dist_rel, max_yaw, 1000 * max_h, 100 * max_ep_rel);
-  EXPECT_GE(found, n - 0);  // ≥ 95 % of positives: with 10 scenes, all of them
+  EXPECT_GE(found, n - 1);  // ≥ 95 % of positives: with 24 scenes, at most one miss
+  // The scenes span the issue's ranges (so the test cannot pass on an easy subset).
+  EXPECT_LT(min_d, 1.5);
+  EXPECT_GT(max_d, 3.0);
+  EXPECT_LT(min_yaw, -15);
+  EXPECT_GT(max_yaw_t, 15);
+  // The enhanced detector misses or doubles at most one in ten stair edges in view.
+  EXPECT_GT(edges, 2 * n);
+  EXPECT_LE(10 * (missed_enh + doubled_enh), edges);
 }
 
+// Issue 4: zero false stairs on 20 negative scenes — red and blue boxes, balls, textured clutter,
+// empty floors, a green mat lying on the floor, random non-green boxes — and two harder ones of
+// the stair's own colour: a green ball and a green pillar.
 TEST(StairDetector, NegativeScenesGiveNoStair) {
-  // Red and blue boxes, a ball, textured clutter, an empty floor, a green mat lying on the floor.
-  auto base = [](std::uint64_t k) {
-    auto s = sg::sim::default_stair_scene(2.0, 0.0, 3);
-    s.stairs.clear();
-    s.spheres.clear();
-    (void)k;
-    return s;
-  };
   auto box = [](double x, double y, double sx, double sy, double sz, Eigen::Vector3d rgb, sg::sim::Texture tex,
                 double yaw_rad) {
     sg::sim::Box b;
@@ -141,27 +203,60 @@ TEST(StairDetector, NegativeScenesGiveNoStair) {
     b.material.texture_scale_m = 0.03;
     return b;
   };
-  const int n = 6;
+  // A colour of hue in [200°, 400°) (blue, purple, magenta, red, orange): never the stair's green.
+  auto non_green = [](std::mt19937_64& rng) {
+    const double h = std::fmod(std::uniform_real_distribution<double>(200, 400)(rng), 360.0) / 60.0;
+    const double s = std::uniform_real_distribution<double>(0.5, 0.9)(rng), v = std::uniform_real_distribution<double>(0.3, 0.8)(rng);
+    const double c = v * s, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
+    Eigen::Vector3d rgb;
+    if (h < 1) rgb = {c, x, 0};
+    else if (h < 2) rgb = {x, c, 0};
+    else if (h < 3) rgb = {0, c, x};
+    else if (h < 4) rgb = {0, x, c};
+    else if (h < 5) rgb = {x, 0, c};
+    else rgb = {c, 0, x};
+    return Eigen::Vector3d(rgb + Eigen::Vector3d::Constant(m));
+  };
+  const int n = 22;
   const auto results = parallel_map(n, [&](int i) {
-    auto s = base(i);
-    switch (i) {
-      case 0: s.boxes.push_back(box(2.0, 0.0, 0.4, 0.8, 0.1, {0.75, 0.1, 0.08}, sg::sim::Texture::solid, 0.2)); break;
-      case 1: s.boxes.push_back(box(2.2, 0.1, 0.5, 0.6, 0.2, {0.1, 0.15, 0.7}, sg::sim::Texture::solid, -0.3)); break;
-      case 2: s.spheres.push_back(sg::sim::Sphere{{1.8, 0.1, 0.12}, 0.12, {}}); break;
-      case 3:
-        for (int k = 0; k < 5; ++k)
-          s.boxes.push_back(box(1.6 + 0.3 * k, -0.6 + 0.3 * k, 0.2, 0.25, 0.1 + 0.05 * k,
-                                {0.3 + 0.1 * k, 0.4, 0.5 - 0.08 * k}, sg::sim::Texture::checker, 0.3 * k));
-        break;
-      case 4: break;  // empty floor
-      case 5: s.boxes.push_back(box(2.0, 0.0, 0.5, 0.8, 0.002, {0.15, 0.65, 0.2}, sg::sim::Texture::solid, 0.1)); break;
+    auto s = sg::sim::default_stair_scene(2.0, 0.0, 3);
+    s.stairs.clear();
+    s.spheres.clear();
+    std::mt19937_64 rng(4200 + i);
+    auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+    using sg::sim::Texture;
+    if (i < 4) {  // red boxes
+      s.boxes.push_back(box(U(1.4, 3.0), U(-0.4, 0.4), U(0.3, 0.6), U(0.4, 0.9), U(0.08, 0.3), {0.75, 0.1, 0.08},
+                            Texture::solid, U(-0.5, 0.5)));
+    } else if (i < 8) {  // blue boxes
+      s.boxes.push_back(box(U(1.4, 3.0), U(-0.4, 0.4), U(0.3, 0.6), U(0.4, 0.9), U(0.08, 0.3), {0.1, 0.15, 0.7},
+                            Texture::solid, U(-0.5, 0.5)));
+    } else if (i < 11) {  // a ball (red as in paper A, then blue, then orange)
+      const Eigen::Vector3d colours[3] = {{0.8, 0.08, 0.06}, {0.1, 0.2, 0.75}, {0.85, 0.4, 0.05}};
+      const double r = U(0.08, 0.15);
+      s.spheres.push_back(sg::sim::Sphere{{U(1.4, 2.8), U(-0.3, 0.3), r}, r, {colours[i - 8], Texture::solid, 0.05, 0.0}});
+    } else if (i < 15) {  // textured clutter
+      for (int k = 0; k < 5; ++k)
+        s.boxes.push_back(box(U(1.4, 3.2), U(-0.8, 0.8), U(0.15, 0.35), U(0.15, 0.35), U(0.08, 0.35), non_green(rng),
+                              k % 2 ? Texture::checker : Texture::noise, U(0, 3)));
+    } else if (i < 17) {  // empty floor
+    } else if (i == 17) {  // a green mat lying on the floor (flat: the floor constraint rejects it)
+      s.boxes.push_back(box(2.0, 0.0, 0.5, 0.8, 0.002, {0.15, 0.65, 0.2}, Texture::solid, 0.1));
+    } else if (i < 20) {  // random non-green boxes, solid and textured
+      for (int k = 0; k < 8; ++k)
+        s.boxes.push_back(box(U(1.2, 3.5), U(-1.0, 1.0), U(0.1, 0.5), U(0.1, 0.5), U(0.05, 0.4), non_green(rng),
+                              k % 3 == 0 ? Texture::solid : Texture::noise, U(0, 3)));
+    } else if (i == 20) {  // harder: a ball of the stair's own green (off the floor, no straight edges)
+      s.spheres.push_back(sg::sim::Sphere{{2.0, 0.1, 0.15}, 0.15, {{0.15, 0.65, 0.2}, Texture::solid, 0.05, 0.0}});
+    } else {  // harder: a green pillar, far taller than a step
+      s.boxes.push_back(box(2.2, 0.1, 0.3, 0.4, 0.9, {0.15, 0.65, 0.2}, Texture::solid, 0.2));
     }
-    const auto head = sg::testing::random_head(500 + i);
+    const auto head = sg::testing::random_head_for_lens(500 + i, i);
     const auto img = sg::testing::render(s, head, 900 + i);
     return sg::stairs::detect_stairs(head.rig, img.left, img.right);
   });
   for (int i = 0; i < n; ++i) {
-    std::printf("negative %d: found %d (%s)\n", i, results[i].found, results[i].reason.c_str());
+    std::printf("negative %2d: found %d (%s)\n", i, results[i].found, results[i].reason.c_str());
     EXPECT_FALSE(results[i].found) << "negative scene " << i;
   }
 }

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace stereoguide::ball {
 
@@ -26,6 +27,13 @@ struct BallFilterOptions {
   double initial_velocity_sigma_mps = 1.5;
   double initial_acceleration_sigma_mps2 = 5.0;
   double gate_chi2 = 16.27;
+  // Manoeuvre (a bounce, a push): a measurement outside the gate is tried once more after
+  // re-opening the velocity — as if the velocity had changed by up to manoeuvre_velocity_sigma_mps
+  // (1σ) at the last update, elapsed_s ago (capped at max_manoeuvre_elapsed_s): P_pp += Δt² σ² I,
+  // P_pv += Δt σ² I, P_vv += σ² I. A second red object far from the track stays outside.
+  // 0: off (plain gate).
+  double manoeuvre_velocity_sigma_mps = 0;
+  double max_manoeuvre_elapsed_s = 0.1;
 };
 
 class BallFilter {
@@ -44,6 +52,20 @@ class BallFilter {
     return mahalanobis2(z, R) <= options_.gate_chi2;
   }
   void update(const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
+  // The gate, with the manoeuvre retry (options.manoeuvre_velocity_sigma_mps): true if z is
+  // accepted; when it was accepted only as a manoeuvre the covariance has been re-opened (the
+  // caller then update()s as usual). elapsed_s: time since the last update.
+  bool gate_or_manoeuvre(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double elapsed_s);
+  // Would z pass as a manoeuvre (without changing the filter)?
+  bool manoeuvre_gate(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double elapsed_s) const;
+  // Elastic bounce off the plane x_axis = plane_m: position mirrored, that axis' velocity (and
+  // acceleration) reversed, covariance mapped by the same reflection.
+  void reflect(int axis, double plane_m);
+  // Re-expresses the state in another frame: p ← T_new_old p, v ← R v, a ← R a, P ← G P Gᵀ with
+  // G = blockdiag(R, R[, R]), R = T_new_old.linear(). For a camera that moves (a panning head) in
+  // a static world: the state stays the ball's motion relative to the world, only its coordinates
+  // change, so the camera's own motion is not mistaken for the ball's. Precondition: initialised().
+  void transform_frame(const Eigen::Isometry3d& T_new_old);
 
   Eigen::Vector3d position() const { return x_.head<3>(); }
   Eigen::Vector3d velocity() const { return x_.segment<3>(3); }

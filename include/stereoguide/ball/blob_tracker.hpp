@@ -43,14 +43,18 @@ struct BlobSearchOptions {
 std::vector<BlobCandidate> find_blobs(const ColorModel& model, const cv::Mat& bgr, const cv::Rect& roi,
                                       const BlobSearchOptions& options = {});
 
-// One mean-shift tracking step (CamShift, Bradski 1998, as cv::CamShift) from the previous
+// One mean-shift tracking step (cv::CamShift, Bradski 1998) from the previous
 // window on the likelihood of a search region twice its size; then the region under the converged
 // window is turned into a candidate. nullopt if the likelihood mass in the window is below min_area_px (track lost).
 std::optional<BlobCandidate> camshift_step(const ColorModel& model, const cv::Mat& bgr, const cv::Rect& window,
                                            const BlobSearchOptions& options = {});
 
 struct EdgeOptions {
-  int min_rays = 24, max_rays = 360;  // N = clamp(rays_per_px · 2π r, min, max)
+  // N = clamp(rays_per_px · 2π r, min, max). The cap binds from r ≈ 14 px on (a 5 cm ball nearer
+  // than 2 m): a near ball has more edge than the centre needs (its noise falls as 1/√N from an
+  // already small per-edge error), and the rays and their undistortion in the sphere fit are most
+  // of the step's cost (bench/ball_bench.cpp: 1.75 → 1.18 ms at 0.8 m for 360 → 180).
+  int min_rays = 24, max_rays = 180;
   double rays_per_px = 2.0;
   // Gaussian smoothing of the contrast image before sampling: averages pixel noise; a symmetric
   // blur does not move a straight edge's half-level crossing (a disc's shrinks by ≈ σ²/2r, which

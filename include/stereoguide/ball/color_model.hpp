@@ -42,6 +42,12 @@ class ColorModel {
   static std::optional<ColorModel> learn_hue_histogram(const cv::Mat& bgr, const cv::Mat& mask, int bins = 30,
                                                         const HsvRange& floor = {});
 
+  // The same from the disc of radius shrink · radius_px around center_px (full-image pixels): a
+  // detected ball's silhouette teaches the histogram (the shrink keeps mixed edge pixels out).
+  static std::optional<ColorModel> learn_hue_histogram_from_disc(const cv::Mat& bgr, const cv::Point2d& center_px,
+                                                                 double radius_px, int bins = 30,
+                                                                 const HsvRange& floor = {}, double shrink = 0.8);
+
   ColorModelKind kind() const { return kind_; }
   const HsvRange& range() const { return range_; }
 

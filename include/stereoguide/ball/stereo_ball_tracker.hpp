@@ -19,6 +19,7 @@
 #include <optional>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "stereoguide/ball/ball_filter.hpp"
@@ -34,7 +35,14 @@ struct BallTrackerOptions {
   BlobSearchOptions blobs;
   EdgeOptions edges;
   SphereFitOptions sphere;
-  BallFilterOptions filter;
+  // Bounces and pushes: a sphere outside the gate is accepted as a manoeuvre when a velocity
+  // change of ~1 m/s (1σ) since the last fix explains it (BallFilterOptions); a second red object
+  // decimetres away is still rejected.
+  BallFilterOptions filter = [] {
+    BallFilterOptions f;
+    f.manoeuvre_velocity_sigma_mps = 1.0;
+    return f;
+  }();
   double min_depth_m = 0.3, max_depth_m = 8.0;
   double min_radius_m = 0.01, max_radius_m = 0.4;
   double max_fit_rms_px = 0.6;
@@ -42,6 +50,11 @@ struct BallTrackerOptions {
   double epipolar_band_px = 3.0;     // half-width of the band, plus 0.2 × radius
   double radius_gate_ratio = 0.25;   // |R − R_track| / R_track
   int max_coast_frames = 10;
+  // When set (bins, e.g. 30): the first accepted measurement's left silhouette teaches a hue
+  // histogram (ColorModel::learn_hue_histogram_from_disc with `color`'s saturation/value floor),
+  // which replaces `color` from the next frame on — the back-projected model of issue 5 without
+  // a hand-made sample.
+  std::optional<int> learn_hue_histogram_bins;
 };
 
 enum class BallStatus {
@@ -77,6 +90,17 @@ class StereoBallTracker {
 
   // Precondition: both images CV_8UC3 of the rig's size; time_s increasing.
   BallFrame process(const cv::Mat& left_bgr, const cv::Mat& right_bgr, double time_s);
+  // The same for a camera that moved since the previous frame (a panning/tilting head):
+  // T_current_previous maps points of the previous frame's left camera into this frame's (from
+  // the head's joint readings). The track is re-expressed in the new camera frame before the
+  // prediction (BallFilter::transform_frame), so the CamShift window and the gate follow the head.
+  BallFrame process(const cv::Mat& left_bgr, const cv::Mat& right_bgr, double time_s,
+                    const Eigen::Isometry3d& T_current_previous);
+
+  // Replaces the colour model, keeping the track (e.g. a hue histogram learnt from the first
+  // detection, see ColorModel::learn_hue_histogram_from_disc).
+  void set_color_model(const ColorModel& model) { options_.color = model; }
+  const ColorModel& color_model() const { return options_.color; }
 
   const BallFilter& filter() const { return filter_; }
   bool tracking() const { return filter_.initialised(); }
@@ -91,8 +115,11 @@ class StereoBallTracker {
     BallStatus status;
     std::optional<BallMeasurement> measurement;
     double mahalanobis2 = 0;
+    bool manoeuvre = false;  // inside the gate only with the velocity re-opened
   };
-  Attempt evaluate(const cv::Mat& left, const cv::Mat& right, const BlobCandidate& seed) const;
+  BallFrame process_impl(const cv::Mat& left, const cv::Mat& right, double time_s,
+                         const Eigen::Isometry3d* T_current_previous);
+  Attempt evaluate(const cv::Mat& left, const cv::Mat& right, const BlobCandidate& seed, double time_s) const;
   std::optional<BlobObservation> match_right(const cv::Mat& right, const BlobObservation& left_obs) const;
 
   StereoRig rig_;
@@ -100,6 +127,7 @@ class StereoBallTracker {
   BallFilter filter_;
   std::optional<double> track_radius_m_;
   std::optional<double> last_time_s_;
+  std::optional<double> last_update_s_;
   int misses_ = 0;
   int frame_ = 0;
 };

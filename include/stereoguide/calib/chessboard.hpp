@@ -30,9 +30,19 @@ BoardSpec parse_board(const std::string& text, double square_m, const std::strin
 // A pattern without wildcards names one file. Throws Error when nothing matches.
 std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern, const std::string& where);
 
-// findChessboardCorners (adaptive threshold + normalisation) then cornerSubPix (11x11 window,
+// cornerSubPix's search window. `fixed`: half-window 11, as OpenCV's stereo_calib sample (its
+// reference numbers on the sample set come from it). `adaptive`: 11, shrunk to ⌊spacing/2⌋ − 1
+// (≥ 2) when adjacent corners are closer than 24 px, so the window never reaches a neighbouring
+// corner, whose edges bias the estimate: on rendered 16 px squares `fixed` gives calibration RMS
+// 1.4 px, `adaptive` 0.07 px; on OpenCV's sample set the stereo RMS drops from 0.447 to 0.318 px.
+enum class SubpixWindow { fixed, adaptive };
+// "fixed" | "adaptive"; throws Error naming `where` otherwise.
+SubpixWindow parse_subpix_window(const std::string& text, const std::string& where = "--subpix-window");
+
+// findChessboardCorners (adaptive threshold + normalisation) then cornerSubPix (window above,
 // 30 iterations / 0.01 px, as OpenCV's stereo_calib sample). nullopt when the board is not found.
-std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, const BoardSpec& board);
+std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, const BoardSpec& board,
+                                                          SubpixWindow window = SubpixWindow::fixed);
 
 // Corners found in both views of a pair.
 struct StereoCornerPair {
@@ -56,6 +66,7 @@ struct StereoCornerSet {
 // image sizes differ (within or across pairs), or fewer than `min_pairs` pairs are usable.
 StereoCornerSet detect_stereo_corners(const std::vector<std::filesystem::path>& left,
                                       const std::vector<std::filesystem::path>& right,
-                                      const BoardSpec& board, int min_pairs = 3);
+                                      const BoardSpec& board, int min_pairs = 3,
+                                      SubpixWindow window = SubpixWindow::fixed);
 
 }  // namespace stereoguide::calib

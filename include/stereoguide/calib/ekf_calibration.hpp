@@ -55,8 +55,8 @@ struct EkfOptions {
   double convergence_px = 1e-6;     // stop when the RMS changes less than this between passes
 };
 
-// Rotation of the paper's quaternion (METHODS A1) and its derivative: d(R(q) p)/dq, 3×4.
-Eigen::Matrix3d rotation_from_quaternion(const Eigen::Vector4d& q_wxyz);
+// Derivative of R(q) p, 3×4, for the paper's quaternion matrix (METHODS A1) as
+// geometry/rigid_transform.hpp's rotation_from_quaternion(q0, q1, q2, q3) builds it.
 Eigen::Matrix<double, 3, 4> d_Rp_d_q(const Eigen::Vector4d& q_wxyz, const Eigen::Vector3d& p);
 
 // Pixel of p_board in a view with pose (q, t) and the camera: q_px = project(R(q) p + t).

@@ -16,11 +16,13 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "stereoguide/core/progress.hpp"
 #include "stereoguide/handeye/servo_loop.hpp"
 
 namespace stereoguide::experiments {
@@ -47,7 +49,25 @@ struct HandeyeExperimentConfig {
   double max_plate_yaw_deg = 8;  // plates face the head ± this
   handeye::ServoConfig servo{};  // target_focal_mm and fixate are set per setting
   int threads = 0;               // 0: hardware_concurrency
+  ProgressCallback progress;     // (trials done, total over all settings), from worker threads
 };
+
+// What changed in the world after the head was calibrated (robustness comparison, issue 7): the
+// true focal lengths (relative), the baseline (relative), the right camera's pan (vergence, deg),
+// and the head's pose (moved by head_shift_m in its own frame and yawed by head_yaw_deg, its joint
+// commands unchanged). The uncalibrated loop runs on the changed head as it is; the calibrated
+// positioning uses the calibration of the unchanged one.
+struct CalibrationPerturbation {
+  std::string name = "none";
+  double focal_rel = 0;
+  double baseline_rel = 0;
+  double vergence_deg = 0;
+  Eigen::Vector3d head_shift_m = Eigen::Vector3d::Zero();
+  double head_yaw_deg = 0;
+};
+
+// none, focal ±2 %, baseline ±1 %, vergence ±0.5°, head moved (10 mm sideways and 1° yaw).
+std::vector<CalibrationPerturbation> default_perturbations();
 
 struct AxisStats {
   double max_pos_mm = 0, max_neg_mm = 0, mean_mm = 0, std_mm = 0, expected_max_mm = 0;
@@ -64,6 +84,10 @@ struct TrialOutcome {
   // Tracking error of F and T against the true projections over all measurements (px).
   double tracking_bias_px = 0, tracking_rms_px = 0;
   int tracking_samples = 0;
+  // Calibrated look-then-move positioning in the same trial (robustness runs only; corners
+  // measured at start_focal_mm, where F and T are both in view): F − T in the head frame X Y Z (mm)
+  // after commanding the triangulated T (absolute) or moving by the triangulated T − F (relative). Empty if not run or if a corner was not measured.
+  std::optional<Eigen::Vector3d> calibrated_absolute_error_mm, calibrated_relative_error_mm;
 };
 
 struct SettingResult {
@@ -91,6 +115,39 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& co
 
 // One trial (exposed for tests).
 TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& config, double focal_mm, HeadMode mode, int trial);
+
+// The same trial with the world changed after calibration; also runs the calibrated positioning.
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& config, double focal_mm, HeadMode mode, int trial,
+                               const CalibrationPerturbation& perturbation);
+
+// Final-error summary of one method under one perturbation: 3-D |error| (mm) over the trials that
+// produced a result.
+struct ErrorSummary {
+  int count = 0;
+  double rms_mm = 0, max_mm = 0;
+  Eigen::Vector3d mean_mm = Eigen::Vector3d::Zero();  // per axis X Y Z (head frame)
+};
+
+struct RobustnessRow {
+  CalibrationPerturbation perturbation;
+  int trials = 0;
+  ErrorSummary uncalibrated;          // converged servo runs
+  ErrorSummary calibrated_absolute;   // triangulate T, move there
+  ErrorSummary calibrated_relative;   // triangulate F and T, move by T − F
+};
+
+struct RobustnessResult {
+  HandeyeExperimentConfig config;
+  double focal_mm = 0;
+  std::vector<RobustnessRow> rows;
+  double seconds = 0;
+};
+
+// Static cameras at config.focal_mm.back(); trial i is the same world under every perturbation.
+RobustnessResult run_robustness_experiment(const HandeyeExperimentConfig& config,
+                                           const std::vector<CalibrationPerturbation>& perturbations);
+nlohmann::json to_json(const RobustnessResult& result);
+std::string to_markdown(const RobustnessResult& result, const std::string& command);
 
 // Paper's one-pixel bound per axis (X, Y, Z; mm), see the header comment.
 std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, double depth_m);

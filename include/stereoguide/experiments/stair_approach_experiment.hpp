@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "stereoguide/core/progress.hpp"
 #include "stereoguide/navigation/stair_approach.hpp"
 #include "stereoguide/sim/renderer.hpp"
 #include "stereoguide/sim/walker.hpp"
@@ -66,10 +67,14 @@ struct StairApproachExperimentConfig {
   sim::SimWalkerConfig walker{};  // base; start pose, systematic errors and seed are set per trial
   navigation::StairApproachConfig controller{};  // strategy is set per run
   double pixel_sigma_px = 0.4;   // synthetic perception
-  sim::RenderOptions render{1, 1.0, 0.5, 0, std::nullopt};  // rendered perception (seed set per frame)
+  // Rendered perception: 1×1 samples per pixel (speed; 2×2 was not more reliable for the
+  // detector, docs/navigation.md), noise σ 1 grey level, blur σ 0.5 px; the seed is set per frame
+  // and only the stair's neighbourhood is rendered.
+  sim::RenderOptions render{1, 1.0, 0.5, 0, std::nullopt};
   double success_clearance_m = 0.015;
   double success_yaw_deg = 2.0;
   int threads = 0;               // 0: hardware_concurrency
+  ProgressCallback progress;     // (runs done, total runs), from worker threads; may be empty
 };
 
 struct StairTrialOutcome {
@@ -83,6 +88,15 @@ struct StairTrialOutcome {
   double clearance_error_m = 0, yaw_error_deg = 0, lateral_offset_m = 0;
   int steps = 0, measurements = 0, sensor_calls = 0, gated = 0;
   bool success = false;
+  // Closed-loop finish (navigation::StairApproachConfig::min_measure_distance_m): the blind steps,
+  // the estimate's error at the last look (believed − true distance from the body to the baseline
+  // line; + means the robot thought the stair further) and the blind walk's miss (true − planned).
+  int blind_steps = 0;
+  double blind_distance_m = 0;
+  std::optional<double> last_look_error_m, blind_walk_error_m;
+  // The walker's systematic errors and what the gait calibration learnt of them.
+  double forward_scale_true = 1, forward_scale_estimated = 1, turn_bias_true_deg = 0, turn_bias_estimated_deg = 0;
+  double render_seconds = 0, detect_seconds = 0;  // rendered perception: time in the sensor
   std::vector<Eigen::Vector2d> true_path_world;  // body positions, start to stop
   std::vector<Eigen::Vector2d> odom_path_world;  // what odometry believed (start pose anchored)
 };
@@ -95,6 +109,11 @@ struct StairStrategySummary {
   double p95_yaw_error_deg = 0;         // of |yaw error|
   double mean_steps = 0, mean_measurements = 0;
   std::map<std::string, int> status_counts;
+  // Error budget over the trials with a blind finish (0 when none): p95 of |last-look error| and of
+  // |blind walk error|.
+  double p95_last_look_error_m = 0, p95_blind_walk_error_m = 0;
+  double render_seconds = 0, detect_seconds = 0;  // summed over the trials
+  int sensor_calls = 0;
 };
 
 struct StairApproachExperimentResult {
@@ -121,6 +140,11 @@ nlohmann::json to_json(const StairApproachExperimentResult& result);
 std::string to_markdown(const StairApproachExperimentResult& result, const std::string& command);
 // Top-down picture of one trial (all its strategies): stair, true and odometry paths. BGR.
 cv::Mat top_down_picture(const StairApproachExperimentResult& result, int trial, int size_px = 640);
+// Rendered perception only (else empty): re-runs one trial and strings `frames` of its detector
+// overlays (stairs::draw_stair_overlay: candidate box, line families, baseline, end points) side by
+// side, evenly spaced from the first to the last look, each labelled with its true distance. BGR.
+cv::Mat overlay_strip(const StairApproachExperimentConfig& config, int trial, navigation::MeasurementStrategy strategy,
+                      int frames = 4, int frame_width_px = 320);
 // Final |clearance error| against start distance, one colour per strategy. BGR.
 cv::Mat error_vs_distance_plot(const StairApproachExperimentResult& result, int width_px = 640, int height_px = 400);
 

@@ -32,4 +32,11 @@ struct EdgePoint {
 std::vector<EdgePoint> subpixel_edge_points(const cv::Mat& gray, const cv::Mat& edges, const cv::Rect& region,
                                             const EdgeOptions& options = {});
 
+// Both in one pass: Canny edges of `region` and their sub-pixel points, with the smoothing and
+// the Sobel gradients computed once and shared (Canny is given the gradients). The same edges as
+// canny_edges_in_region and the same points as subpixel_edge_points on them, at about half the
+// cost. Optionally returns the edge map (whole image size, like canny_edges_in_region).
+std::vector<EdgePoint> canny_subpixel_edge_points(const cv::Mat& gray, const cv::Rect& region,
+                                                  const EdgeOptions& options = {}, cv::Mat* edges = nullptr);
+
 }  // namespace stereoguide::features

@@ -48,6 +48,14 @@ class HoughAccumulator {
 
   // Points are kept (for the claim test of the peak detectors).
   void vote(const std::vector<Eigen::Vector2d>& points);
+  // Gradient-restricted voting: each point votes only for θ within ±window_rad of its gradient
+  // direction (unit vectors, same size as points; a line's normal is its edge points' gradient,
+  // up to sign), with θ folded into [0, π) and ρ following. Peaks are the same cells as with
+  // full voting for lines whose points' gradients lie within the window; the accumulator away
+  // from them (the far arms of the butterflies) stays empty, and the cost drops by
+  // π / (2 window). window_rad ≥ π/2 is the standard transform.
+  void vote(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& gradient_dirs,
+            double window_rad);
   // Every non-zero pixel of a CV_8U edge map votes at its integer (u, v).
   void vote_edge_map(const cv::Mat& edges);
 
@@ -74,6 +82,7 @@ class HoughAccumulator {
 
  private:
   std::vector<HoughLine> select_peaks(const cv::Mat& score, double min_score) const;
+  cv::Mat enhanced_response(double* max_response) const;
   HoughOptions options_;
   double theta_step_ = 0;
   cv::Mat votes_;

@@ -41,10 +41,15 @@ struct ImageMotion {
 
 enum class PointGroup { reference, all };
 
+// What a measurement must contain: F and T only, or also the auxiliary corners. The auxiliary
+// corners cost as much image work as F and T but are only needed for the image-size zoom factor
+// and the common_fit ratio, so the loop asks for them only then.
+enum class PointSet { key, with_auxiliary };
+
 class StereoCornerSource {
  public:
   virtual ~StereoCornerSource() = default;
-  virtual MeasurementOutcome measure() = 0;
+  virtual MeasurementOutcome measure(PointSet points) = 0;
   // A hint from the controller about how points will have moved by the next measurement (after an
   // arm move: the reference plate's corners; after pan/tilt/zoom: everything). Optional to use.
   virtual void expect_motion(PointGroup, const ImageMotion& /*left*/, const ImageMotion& /*right*/) {}

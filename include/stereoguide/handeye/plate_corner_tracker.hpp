@@ -5,6 +5,8 @@
 // last measured positions moved by the controller's hints (expect_motion). A corner whose
 // refinement fails is retried once with a larger patch; if F or T still fails in a camera the
 // measurement fails (the loop stops or re-acquires; it never moves on half a measurement).
+// Auxiliary corners not asked for (PointSet::key) are not rendered; those on the reference plate
+// then follow F's measured image motion, those on the target plate the controller's hints.
 #include <array>
 #include <optional>
 #include <vector>
@@ -34,7 +36,7 @@ class PlateCornerTracker final : public StereoCornerSource {
   PlateCornerTracker(robot::ActiveStereoHead& head, std::vector<TrackedCorner> corners, int reference_id, int target_id,
                      const PlateTrackerOptions& options = {});
 
-  MeasurementOutcome measure() override;
+  MeasurementOutcome measure(PointSet points) override;
   void expect_motion(PointGroup group, const ImageMotion& left, const ImageMotion& right) override;
 
   const std::vector<TrackedCorner>& corners() const { return corners_; }

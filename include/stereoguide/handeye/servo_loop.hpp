@@ -5,8 +5,9 @@
 //  1. acquire   — measure F and T in both images (all-or-nothing; a lost corner is re-measured
 //                 `reacquire_attempts` times, then the loop stops with corner_lost).
 //  2. probe     — three orthogonal reference moves of coarse_probe_m give M (paper: "three
-//                 orthogonal movements"), and a 4×3 image Jacobian of F used only to predict where
-//                 the tracker should look after a move.
+//                 orthogonal movements"; frames_coarse per measurement, M only needs to be rough
+//                 here), and a 4×3 image Jacobian of F used only to predict where the tracker should
+//                 look after a move.
 //  3. approach  — goal w* = (0, 0, −h): keep F a vertical offset h above T so it never occludes the
 //                 target corner; step d = M⁻¹e − w*, clipped to max_step_m and scaled by far_gain
 //                 while |d| > far_distance_m (e is only qualitative far away), then full steps
@@ -17,6 +18,8 @@
 //  4. fine      — within fine_trigger_m of the offset goal: re-probe M locally with fine_probe_m
 //                 moves (the head may have moved and zoomed), servo until |d| < fine_tolerance_m.
 //  5. final     — one-shot move d = M⁻¹e (removes the offset) with visual feedback off (paper §4).
+// A zoom change the loop did not command (mid-approach) rescales M by the lens model's k; a
+// measurement or probe that straddles it is discarded and redone.
 // Stopping rules and faults give a status with its reason; the arm is never sent on a move computed
 // from a failed measurement or a near-singular map; divergence stops the loop where it is.
 #include <optional>
@@ -56,7 +59,11 @@ struct ServoConfig {
   int fixation_iterations = 3;
   double fine_trigger_m = 0.002;
   double fine_tolerance_m = 30e-6;
-  double final_max_residual_m = 3e-4;  // fine stage must reach this to allow the final move
+  // The fine stage must reach this to allow the final move. The final move d = M⁻¹e removes the
+  // residual with the offset, so the gate only guards against a long open-loop move on a bad M; with
+  // rendered corners the fine residual is noise-limited (0.1–0.5 mm at 45 mm) and a 0.3 mm gate
+  // failed 8–21 of 50 trials per setting that would have landed as well as the rest.
+  double final_max_residual_m = 2e-3;
   int max_iterations = 40;
   int max_fine_iterations = 6;
   int frames_coarse = 1;
@@ -94,6 +101,7 @@ struct ServoResult {
   std::optional<ZoomRecord> zoom;
   Eigen::Vector3d final_move_base_m = Eigen::Vector3d::Zero();
   double final_residual_m = 0;   // |d| at the end of the fine stage
+  int unexpected_zoom_changes = 0;  // zoom changes the loop did not command (absorbed by k, B Eq. 5)
   std::vector<double> residual_history_m;
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
 };

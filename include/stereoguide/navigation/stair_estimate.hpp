@@ -113,6 +113,12 @@ class StairFilter {
   // grows (variance_weighted only). range_m: current distance from the robot to the stair.
   void predict(const robot::StepCommand& commanded, double range_m = 0);
 
+  // Moves the estimate by a known drift of the odometry frame: s_odom ← T_odom_drift · s_odom. A
+  // walker whose steps are known to come out longer (or to turn) than commanded makes a still stair
+  // appear to move in odom; the controller applies the expected drift of each step here before
+  // predict() (gait_calibration.hpp), so the average does not lag behind the truth.
+  void apply_drift(const Eigen::Isometry3d& T_odom_drift);
+
   // Fuse one measurement already expressed in odom; range_m is the floor distance from the camera
   // to the baseline midpoint (used for the gate and the default σ), camera_height_m for the σ model.
   UpdateOutcome update(const StairBaseline& measured_odom, double range_m, double camera_height_m,

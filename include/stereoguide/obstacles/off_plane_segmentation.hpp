@@ -23,6 +23,21 @@ struct OffPlaneOptions {
   int close_px = 7;                // morphological closing kernel
   int min_area_px = 150;
   cv::Rect region;                 // empty = whole image
+  // The floor warp is exact on a grid of nodes this far apart and bilinear between
+  // (obstacles/floor_warp.hpp; 1 = every pixel exact). Segmentation needs ~0.1 px, not 1e-3.
+  int warp_grid_px = 16;
+  // true: the result images have the left image's size (zero outside the region); false: the
+  // region's size only (OffPlaneResult::region says where), for callers that look at one region.
+  bool full_size_outputs = true;
+  // false: only the mask (and images) are computed, no connected regions or footprints (for a
+  // caller that only asks whether a known region stands off the floor).
+  bool find_regions = true;
+  // t > 1: segment only every t-th pixel of the region in u and v (result images ⌈w/t⌉ × ⌈h/t⌉,
+  // index (y, x) ↔ left pixel (region.x + t·x, region.y + t·y)); smoothing and closing are
+  // scaled by 1/t, the 3×3 opening is left out (it would erase t-times wider structures). About
+  // t² times less work, for a caller that only asks whether a region stands off the floor.
+  // Requires full_size_outputs = false and find_regions = false.
+  int subsample = 1;
 };
 
 struct OffPlaneRegion {
@@ -39,7 +54,8 @@ struct OffPlaneResult {
   cv::Mat mask;            // CV_8U off-plane mask (255)
   cv::Mat valid;           // CV_8U, 255 where the warp is defined
   double threshold = 0;
-  std::vector<OffPlaneRegion> regions;  // largest first
+  std::vector<OffPlaneRegion> regions;  // largest first (boxes and footprints in full-image pixels)
+  cv::Rect region;         // the region processed (clipped to the image)
 };
 
 // Precondition: rig.ground has a value; images BGR CV_8UC3 of the rig's size.

@@ -32,6 +32,7 @@ struct ActiveHeadConfig {
   // General stereo configuration (right camera relative to the left), paper B §2.
   double cyclotorsion_rad = 0.4 * 3.14159265358979 / 180;     // roll about the right optical axis
   double tilt_difference_rad = 0.3 * 3.14159265358979 / 180;  // extra tilt of the right camera
+  double pan_difference_rad = 0;                              // extra pan of the right camera (vergence error)
   double vertical_offset_m = 0.002;                           // right camera above the left
   // Lens truth vs the lens model: f_true = f_nominal (1 + scale_error + zoom_error (f − f_min)/(f_max − f_min)).
   double focal_scale_error_left = 0.004;
@@ -41,7 +42,12 @@ struct ActiveHeadConfig {
   Eigen::Vector2d principal_drift_px_per_mm{0.05, 0.04};  // with zoom
   double k1 = -0.03;                                       // radial distortion (normalised units)
   double pan_tilt_sigma_rad = 2e-5;                        // joint repeatability per command
-  RenderOptions render{2, 1.5, 0.6, 0, std::nullopt};      // supersample, noise σ (grey), blur σ
+  // Supersample, noise σ (grey), blur σ. A real sensor integrates light over the pixel area; 2 × 2
+  // samples (5 coverage levels) left a sub-pixel-phase error of 0.09 px (1σ per axis) in the
+  // corner refiner as a plate moved, 4 × 4 (17 levels) 0.03 px, against 0.016 px of pure image
+  // noise (measured on rendered plates at 25–45 mm, docs/handeye.md): 4 keeps the simulator's
+  // own artefact below the noise that the servo loop averages.
+  RenderOptions render{4, 1.5, 0.6, 0, std::nullopt};
   std::uint64_t seed = 0;
 };
 

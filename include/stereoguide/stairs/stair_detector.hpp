@@ -43,7 +43,7 @@ struct StairOptions {
   bool require_off_plane = true;     // the blob must stand off the floor (METHODS A3)
   double min_off_plane_fraction = 0.01;  // off-plane pixels near the blob / blob area
   features::EdgeOptions edges{1.0, 15, 40};
-  features::HoughOptions hough{1.0, 0.5 * 3.14159265358979323846 / 180.0, 25, 0.02, 2, 40, 1.0, 0.5};
+  features::HoughOptions hough{1.0, 0.75 * 3.14159265358979323846 / 180.0, 25, 0.02, 2, 40, 1.0, 0.5};
   features::RefineOptions refine{};
   double family_angle_tol_deg = 4.0;
   double side_probe_px = 4.0;        // colour probed this far on either side of a candidate line
@@ -53,6 +53,10 @@ struct StairOptions {
   double min_step_height_m = 0.03;   // the first riser must be at least this tall …
   double max_step_height_m = 0.40;   // … and at most this
   double border_margin_px = 3;       // a baseline end this close to the image border is partial
+  // Hough voting restricted to θ within this angle of each edge point's gradient
+  // (features/hough.hpp); ≥ 90 is the standard full-θ transform. Same accumulator for both
+  // peak detectors.
+  double hough_gradient_window_deg = 15;
 };
 
 // One measurement method's result (METHODS A5; paper A Fig. 12 compares them).

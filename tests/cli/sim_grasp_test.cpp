@@ -1,0 +1,58 @@
+// `stereoguide sim grasp` contract: JSON with per-trial results and a summary, the results-doc
+// section with its pictures, usage errors for bad options (and no output file).
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace stereoguide::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(CliSimGrasp, WritesJsonAndItsResultsSection) {
+  ScratchDir dir;
+  const fs::path json = dir / "grasp.json", md = dir / "results.md";
+  const auto r = run_cli({"sim", "grasp", "--trials", "2", "--seed", "3", "--speed-mps", "0.2,0.6", "--prediction",
+                          "both", "--perception", "synthetic", "--json", json.string(), "--results-doc", md.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream f(json);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  ASSERT_EQ(j["trials"].size(), 8u);  // 2 trials × 2 speeds × 2 modes
+  ASSERT_EQ(j["summary"].size(), 4u);
+  for (const char* k : {"trial", "speed_mps", "prediction", "success", "time_to_grasp_s", "distance_at_close_m",
+                        "head_rms_error_px", "mean_latency_ms"})
+    EXPECT_TRUE(j["trials"][0].contains(k)) << k;
+  for (const char* k : {"speed_mps", "prediction", "success_rate", "median_time_to_grasp_s",
+                        "median_distance_at_close_m", "head_rms_error_px", "mean_latency_ms"})
+    EXPECT_TRUE(j["summary"][0].contains(k)) << k;
+  EXPECT_EQ(j["config"]["perception"], "synthetic");
+  std::ifstream m(md);
+  std::stringstream ss;
+  ss << m.rdbuf();
+  EXPECT_NE(ss.str().find("<!-- BEGIN sim grasp (synthetic) -->"), std::string::npos);
+  EXPECT_NE(ss.str().find("stereoguide sim grasp --trials 2 --seed 3 --speed-mps 0.2,0.6"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "results" / "sim_grasp_success_synthetic.png"));
+  EXPECT_TRUE(fs::exists(dir / "results" / "sim_grasp_track_synthetic.png"));
+}
+
+TEST(CliSimGrasp, BadOptionsAreErrorsAndWriteNothing) {
+  ScratchDir dir;
+  const fs::path json = dir / "grasp.json";
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--prediction", "maybe"}, {"--perception", "psychic"}, {"--trials", "0"},
+        {"--speed-mps", "-1"}}) {
+    std::vector<std::string> args{"sim", "grasp", "--json", json.string(), "--no-results"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_cli(args);
+    EXPECT_NE(r.exit_code, 0) << extra[0];
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(json)) << extra[0];
+  }
+}
+
+}  // namespace
+}  // namespace stereoguide::testing
