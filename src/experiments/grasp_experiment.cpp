@@ -1,4 +1,5 @@
 #include "stereoguide/experiments/grasp_experiment.hpp"
+#include "experiments/percentile.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -83,14 +84,7 @@ double thread_cpu_ms() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * (static_cast<double>(v.size()) - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using detail::percentile;
 
 }  // namespace
 

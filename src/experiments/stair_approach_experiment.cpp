@@ -1,4 +1,5 @@
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
+#include "experiments/percentile.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -213,15 +214,7 @@ class RenderedStairSensor {
   std::vector<RecordedFrame>* frames_ = nullptr;
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  // Linear interpolation between order statistics (numpy's default).
-  const double pos = p * (static_cast<double>(v.size()) - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+using detail::percentile;
 
 }  // namespace
 

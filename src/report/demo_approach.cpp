@@ -14,7 +14,7 @@ StageOutput run_approach_stage(const StageContext& context) {
   const auto dir = context.out_dir / "approach";
   std::filesystem::create_directories(dir);
   experiments::StairApproachExperimentConfig config;
-  config.trials = context.quick ? 3 : 12;
+  config.trials = context.quick ? 3 : 20;
   config.seed = context.seed;
   config.perception = experiments::rendered_stair_perception_available() ? experiments::StairPerception::rendered
                                                                          : experiments::StairPerception::synthetic;

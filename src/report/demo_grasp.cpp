@@ -12,7 +12,7 @@ StageOutput run_grasp_stage(const StageContext& context) {
   const auto dir = context.out_dir / "grasp";
   std::filesystem::create_directories(dir);
   experiments::GraspExperimentConfig config;
-  config.trials = context.quick ? 2 : 5;
+  config.trials = context.quick ? 4 : 10;
   config.seed = context.seed;
   config.speeds_mps = context.quick ? std::vector<double>{0.1, 0.5, 1.0} : std::vector<double>{0.1, 0.3, 0.5, 0.8};
   config.perception = experiments::GraspPerception::rendered;

@@ -23,7 +23,7 @@ std::string focal_label(double focal_mm) {
 StageOutput run_handeye_stage(const StageContext& context) {
   const auto dir = context.out_dir / "handeye";
   experiments::HandeyeExperimentConfig config;
-  config.trials = context.quick ? 3 : 12;
+  config.trials = context.quick ? 3 : 20;
   config.seed = context.seed;
   ProgressBar bar("  hand-eye trials", config.trials * static_cast<int>(config.focal_mm.size() * config.modes.size()),
                   context.show_progress);

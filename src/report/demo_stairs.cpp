@@ -76,7 +76,7 @@ StageOutput run_stairs_stage(const StageContext& context) {
   // dense SGBM + plane fit on the same rendered pairs (random heads within the ranges).
   experiments::StairAccuracyConfig sweep;
   sweep.distances_m = {1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0};
-  sweep.detections_per_distance = context.quick ? 2 : 5;
+  sweep.detections_per_distance = context.quick ? 2 : 9;
   sweep.seed = context.seed;
   sweep.separation_rises_m.clear();  // the peak-separation study is in docs/results.md
   const auto accuracy = experiments::run_stair_accuracy_experiment(sweep);

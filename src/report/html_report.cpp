@@ -36,7 +36,7 @@ th, td { border-bottom: 1px solid var(--line); padding: 4px 10px; text-align: ri
 th:first-child, td:first-child { text-align: left; }
 th { background: #eef2f8; font-weight: 600; }
 .summary table { font-size: 14.5px; }
-.summary td { text-align: left; }
+.summary th, .summary td { text-align: left; white-space: normal; }
 td.missed { color: #b3261e; font-weight: 600; }
 td.ok { color: #1e7a34; font-weight: 600; }
 pre { background: #0f1626; color: #d7e3ff; padding: 8px 12px; border-radius: 6px; overflow-x: auto; font-size: 12.5px; margin: 4px 0; }
