@@ -45,11 +45,16 @@ void ProgressBar::finish() {
   finished_ = true;
   if (enabled_ && drawn_) {
     last_draw_ = {};
-    *out_ << '\r' << line() << '\n' << std::flush;
+    *out_ << '\r' << line_locked() << '\n' << std::flush;
   }
 }
 
 std::string ProgressBar::line() const {
+  std::lock_guard lock(mutex_);
+  return line_locked();
+}
+
+std::string ProgressBar::line_locked() const {
   const double fraction = total_ > 0 ? static_cast<double>(done_) / total_ : 1.0;
   const int filled = static_cast<int>(std::lround(fraction * kBarWidth));
   std::string s = label_;
@@ -78,7 +83,7 @@ void ProgressBar::draw_locked() {
   last_draw_ = now;
   drawn_ = true;
   // Pad so a shorter line fully overwrites a longer previous one.
-  *out_ << '\r' << line() << "    " << std::flush;
+  *out_ << '\r' << line_locked() << "    " << std::flush;
 }
 
 std::string format_duration(double seconds) {

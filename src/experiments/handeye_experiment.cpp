@@ -454,6 +454,7 @@ TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_
 HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cfg) {
   HandeyeExperimentResult result;
   result.config = cfg;
+  result.config.progress = nullptr;  // the listener need not outlive the run
   const int threads = thread_count(cfg);
   const int total = cfg.trials * static_cast<int>(cfg.focal_mm.size() * cfg.modes.size());
   std::atomic<int> done{0};

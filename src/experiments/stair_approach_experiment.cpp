@@ -441,6 +441,7 @@ StairApproachExperimentResult run_stair_approach_experiment(const StairApproachE
   const auto t0 = std::chrono::steady_clock::now();
   StairApproachExperimentResult result;
   result.config = cfg;
+  result.config.progress = nullptr;  // the listener need not outlive the run
   const std::size_t per_trial = cfg.strategies.size();
   const std::size_t jobs = static_cast<std::size_t>(cfg.trials) * per_trial;
   result.trials.resize(jobs);

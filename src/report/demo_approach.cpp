@@ -45,7 +45,7 @@ StageOutput run_approach_stage(const StageContext& context) {
   command += std::to_string(config.seed);
   command += " --perception ";
   command += experiments::to_string(config.perception);
-  command += " --json approach.json";
+  command += " --json approach.json --no-results";
 
   Panel errors;
   errors.title = "Final toe-clearance error against start distance";

@@ -73,8 +73,8 @@ StageOutput run_calibration_stage(const StageContext& context) {
 
   // One view with its detected corners, so a reader sees what the calibration was fed.
   {
-    cv::Mat view = read_image(left_paths.front());
-    const auto& pair = corners.pairs.front();
+    const auto& pair = corners.pairs.front();  // skipped pairs are not in `pairs`: read this pair's own file
+    cv::Mat view = read_image(pair.left_name);
     cv::drawChessboardCorners(view, {board.cols, board.rows}, pair.q_left, true);
     write_image_atomically(dir / "corners.png", view);
   }
@@ -94,8 +94,8 @@ StageOutput run_calibration_stage(const StageContext& context) {
                         fixed(ekf.rig.baseline_m() * 1000, 2)});
   table.rows.push_back({"RMS left px", "", fixed(opencv.left.rms_px, 3), fixed(ekf.left.rms_px, 3)});
   table.rows.push_back({"RMS stereo px", "", fixed(opencv.rms_stereo_px, 3), fixed(ekf.rms_stereo_px, 3)});
-  table.rows.push_back({"pairs used / skipped", std::to_string(count), std::to_string(opencv.views.size()),
-                        std::to_string(corners.skipped.size())});
+  table.rows.push_back({"pairs used (of " + std::to_string(count) + ")", "", std::to_string(opencv.views.size()),
+                        std::to_string(ekf.views.size())});
 
   std::vector<XYPoint> per_view;
   for (const auto* cal : {&opencv, &ekf}) {
@@ -117,7 +117,7 @@ StageOutput run_calibration_stage(const StageContext& context) {
   calibrate += left_glob;
   calibrate += " --right ";
   calibrate += right_glob;
-  calibrate += " --subpix-window adaptive -o rig.yaml --method ";
+  calibrate += " --subpix-window adaptive --method ";
 
   Panel accuracy;
   accuracy.title = "Calibrated against the rig that rendered the views";
@@ -127,7 +127,7 @@ StageOutput run_calibration_stage(const StageContext& context) {
       "tangential terms; σ comes from the filter covariance.";
   accuracy.chart = Chart{xy_chart("Re-projection RMS per view", {"view", "RMS (px)"}, per_view, true)};
   accuracy.table = table;
-  accuracy.commands = {calibrate + "opencv", calibrate + "ekf"};
+  accuracy.commands = {calibrate + "opencv -o rig_opencv.yaml", calibrate + "ekf -o rig_ekf.yaml"};
 
   Panel corners_panel;
   corners_panel.title = "What the calibration was fed";

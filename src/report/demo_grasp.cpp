@@ -20,11 +20,12 @@ StageOutput run_grasp_stage(const StageContext& context) {
   write_stage_json(dir / "grasp.json", experiments::to_json(result));
   // The first trial with prediction at the highest speed up to 0.5 m/s: the target regime.
   std::size_t shown = 0;
+  double shown_speed = -1;
   for (std::size_t i = 0; i < result.trials.size(); ++i) {
     const auto& t = result.trials[i];
-    if (t.prediction == experiments::GraspPrediction::on && t.speed_mps <= 0.5 + 1e-9 &&
-        t.speed_mps >= result.trials[shown].speed_mps) {
+    if (t.prediction == experiments::GraspPrediction::on && t.speed_mps <= 0.5 + 1e-9 && t.speed_mps > shown_speed) {
       shown = i;
+      shown_speed = t.speed_mps;
     }
   }
   write_image_atomically(dir / "track.png", experiments::grasp_track_overlay(result, shown));
@@ -34,6 +35,7 @@ StageOutput run_grasp_stage(const StageContext& context) {
                   "3-D RMS mm", "latency ms"};
   std::vector<XYPoint> points;
   double worst_upto_half = 1.0;
+  bool any_upto_half = false;
   for (const auto& s : result.summary) {
     const char* prediction = experiments::to_string(s.prediction);
     table.rows.push_back({fixed(s.speed_mps, 1), prediction, fixed(s.success_rate * 100, 0) + " %",
@@ -44,6 +46,7 @@ StageOutput run_grasp_stage(const StageContext& context) {
     points.push_back({series, s.speed_mps, s.success_rate * 100});
     if (s.prediction == experiments::GraspPrediction::on && s.speed_mps <= 0.5 + 1e-9) {
       worst_upto_half = std::min(worst_upto_half, s.success_rate);
+      any_upto_half = true;
     }
   }
 
@@ -56,7 +59,7 @@ StageOutput run_grasp_stage(const StageContext& context) {
     if (i) command += ',';
     command += fixed(config.speeds_mps[i], 1);
   }
-  command += " --prediction both --perception rendered --json grasp.json";
+  command += " --prediction both --perception rendered --json grasp.json --no-results";
 
   Panel success;
   success.title = "Grasp success against ball speed";
@@ -84,7 +87,7 @@ StageOutput run_grasp_stage(const StageContext& context) {
   measured += " % at every speed ≤ 0.5 m/s (prediction on, ";
   measured += std::to_string(config.trials);
   measured += " trials each)";
-  out.summary_rows.push_back({"ball grasp", measured, "≥ 95 % up to 0.5 m/s", verdict(worst_upto_half >= 0.95)});
+  out.summary_rows.push_back({"ball grasp", measured, "≥ 95 % up to 0.5 m/s", verdict(any_upto_half && worst_upto_half >= 0.95)});
   out.headline = "grasp: " + measured;
   return out;
 }

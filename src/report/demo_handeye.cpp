@@ -79,7 +79,7 @@ StageOutput run_handeye_stage(const StageContext& context) {
   command += std::to_string(config.trials);
   command += " --seed ";
   command += std::to_string(config.seed);
-  command += " --mode both --json handeye.json";
+  command += " --mode both --json handeye.json --no-results";
   panels.back().commands = {command};
 
   StageOutput out;

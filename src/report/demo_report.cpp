@@ -1,8 +1,11 @@
 #include "stereoguide/report/demo_report.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <ctime>
 #include <functional>
+#include <string_view>
 
 #include "report/demo_stages.hpp"
 #include "stereoguide/core/atomic_file.hpp"
@@ -14,7 +17,10 @@ std::string verdict(bool met) { return met ? "ok" : "MISSED"; }
 
 std::string shell_path(const std::filesystem::path& path) {
   const std::string text = path.string();
-  if (text.find_first_of(" '\"$`\\*?") == std::string::npos) return text;
+  const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_./+,:=@%-").find(c) != std::string_view::npos;
+  });
+  if (plain) return text;
   std::string quoted = "'";
   for (char c : text) {
     if (c == '\'') quoted += "'\\''";
@@ -74,6 +80,7 @@ DemoResult run_demo(const DemoOptions& options) {
       {"approach", run_approach_stage}, {"grasp", run_grasp_stage},             {"handeye", run_handeye_stage}};
 
   DemoResult result;
+  std::vector<std::string> failed;
   int index = 0;
   for (const auto& [name, run] : stages) {
     ++index;
@@ -81,7 +88,17 @@ DemoResult run_demo(const DemoOptions& options) {
       std::fprintf(stderr, "[%d/%zu] %s\n", index, stages.size(), name);
     }
     const auto stage_start = std::chrono::steady_clock::now();
-    StageOutput output = run(context);
+    StageOutput output;
+    try {
+      output = run(context);
+    } catch (const std::exception& e) {
+      // One failed stage must not hide the others: its section says what went wrong, the
+      // summary marks it, and the command still exits non-zero after writing the page.
+      output.section = {name, name, std::string("This stage failed: ") + e.what(), {}};
+      output.summary_rows.push_back({name, std::string("stage failed: ") + e.what(), "runs", verdict(false)});
+      output.headline = std::string(name) + ": FAILED (" + e.what() + ")";
+      failed.push_back(name);
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
     for (auto& row : output.summary_rows) report.summary.rows.push_back(std::move(row));
     output.section.text += output.section.text.empty() ? "" : " ";
@@ -92,6 +109,15 @@ DemoResult run_demo(const DemoOptions& options) {
     result.stages.push_back({name, output.headline, seconds});
   }
   result.index_html = write_report(options.out_dir, report);
+  if (!failed.empty()) {
+    std::string what = "demo stage failed:";
+    for (const auto& f : failed) {
+      what += ' ';
+      what += f;
+    }
+    what += " (the report says why)";
+    throw Error(what, result.index_html.string());
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

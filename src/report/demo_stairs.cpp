@@ -113,7 +113,7 @@ StageOutput run_stairs_stage(const StageContext& context) {
   sweep_command += std::to_string(sweep.detections_per_distance);
   sweep_command += " --seed ";
   sweep_command += std::to_string(sweep.seed);
-  sweep_command += " --json accuracy.json";
+  sweep_command += " --json accuracy.json --no-results";
   fig12.commands = {sweep_command};
 
   StageOutput out;

@@ -107,20 +107,27 @@ void append_table(std::string& html, const Table& table) {
   html += "</tbody></table>\n";
 }
 
-// JSON inside <script>: "</" would end the element early.
+// JSON inside <script>: "</script" would end the element and "<!--" changes how the parser reads
+// it. '<' only occurs inside JSON strings, where the escape \u003c means the same character.
 std::string script_safe_json(const nlohmann::json& value) {
   const std::string text = value.dump();
   std::string out;
   out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
-      out += "<\\/";
-      ++i;
+  for (char c : text) {
+    if (c == '<') {
+      out += "\\u003c";
     } else {
-      out += text[i];
+      out += c;
     }
   }
   return out;
+}
+
+// Section ids become HTML ids and CSS selectors in the page script: keep them to [a-z0-9-].
+std::string safe_id(const std::string& id) {
+  std::string out;
+  for (char c : id) out += ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-') ? c : '-';
+  return out.empty() ? "section" : out;
 }
 
 }  // namespace
@@ -170,7 +177,7 @@ std::string render_html(const Report& report) {
   html += "</p></header>\n<nav>";
   for (const auto& section : report.sections) {
     html += "<a href=\"#";
-    html += escape_html(section.id);
+    html += safe_id(section.id);
     html += "\">";
     html += escape_html(section.title);
     html += "</a>";
@@ -183,7 +190,7 @@ std::string render_html(const Report& report) {
   }
   for (const auto& section : report.sections) {
     html += "<section id=\"";
-    html += escape_html(section.id);
+    html += safe_id(section.id);
     html += "\"><h2>";
     html += escape_html(section.title);
     html += "</h2>\n";
@@ -210,7 +217,7 @@ std::string render_html(const Report& report) {
         html += "<div class=\"visual\">";
         if (panel.chart) {
           std::string id = "chart-";
-          id += section.id;
+          id += safe_id(section.id);
           id += '-';
           id += std::to_string(chart_index++);
           charts[id] = panel.chart->vega_lite;

@@ -40,8 +40,8 @@ json xy_chart(const std::string& title, const AxisTitles& axes, const std::vecto
   } else {
     spec["mark"] = {{"type", "point"}, {"filled", true}, {"size", 55}, {"opacity", 0.8}, {"tooltip", true}};
   }
-  json y_scale = {{"zero", !log_y}};
-  if (log_y) y_scale["type"] = "log";
+  // A log scale has no zero; Vega-Lite warns when asked to include it.
+  const json y_scale = log_y ? json{{"type", "log"}} : json{{"zero", true}};
   spec["encoding"] = {
       {"x", {{"field", "x"}, {"type", "quantitative"}, {"title", axes.x}, {"scale", {{"zero", false}}}}},
       {"y", {{"field", "y"}, {"type", "quantitative"}, {"title", axes.y}, {"scale", y_scale}}},

@@ -42,7 +42,8 @@ if [ "$status" != "ok" ]; then
   sed -n '/id="report-errors"/,/<\/pre>/p' "$work/dom.html" >&2
   fail=1
 fi
-# Every stage of the demo shows at least one chart; scene, calibration, stairs, approach show images.
+# Calibration, stairs (Fig. 12), approach, grasp and the two hand-eye panels show charts; scene,
+# calibration, stairs, approach and grasp show images.
 if [ -z "$total" ] || [ "$total" -lt 5 ] || [ "$rendered" != "$total" ]; then
   echo "FAIL: charts rendered ${rendered:-?} of ${total:-?} (expected all, at least 5)" >&2
   fail=1
@@ -51,7 +52,8 @@ if [ -z "$images" ] || [ "$images" -lt 5 ]; then
   echo "FAIL: ${images:-?} images on the page (expected at least 5)" >&2
   fail=1
 fi
-if grep -E 'CONSOLE.*(Uncaught|Error|error)' "$work/console.log" >&2; then
+# Chromium logs console messages as: [...:INFO:CONSOLE:1] "message", source: file:///... (1)
+if grep -E 'CONSOLE[^]]*\] ".*(Uncaught|Error|error).*", source: ' "$work/console.log" >&2; then
   echo "FAIL: console errors (above)" >&2
   fail=1
 fi

@@ -46,8 +46,8 @@ TEST(HtmlReport, ChartJsonCannotCloseTheScriptElement) {
   p.chart = Chart{xy_chart("</script>", {"x", "y"}, {}, false)};
   r.sections.push_back({"s", "S", "", {p}});
   const std::string html = render_html(r);
-  // Only the page's own script elements close; the title inside the spec is written as <\/script>.
-  EXPECT_NE(html.find("<\\/script>"), std::string::npos);
+  // Only the page's own script elements close; the title inside the spec is written \u003c/script>.
+  EXPECT_NE(html.find("\\u003c/script>"), std::string::npos);
   std::size_t closes = 0;
   for (auto pos = html.find("</script>"); pos != std::string::npos; pos = html.find("</script>", pos + 1)) ++closes;
   EXPECT_EQ(closes, 4u);  // vega, vega-lite, vega-embed, the page script

@@ -35,6 +35,7 @@ class ProgressBar {
 
  private:
   void draw_locked();
+  std::string line_locked() const;
 
   std::string label_;
   int total_ = 0;

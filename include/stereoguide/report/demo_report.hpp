@@ -37,8 +37,8 @@ struct DemoResult {
   double seconds = 0;
 };
 
-// Runs every stage and writes the report. Throws Error when a stage cannot run at all (a stage
-// whose measurement fails still reports what happened, in its section and the summary).
+// Runs every stage and writes the report. A stage that throws gets a section saying why and a
+// MISSED row; the others still run, the page is written, and then Error names the failed stages.
 DemoResult run_demo(const DemoOptions& options);
 
 }  // namespace stereoguide::report
