@@ -402,6 +402,32 @@ std::optional<double> min_separation(const std::vector<SeparationPoint>& pts,
   return best;
 }
 
+// The peak-detector study and timing totals over all trials, as JSON and markdown both report them.
+struct PeakStudyTotals {
+  int edges = 0, missed_enhanced = 0, doubled_enhanced = 0, missed_nms = 0, doubled_nms = 0, found_nms = 0;
+  double mean_pipeline_ms = 0, mean_sgbm_ms = 0;  // per trial with the baseline in view
+};
+
+PeakStudyTotals peak_study_totals(const StairAccuracyResult& r) {
+  PeakStudyTotals k;
+  double pipe = 0, sg = 0, in_view = 0;
+  for (const auto& t : r.trials) {
+    k.edges += t.edges_in_view;
+    k.missed_enhanced += t.missed_enhanced;
+    k.doubled_enhanced += t.doubled_enhanced;
+    k.missed_nms += t.missed_nms;
+    k.doubled_nms += t.doubled_nms;
+    k.found_nms += t.found_nms;
+    pipe += t.pipeline_ms;
+    sg += t.sgbm_ms;
+    in_view += t.in_view;
+  }
+  in_view = std::max(in_view, 1.0);
+  k.mean_pipeline_ms = pipe / in_view;
+  k.mean_sgbm_ms = sg / in_view;
+  return k;
+}
+
 }  // namespace
 
 const char* to_string(StairMethod m) {
@@ -493,21 +519,9 @@ nlohmann::json to_json(const StairAccuracyResult& r) {
     }
     j["rows"].push_back(jr);
   }
-  int edges = 0, me = 0, de = 0, mn = 0, dn = 0, fn = 0;
-  double pipe = 0, sg = 0;
-  for (const auto& t : r.trials) {
-    edges += t.edges_in_view;
-    me += t.missed_enhanced;
-    de += t.doubled_enhanced;
-    mn += t.missed_nms;
-    dn += t.doubled_nms;
-    fn += t.found_nms;
-    pipe += t.pipeline_ms;
-    sg += t.sgbm_ms;
-  }
-  double nt = 0;
-  for (const auto& t : r.trials) nt += t.in_view;
-  nt = std::max(nt, 1.0);
+  const PeakStudyTotals totals = peak_study_totals(r);
+  const int edges = totals.edges, me = totals.missed_enhanced, de = totals.doubled_enhanced, mn = totals.missed_nms,
+            dn = totals.doubled_nms, fn = totals.found_nms;
   j["peak_detectors"] = {{"stair_edges_in_view", edges},
                          {"enhanced", {{"missed", me}, {"doubled", de}}},
                          {"nms", {{"missed", mn}, {"doubled", dn}, {"stairs_found", fn}}}};
@@ -527,7 +541,7 @@ nlohmann::json to_json(const StairAccuracyResult& r) {
                             {"nms", opt(r.min_separation_nms_px)},
                             {"enhanced_full_theta", opt(r.min_separation_enhanced_full_theta_px)},
                             {"nms_full_theta", opt(r.min_separation_nms_full_theta_px)}};
-  j["mean_wall_ms"] = {{"pipeline", pipe / nt}, {"sgbm_plane_fit", sg / nt}};
+  j["mean_wall_ms"] = {{"pipeline", totals.mean_pipeline_ms}, {"sgbm_plane_fit", totals.mean_sgbm_ms}};
   return j;
 }
 
@@ -567,26 +581,14 @@ std::string to_markdown(const StairAccuracyResult& r, const std::string& command
       }
       md << buf;
     }
-  int edges = 0, me = 0, de = 0, mn = 0, dn = 0, fn = 0;
-  double pipe = 0, sg = 0;
-  for (const auto& t : r.trials) {
-    edges += t.edges_in_view;
-    me += t.missed_enhanced;
-    de += t.doubled_enhanced;
-    mn += t.missed_nms;
-    dn += t.doubled_nms;
-    fn += t.found_nms;
-    pipe += t.pipeline_ms;
-    sg += t.sgbm_ms;
-  }
-  double nt = 0;
-  for (const auto& t : r.trials) nt += t.in_view;
-  nt = std::max(nt, 1.0);
+  const PeakStudyTotals totals = peak_study_totals(r);
+  const int edges = totals.edges, me = totals.missed_enhanced, de = totals.doubled_enhanced, mn = totals.missed_nms,
+            dn = totals.doubled_nms, fn = totals.found_nms;
   std::snprintf(buf, sizeof buf,
                 "\nMean wall time per pair in this (parallel, shared-machine) run: pipeline %.1f "
                 "ms, SGBM + plane fit %.1f "
                 "ms (single-core CPU times: `sg_bench --benchmark_filter=Stairs`).\n",
-                pipe / nt, sg / nt);
+                totals.mean_pipeline_ms, totals.mean_sgbm_ms);
   md << buf;
   md << "\n**Hough peak detectors (METHODS A4)** on the same scenes, " << edges
      << " stair edges in view (baseline and riser tops):\n\n";
