@@ -1,6 +1,7 @@
 // `stereoguide sim handeye`: paper B's hand-eye accuracy experiment (issue 7). Thin: parse, call
 // experiments::run_handeye_experiment, print JSON, write the docs/results.md section.
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
@@ -25,6 +26,9 @@ void add_sim_handeye_command(CLI::App& sim) {
     std::string results_md = "docs/results.md";
     bool no_results = false;
     bool robustness = false;
+    // Error-source knobs (studies of what limits the accuracy; defaults = the paper's setting).
+    std::optional<double> arm_repeatability_m, plate_thickness_m, image_noise_grey, pan_tilt_sigma_rad,
+        analytic_noise_px;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--trials", o->trials, "trials per setting")->check(CLI::Range(1, 100000));
@@ -45,6 +49,19 @@ void add_sim_handeye_command(CLI::App& sim) {
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
   cmd->add_option("--results-doc,--results-md", o->results_md, "results document to update");
   cmd->add_flag("--no-results,--no-results-md", o->no_results, "do not update the results document");
+  cmd->add_option("--arm-repeatability-m", o->arm_repeatability_m,
+                  "arm repeatability, 1σ per axis (m; default 2e-05)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--plate-thickness-m", o->plate_thickness_m, "plate thickness (m; default 0.001)")
+      ->check(CLI::Range(1e-5, 0.01));
+  cmd->add_option("--image-noise", o->image_noise_grey, "rendered image noise σ, grey levels (default 1.5)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad,
+                  "pan/tilt repeatability per command, 1σ (rad; default 2e-05)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--analytic-noise-px", o->analytic_noise_px,
+                  "corner noise σ with --corners analytic (px; default 0.05)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--robustness", o->robustness,
                 "instead: uncalibrated servoing vs calibrated triangulation under calibration errors (static "
                 "cameras at the last --focal-mm)");
@@ -68,6 +85,18 @@ void add_sim_handeye_command(CLI::App& sim) {
                                                      : handeye::ZoomFactorSource::image_size;
     c.servo.vertical_offset_m = o->vertical_offset_m;
     c.threads = o->threads;
+    // Non-default knobs are part of the reproduce line.
+    std::ostringstream knobs;
+    const auto knob = [&knobs](const char* flag, const std::optional<double>& v, double& field) {
+      if (!v) return;
+      field = *v;
+      knobs << " " << flag << " " << *v;
+    };
+    knob("--arm-repeatability-m", o->arm_repeatability_m, c.arm_repeatability_m);
+    knob("--plate-thickness-m", o->plate_thickness_m, c.plate_thickness_m);
+    knob("--image-noise", o->image_noise_grey, c.image_noise_grey);
+    knob("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad, c.pan_tilt_sigma_rad);
+    knob("--analytic-noise-px", o->analytic_noise_px, c.analytic_noise_px);
     if (o->robustness) {
       const experiments::RobustnessResult rr =
           experiments::run_robustness_experiment(c, experiments::default_perturbations());
@@ -83,6 +112,7 @@ void add_sim_handeye_command(CLI::App& sim) {
         cmdline += f.str();
         cmdline += " --corners ";
         cmdline += o->corners;
+        cmdline += knobs.str();
         update_results_section(o->results_md, "sim-handeye-robustness", experiments::to_markdown(rr, cmdline));
       }
       return;
@@ -98,7 +128,7 @@ void add_sim_handeye_command(CLI::App& sim) {
       for (std::size_t i = 0; i < c.focal_mm.size(); ++i) cmdline << (i ? "," : "") << c.focal_mm[i];
       cmdline << " --mode " << o->mode << " --baseline-m " << c.baseline_m << " --depth-m " << c.depth_m
               << " --corners " << o->corners << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k "
-              << o->zoom_k;
+              << o->zoom_k << knobs.str();
       update_results_section(o->results_md, "sim-handeye", experiments::to_markdown(r, cmdline.str()));
     }
   });

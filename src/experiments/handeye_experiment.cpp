@@ -14,6 +14,7 @@
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/handeye/plate_corner_tracker.hpp"
+#include "stereoguide/handeye/relative_disparity.hpp"
 #include "stereoguide/sim/active_head.hpp"
 #include "stereoguide/sim/cartesian_arm.hpp"
 
@@ -122,6 +123,8 @@ sim::ActiveHeadConfig make_head_config(const HandeyeExperimentConfig& cfg, const
   h.principal_offset_px = Eigen::Vector2d(5 * U(rng), 5 * U(rng));
   h.principal_drift_px_per_mm = Eigen::Vector2d(0.1 * U(rng), 0.1 * U(rng));
   h.seed = rng();
+  h.render.noise_sigma = cfg.image_noise_grey;
+  h.pan_tilt_sigma_rad = cfg.pan_tilt_sigma_rad;
   return h;
 }
 
@@ -183,8 +186,9 @@ class AuditedCorners final : public handeye::StereoCornerSource {
       : inner_(inner), head_(head), F_true_(std::move(F_true)), T_true_(std::move(T_true)) {}
   handeye::MeasurementOutcome measure(handeye::PointSet points) override {
     handeye::MeasurementOutcome o = inner_.measure(points);
+    last_F_true = F_true_();
     if (o) {
-      add(o.value->reference, F_true_());
+      add(o.value->reference, last_F_true);
       add(o.value->target, T_true_);
     }
     return o;
@@ -194,6 +198,7 @@ class AuditedCorners final : public handeye::StereoCornerSource {
   }
   double sum = 0, sum2 = 0;
   int n = 0;
+  Eigen::Vector3d last_F_true = Eigen::Vector3d::Zero();  // at the latest measurement
 
  private:
   void add(const handeye::StereoPixel& q, const Eigen::Vector3d& p) {
@@ -303,6 +308,72 @@ std::unique_ptr<handeye::StereoCornerSource> make_source(const HandeyeExperiment
 
 Eigen::Vector3d report_error_mm(const World& world, const Eigen::Vector3d& p_world) {
   return to_report(world.T_world_head.linear().transpose() * (p_world - world.T_world)) * 1e3;
+}
+
+// Where an ideal (noise-free, unbiased) corner detector finds a thick plate's corner in one camera:
+// the image corner of the plate's *silhouette*. A vertical or horizontal side face of thickness t
+// that the camera can see (camera outside the plane of that face) moves the silhouette edge out
+// to the back edge (z = −t); otherwise it is the front edge. The two cameras of a 940 mm baseline
+// see opposite side faces (left camera the plates' left faces, right camera the right ones), so
+// the stereo pair's "corner" is not one 3-D point (the view-dependent bias measured in
+// docs/results/handeye.md).
+// The corner is the intersection of the two projected edge lines (the refiner extrapolates the
+// straight edges past the rounded tip the same way), each taken through points 0 and 8 mm along the
+// edge (locally straight under the lens distortion).
+std::optional<Eigen::Vector2d> silhouette_corner(const sim::ActiveHead& head, HeadCamera cam, const sim::Plate& p,
+                                                 int corner) {
+  const double xe = (corner == 1 || corner == 2) ? p.width_m : 0.0;
+  const double ye = (corner == 2 || corner == 3) ? p.height_m : 0.0;
+  const double sx = xe > 0 ? -1.0 : 1.0, sy = ye > 0 ? -1.0 : 1.0;  // along the edges, into the plate
+  const Eigen::Vector3d c = p.T_world_plate.inverse() * head.T_world_camera(cam).translation();
+  const bool sees_x_face = xe > 0 ? c.x() > xe : c.x() < xe;  // the side face of the vertical edge
+  const bool sees_y_face = ye > 0 ? c.y() > ye : c.y() < ye;  // ... of the horizontal edge
+  const double zv = sees_x_face ? -p.thickness_m : 0.0, zh = sees_y_face ? -p.thickness_m : 0.0;
+  const double step = 0.008;
+  const auto q = [&](double x, double y, double z) {
+    return head.project(cam, p.T_world_plate * Eigen::Vector3d(x, y, z));
+  };
+  const auto a0 = q(xe, ye, zv), a1 = q(xe, ye + sy * step, zv);  // vertical edge
+  const auto b0 = q(xe, ye, zh), b1 = q(xe + sx * step, ye, zh);  // horizontal edge
+  if (!a0 || !a1 || !b0 || !b1) return std::nullopt;
+  // a0 + s (a1 − a0) = b0 + r (b1 − b0)
+  Eigen::Matrix2d A;
+  A.col(0) = *a1 - *a0;
+  A.col(1) = -(*b1 - *b0);
+  if (std::abs(A.determinant()) < 1e-9) return std::nullopt;
+  const Eigen::Vector2d sr = A.inverse() * (*b0 - *a0);
+  return *a0 + sr[0] * (*a1 - *a0);
+}
+
+// The part of the final error that the plates' side faces cause (first order, through the map the
+// final move used): the final move is d = M⁻¹ e_measured, so a feature error δe = e(silhouette
+// corners) − e(true front-face corners) at the last measurement lands as M⁻¹ δe. Report frame, mm,
+// not yet overshoot-signed; nullopt if it cannot be formed.
+std::optional<Eigen::Vector3d> side_face_error_mm(const HandeyeExperimentConfig& cfg, const World& world,
+                                                  const sim::ActiveHead& head, const Eigen::Vector3d& F_before,
+                                                  const Eigen::Matrix3d& M) {
+  const sim::Plate ref = reference_at(world, F_before);
+  handeye::StereoPixel f_sil, t_sil, f_true, t_true;
+  for (HeadCamera cam : {HeadCamera::left, HeadCamera::right}) {
+    const auto fs = silhouette_corner(head, cam, ref, 0), ts = silhouette_corner(head, cam, world.target, 2);
+    const auto ft = head.project(cam, plate_corner(ref, 0)), tt = head.project(cam, world.T_world);
+    if (!fs || !ts || !ft || !tt) return std::nullopt;
+    (cam == HeadCamera::left ? f_sil.left_px : f_sil.right_px) = *fs;
+    (cam == HeadCamera::left ? t_sil.left_px : t_sil.right_px) = *ts;
+    (cam == HeadCamera::left ? f_true.left_px : f_true.right_px) = *ft;
+    (cam == HeadCamera::left ? t_true.left_px : t_true.right_px) = *tt;
+  }
+  const robot::SensorSpec sn = head.sensor();
+  const Eigen::Vector2d c(sn.centre_u_px(), sn.centre_v_px());
+  const handeye::ImageCentres centres{c, c};
+  handeye::RsdOptions rsd = cfg.servo.rsd;
+  if (rsd.ratio == handeye::RatioMode::common_fit) rsd.ratio = handeye::RatioMode::unity;  // no auxiliary points here
+  const auto e_sil = handeye::pseudo_image_error(t_sil, f_sil, {}, centres, rsd);
+  const auto e_true = handeye::pseudo_image_error(t_true, f_true, {}, centres, rsd);
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
+  if (!e_sil || !e_true || !lu.isInvertible()) return std::nullopt;
+  const Eigen::Vector3d dw_base = lu.solve(Eigen::Vector3d(*e_sil.value - *e_true.value));
+  return to_report(world.T_world_head.linear().transpose() * dw_base) * 1e3;
 }
 
 // Calibrated look-then-move positioning with the calibration of the *unperturbed* head: measure
@@ -420,6 +491,20 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
   const Eigen::Vector3d approach = to_report(world.T_world_head.linear().transpose() * (world.T_world - world.F_start));
   out.error_raw_mm = err_rep;
   for (int i = 0; i < 3; ++i) out.error_mm[i] = err_rep[i] * (approach[i] >= 0 ? 1.0 : -1.0);
+  if (r.status == handeye::ServoStatus::converged) {
+    // The final move is the only move after the last measurement (feedback off).
+    const Eigen::Vector3d vis = report_error_mm(world, audited.last_F_true + r.final_move_base_m);
+    for (int i = 0; i < 3; ++i) out.visual_error_mm[i] = vis[i] * (approach[i] >= 0 ? 1.0 : -1.0);
+    // Analytic corners are the true front-face projections: no side faces in the measurement.
+    const auto sf = cfg.corners == CornerMode::rendered
+                        ? side_face_error_mm(cfg, world, head, audited.last_F_true, r.M)
+                        : std::optional<Eigen::Vector3d>{};
+    if (sf) {
+      Eigen::Vector3d signed_sf;
+      for (int i = 0; i < 3; ++i) signed_sf[i] = (*sf)[i] * (approach[i] >= 0 ? 1.0 : -1.0);
+      out.side_face_error_mm = signed_sf;
+    }
+  }
   return out;
 }
 
@@ -434,6 +519,15 @@ void parallel_for(int n, int threads, Fn fn) {
     });
   }
   for (auto& th : pool) th.join();
+}
+
+std::pair<double, double> mean_std(const std::vector<double>& x) {
+  if (x.empty()) return {0, 0};
+  double m = 0, v = 0;
+  for (double a : x) m += a;
+  m /= static_cast<double>(x.size());
+  for (double a : x) v += (a - m) * (a - m);
+  return {m, x.size() > 1 ? std::sqrt(v / static_cast<double>(x.size() - 1)) : 0.0};
 }
 
 int thread_count(const HandeyeExperimentConfig& cfg) {
@@ -472,7 +566,7 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
       });
       s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const std::array<double, 3> bound = one_pixel_bound_mm(f, cfg.baseline_m, cfg.depth_m);
-      std::array<std::vector<double>, 3> errs;
+      std::array<std::vector<double>, 3> errs, raw, vis, sf, rest;
       double kl2 = 0, ki2 = 0, trk2 = 0;
       int nk = 0, nki = 0, ntrk = 0;
       for (const TrialOutcome& o : s.outcomes) {
@@ -486,7 +580,15 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
         s.mean_iterations += o.iterations;
         s.mean_moves += o.moves;
         s.mean_measurements += o.measurements;
-        for (int i = 0; i < 3; ++i) errs[i].push_back(o.error_mm[i]);
+        for (int i = 0; i < 3; ++i) {
+          errs[i].push_back(o.error_mm[i]);
+          raw[i].push_back(o.error_raw_mm[i]);
+          vis[i].push_back(o.visual_error_mm[i]);
+          if (o.side_face_error_mm) {
+            sf[i].push_back((*o.side_face_error_mm)[i]);
+            rest[i].push_back(o.error_mm[i] - (*o.side_face_error_mm)[i]);
+          }
+        }
         if (o.zoom) {
           kl2 += std::pow(o.zoom->k_lens_model / o.k_true - 1, 2);
           ++nk;
@@ -518,6 +620,12 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
         for (double x : e) v += (x - m) * (x - m);
         a.mean_mm = m;
         a.std_mm = e.size() > 1 ? std::sqrt(v / (e.size() - 1)) : 0;
+        const auto [rm, rs] = mean_std(raw[i]);
+        s.raw_mean_mm[i] = rm;
+        s.raw_std_mm[i] = rs;
+        s.visual_std_mm[i] = mean_std(vis[i]).second;
+        s.side_face_std_mm[i] = mean_std(sf[i]).second;
+        s.without_side_face_std_mm[i] = mean_std(rest[i]).second;
       }
       result.settings.push_back(std::move(s));
     }
@@ -671,6 +779,13 @@ nlohmann::json to_json(const HandeyeExperimentResult& r) {
                         {"zoom_k_lens_model_rel_error_rms", s.k_lens_error_rms},
                         {"zoom_k_image_size_rel_error_rms", s.k_image_error_rms},
                         {"tracking_rms_px", s.tracking_rms_px},
+                        {"raw_mean_mm", {s.raw_mean_mm.x(), s.raw_mean_mm.y(), s.raw_mean_mm.z()}},
+                        {"raw_std_mm", {s.raw_std_mm.x(), s.raw_std_mm.y(), s.raw_std_mm.z()}},
+                        {"visual_std_mm", {s.visual_std_mm.x(), s.visual_std_mm.y(), s.visual_std_mm.z()}},
+                        {"side_face_std_mm", {s.side_face_std_mm.x(), s.side_face_std_mm.y(), s.side_face_std_mm.z()}},
+                        {"without_side_face_std_mm",
+                         {s.without_side_face_std_mm.x(), s.without_side_face_std_mm.y(),
+                          s.without_side_face_std_mm.z()}},
                         {"seconds", s.seconds}});
   }
   const auto& c = r.config;
@@ -686,6 +801,10 @@ nlohmann::json to_json(const HandeyeExperimentResult& r) {
             {"zoom_k", handeye::to_string(c.servo.zoom_source)},
             {"vertical_offset_m", c.servo.vertical_offset_m},
             {"arm_repeatability_m", c.arm_repeatability_m},
+            {"plate_thickness_m", c.plate_thickness_m},
+            {"image_noise_grey", c.image_noise_grey},
+            {"pan_tilt_sigma_rad", c.pan_tilt_sigma_rad},
+            {"analytic_noise_px", c.analytic_noise_px},
             {"sensor", "2/3\" 8.8 x 6.6 mm, 768 x 576 px"}}}};
 }
 
@@ -717,6 +836,23 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
        << s.mean_moves << " | " << s.mean_measurements << std::setprecision(4) << " | " << s.k_lens_error_rms << " | "
        << s.k_image_error_rms << " | " << std::setprecision(3) << s.tracking_rms_px << " | " << std::setprecision(1)
        << s.seconds << " |\n";
+  }
+  if (r.config.corners == CornerMode::rendered) {
+    // What the error is made of (docs/results/handeye.md, "What limits the depth error").
+    md << "\nWhat limits the error: std (mm) of the error, of the error vision commanded (without the final "
+       << "move's execution error, arm repeatability " << std::setprecision(0) << r.config.arm_repeatability_m * 1e6
+       << " µm), of the part the plates' " << std::setprecision(2) << r.config.plate_thickness_m * 1e3
+       << " mm side faces cause (the two cameras see opposite side faces, so a silhouette corner is "
+       << "not the same 3-D point in both images; fixed in mm, independent of focal length), and of the rest "
+       << "(error − side-face part: image noise, sampling, map):\n\n";
+    md << "| focal | mode | axis | error | vision only | side faces | rest |\n|---|---|---|---|---|---|---|\n";
+    for (const SettingResult& s : r.settings) {
+      for (int i = 0; i < 3; ++i) {
+        md << "| " << std::setprecision(0) << s.focal_mm << " mm | " << to_string(s.mode) << " | " << names[i]
+           << std::setprecision(3) << " | " << s.axes[i].std_mm << " | " << s.visual_std_mm[i] << " | "
+           << s.side_face_std_mm[i] << " | " << s.without_side_face_std_mm[i] << " |\n";
+      }
+    }
   }
   // Text bar plots in the style of the paper's Figs. 2–5: per axis the largest negative (left of
   // 0) and positive (right) error, scaled so the brackets sit at ∓ the one-pixel bound; a bar

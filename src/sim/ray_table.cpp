@@ -78,7 +78,9 @@ Cache& cache() {
 
 }  // namespace
 
-std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int n, const cv::Rect& region) {
+namespace {
+
+std::shared_ptr<const RayTable> build_ray_table(const BrownCamera& camera, int n, const cv::Rect& region) {
   auto table = std::make_shared<RayTable>();
   table->region = region;
   table->supersample = n;
@@ -106,6 +108,53 @@ std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int
   return table;
 }
 
+// Small-ROI tables of recent (camera, region) pairs. A tracker re-renders the same patch rectangle
+// from the same camera many times (the frames of one measurement, a static target between
+// measurements) while the camera's zoom keeps it out of the full-image cache; undistorting the
+// patch's samples again was 72 % of a rendered hand-eye trial (docs/results/handeye.md). The cached
+// table is the one build_ray_table computes, so renders are byte-identical with or without it.
+struct RoiKey {
+  CameraKey camera;
+  int x, y, width, height;
+  bool operator==(const RoiKey& o) const {
+    return camera == o.camera && x == o.x && y == o.y && width == o.width && height == o.height;
+  }
+};
+
+constexpr std::size_t kRoiCacheEntries = 96;  // ≈ 28 MB of 37 × 37 px tables at 4 × 4 samples
+
+struct RoiCache {
+  std::mutex mutex;
+  std::list<std::pair<RoiKey, std::shared_ptr<const RayTable>>> entries;  // most recent first
+};
+
+RoiCache& roi_cache() {
+  static RoiCache c;
+  return c;
+}
+
+}  // namespace
+
+std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int n, const cv::Rect& region) {
+  const RoiKey key{key_of(camera, n), region.x, region.y, region.width, region.height};
+  RoiCache& c = roi_cache();
+  {
+    std::lock_guard lock(c.mutex);
+    for (auto it = c.entries.begin(); it != c.entries.end(); ++it) {
+      if (it->first == key) {
+        c.entries.splice(c.entries.begin(), c.entries, it);
+        return c.entries.front().second;
+      }
+    }
+  }
+  // Computed outside the lock (another thread may compute the same table; both are identical).
+  auto table = build_ray_table(camera, n, region);
+  std::lock_guard lock(c.mutex);
+  c.entries.emplace_front(key, table);
+  if (c.entries.size() > kRoiCacheEntries) c.entries.pop_back();
+  return table;
+}
+
 std::shared_ptr<const RayTable> find_cached_ray_table(const BrownCamera& camera, int n) {
   const CameraKey key = key_of(camera, n);
   Cache& c = cache();
@@ -122,7 +171,7 @@ std::shared_ptr<const RayTable> find_cached_ray_table(const BrownCamera& camera,
 std::shared_ptr<const RayTable> cached_ray_table(const BrownCamera& camera, int n) {
   if (auto t = find_cached_ray_table(camera, n)) return t;
   // Computed outside the lock: two threads may both compute the same table; one is kept.
-  auto table = compute_ray_table(camera, n, cv::Rect(0, 0, camera.width, camera.height));
+  auto table = build_ray_table(camera, n, cv::Rect(0, 0, camera.width, camera.height));
   const std::size_t bytes = bytes_of(*table);
   if (bytes > kCacheBudgetBytes / 2) return table;  // too large to keep (very high supersampling)
   const CameraKey key = key_of(camera, n);
@@ -142,10 +191,15 @@ std::shared_ptr<const RayTable> cached_ray_table(const BrownCamera& camera, int 
 }  // namespace detail
 
 void clear_ray_table_cache() {
-  auto& c = detail::cache();
-  std::lock_guard lock(c.mutex);
-  c.entries.clear();
-  c.bytes = 0;
+  {
+    auto& c = detail::cache();
+    std::lock_guard lock(c.mutex);
+    c.entries.clear();
+    c.bytes = 0;
+  }
+  auto& r = detail::roi_cache();
+  std::lock_guard lock(r.mutex);
+  r.entries.clear();
 }
 
 std::size_t ray_table_cache_entries() {

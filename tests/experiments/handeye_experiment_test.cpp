@@ -1,6 +1,8 @@
 // Paper B's experiment against simulator truth (issue 7 targets, modest trial counts).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "stereoguide/experiments/handeye_experiment.hpp"
 
 using namespace stereoguide;
@@ -46,6 +48,29 @@ TEST(HandeyeExperiment, RenderedCornersConvergeWithinTheOnePixelBound) {
   EXPECT_LE(std::max(s.axes[2].max_pos_mm, -s.axes[2].max_neg_mm), 1.0);
   EXPECT_GT(s.tracking_rms_px, 0.0);
   EXPECT_LT(s.tracking_rms_px, 0.35);
+  // Error decomposition: the final move's execution error is the arm's repeatability (√2 · 20 µm
+  // per axis: the previous move's error and its own), and the modelled side-face part explains
+  // most of the depth error
+  // (docs/results/handeye.md: 0.24 of 0.27 mm std at 45 mm, 50 trials).
+  double z2 = 0, rest2 = 0;
+  for (const TrialOutcome& o : s.outcomes) {
+    ASSERT_TRUE(o.side_face_error_mm.has_value());
+    EXPECT_LT((o.error_mm - o.visual_error_mm).cwiseAbs().maxCoeff(), 0.1);
+    z2 += o.error_mm.z() * o.error_mm.z();
+    rest2 += std::pow(o.error_mm.z() - o.side_face_error_mm->z(), 2);
+  }
+  EXPECT_LT(rest2, 0.5 * z2);
+}
+
+TEST(HandeyeExperiment, VisualErrorIsTheErrorWithoutTheArmsExecution) {
+  auto c = small(CornerMode::analytic, 35, HeadMode::static_cameras, 4);
+  c.arm_repeatability_m = 0;
+  const auto r = run_handeye_experiment(c);
+  for (const TrialOutcome& o : r.settings[0].outcomes) {
+    ASSERT_EQ(o.status, handeye::ServoStatus::converged);
+    EXPECT_LT((o.error_mm - o.visual_error_mm).norm(), 1e-6);
+    EXPECT_FALSE(o.side_face_error_mm.has_value());  // analytic corners have no side faces
+  }
 }
 
 TEST(HandeyeExperiment, ResultsDoNotDependOnThreadCount) {

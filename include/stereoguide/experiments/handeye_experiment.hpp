@@ -47,6 +47,11 @@ struct HandeyeExperimentConfig {
   double plate_thickness_m = 0.001;
   double plate_corner_radius_m = 0.002;
   double max_plate_yaw_deg = 8;  // plates face the head ± this
+  // Error-source knobs for studies of what limits the accuracy (docs/results/handeye.md, "What
+  // limits the depth error"): rendered image noise (grey levels, 0–255), pan/tilt joint
+  // repeatability per command (1σ, rad).
+  double image_noise_grey = 1.5;
+  double pan_tilt_sigma_rad = 2e-5;
   handeye::ServoConfig servo{};  // target_focal_mm and fixate are set per setting
   int threads = 0;               // 0: hardware_concurrency
   ProgressCallback progress;     // (trials done, total over all settings), from worker threads
@@ -78,6 +83,14 @@ struct TrialOutcome {
   std::string reason;
   Eigen::Vector3d error_mm = Eigen::Vector3d::Zero();  // signed (overshoot positive), X Y Z
   Eigen::Vector3d error_raw_mm = Eigen::Vector3d::Zero();  // F − T in the head frame X Y Z
+  // Where vision sent the reference point: true F before the final move + the commanded final
+  // move − T (head frame X Y Z, mm, overshoot-signed like error_mm), i.e. the error without the
+  // final move's execution (repeatability) error. Zero unless converged.
+  Eigen::Vector3d visual_error_mm = Eigen::Vector3d::Zero();
+  // The part of error_mm caused by the plates' side faces (rendered silhouettes of thick plates are
+  // seen from opposite sides by the two cameras; first order through the final map, same sign
+  // convention). Empty unless converged with rendered corners.
+  std::optional<Eigen::Vector3d> side_face_error_mm;
   int iterations = 0, moves = 0, measurements = 0;
   std::optional<handeye::ZoomRecord> zoom;
   double k_true = 1;  // true focal ratio of the zoom (left camera)
@@ -96,6 +109,13 @@ struct SettingResult {
   int trials = 0;
   int converged = 0;
   std::array<AxisStats, 3> axes{};
+  // Diagnostics over converged trials, per axis X Y Z (mm): F − T unsigned by approach direction
+  // (a constant bias shows here as a mean; the overshoot sign of `axes` turns it into spread when
+  // the approach direction varies), and the visual positioning error (TrialOutcome).
+  Eigen::Vector3d raw_mean_mm = Eigen::Vector3d::Zero(), raw_std_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d visual_std_mm = Eigen::Vector3d::Zero();
+  // std of the side-face part and of the error without it (error_mm − side_face_error_mm).
+  Eigen::Vector3d side_face_std_mm = Eigen::Vector3d::Zero(), without_side_face_std_mm = Eigen::Vector3d::Zero();
   std::map<std::string, int> status_counts;
   double mean_iterations = 0, mean_moves = 0, mean_measurements = 0;
   double k_lens_error_rms = 0, k_image_error_rms = 0;  // relative, vs the true focal ratio
