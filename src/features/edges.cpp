@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
 
@@ -84,6 +86,55 @@ std::vector<EdgePoint> points_from_gradients(const cv::Mat& edges, const cv::Rec
   return points;
 }
 
+// The same as points_from_gradients with gx = 0.125 dx, gy = 0.125 dy (CV_16S Sobel) and
+// mag = |(gx, gy)| in float, evaluated on demand.
+std::vector<EdgePoint> points_from_integer_gradients(const cv::Mat& edges, const cv::Rect& roi, const cv::Rect& big,
+                                                     const cv::Mat& dx, const cv::Mat& dy) {
+  auto mag_at = [&](int x, int y) {
+    const float a = static_cast<float>(dx.at<short>(y, x)) * 0.125f, b = static_cast<float>(dy.at<short>(y, x)) * 0.125f;
+    return std::sqrt(a * a + b * b);
+  };
+  // bilinear() of the magnitude image, with the same clamping and arithmetic.
+  auto mag_bilinear = [&](double x, double y) {
+    x = std::clamp(x, 0.0, dx.cols - 1.000001);
+    y = std::clamp(y, 0.0, dx.rows - 1.000001);
+    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+    const double ax = x - x0, ay = y - y0;
+    const int x1 = std::min(x0 + 1, dx.cols - 1), y1 = std::min(y0 + 1, dx.rows - 1);
+    return (1 - ay) * ((1 - ax) * mag_at(x0, y0) + ax * mag_at(x1, y0)) + ay * ((1 - ax) * mag_at(x0, y1) + ax * mag_at(x1, y1));
+  };
+  std::vector<EdgePoint> points;
+  for (int v = roi.y; v < roi.y + roi.height; ++v) {
+    const unsigned char* row = edges.ptr<unsigned char>(v);
+    for (int u = roi.x; u < roi.x + roi.width; ++u) {
+      if (u + 8 <= roi.x + roi.width) {  // eight pixels at once: edges are sparse
+        std::uint64_t word;
+        std::memcpy(&word, row + u, sizeof word);
+        if (!word) {
+          u += 7;
+          continue;
+        }
+      }
+      if (!row[u]) continue;
+      const int x = u - big.x, y = v - big.y;
+      const double gxv = static_cast<float>(dx.at<short>(y, x)) * 0.125f, gyv = static_cast<float>(dy.at<short>(y, x)) * 0.125f;
+      const double g = std::hypot(gxv, gyv);
+      if (g <= 1e-9) continue;
+      const double nx = gxv / g, ny = gyv / g;
+      const double mm = mag_bilinear(x - nx, y - ny), m0 = mag_at(x, y), mp = mag_bilinear(x + nx, y + ny);
+      const double denom = mm - 2 * m0 + mp;
+      double delta = 0;
+      if (denom < -1e-12) delta = std::clamp(0.5 * (mm - mp) / denom, -0.5, 0.5);
+      EdgePoint p;
+      p.q_px = {u + delta * nx, v + delta * ny};
+      p.gradient_dir = {nx, ny};
+      p.gradient_mag = m0;
+      points.push_back(p);
+    }
+  }
+  return points;
+}
+
 }  // namespace
 
 std::vector<EdgePoint> subpixel_edge_points(const cv::Mat& gray, const cv::Mat& edges, const cv::Rect& region,
@@ -119,23 +170,11 @@ std::vector<EdgePoint> canny_subpixel_edge_points(const cv::Mat& gray, const cv:
     cv::Canny(dx, dy, e, options.canny_low, options.canny_high, true);
     const cv::Rect inner(roi.x - big.x, roi.y - big.y, roi.width, roi.height);
     e(inner).copyTo(edges(roi));
-    // Scaled gradients and their magnitude in one pass (the same values as convertTo(·, 0.125)
-    // and cv::magnitude: exact scaling, correctly rounded sqrt).
-    cv::Mat gx(dx.size(), CV_32F), gy(dx.size(), CV_32F), mag(dx.size(), CV_32F);
-    for (int y = 0; y < dx.rows; ++y) {
-      const short* px = dx.ptr<short>(y);
-      const short* py = dy.ptr<short>(y);
-      float* ox = gx.ptr<float>(y);
-      float* oy = gy.ptr<float>(y);
-      float* om = mag.ptr<float>(y);
-      for (int x = 0; x < dx.cols; ++x) {
-        const float a = static_cast<float>(px[x]) * 0.125f, b = static_cast<float>(py[x]) * 0.125f;
-        ox[x] = a;
-        oy[x] = b;
-        om[x] = std::sqrt(a * a + b * b);
-      }
-    }
-    points = points_from_gradients(edges, roi, big, gx, gy, mag);
+    // Sub-pixel points straight from the integer gradients: the scaled gradient and its
+    // magnitude are evaluated only at the edge pixels and their bilinear neighbours (the same
+    // float values as convertTo(·, 0.125) and cv::magnitude on the whole crop: exact scaling,
+    // correctly rounded sqrt), not stored for the whole crop.
+    points = points_from_integer_gradients(edges, roi, big, dx, dy);
   }
   if (edges_out) *edges_out = edges;
   return points;

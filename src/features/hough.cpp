@@ -17,12 +17,19 @@ HoughAccumulator::HoughAccumulator(double rho_max_px, const HoughOptions& option
   theta_step_ = std::numbers::pi / n_theta;
   const int half = static_cast<int>(std::ceil(rho_max_px / options.rho_resolution_px)) + 1;
   votes_ = cv::Mat::zeros(2 * half + 1, n_theta, CV_32S);  // odd row count: symmetric ρ grid
-  cos_.resize(n_theta);
-  sin_.resize(n_theta);
-  for (int j = 0; j < n_theta; ++j) {
-    cos_[j] = std::cos(theta_of(j));
-    sin_[j] = std::sin(theta_of(j));
+  // The cos/sin tables depend on N_θ only; a detector builds one accumulator per frame with the
+  // same N_θ, so the last tables are kept (per thread) instead of 2 N_θ libm calls per frame.
+  thread_local std::vector<double> last_cos, last_sin;
+  if (static_cast<int>(last_cos.size()) != n_theta) {
+    last_cos.resize(n_theta);
+    last_sin.resize(n_theta);
+    for (int j = 0; j < n_theta; ++j) {
+      last_cos[j] = std::cos(theta_of(j));
+      last_sin[j] = std::sin(theta_of(j));
+    }
   }
+  cos_ = last_cos;
+  sin_ = last_sin;
 }
 
 void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points) {
@@ -69,12 +76,24 @@ void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points, const st
     double phi = std::atan2(gradient_dirs[k].y(), gradient_dirs[k].x());  // (−π, π]
     if (phi < 0) phi += std::numbers::pi;                                   // the normal's θ, [0, π]
     const int j0 = static_cast<int>(std::lround(phi / theta_step_));
-    for (int dj = -w; dj <= w; ++dj) {
-      int j = j0 + dj;
-      j = j < 0 ? j + n_theta : (j >= n_theta ? j - n_theta : j);  // θ ± π is the same line, ρ from cos/sin of θ_j
-      const double x = q.x() * cs[j] + q.y() * sn[j] + c;
-      if (x >= 0 && x < n_rho) ++data[static_cast<int>(x) * n_theta + j];
+    // Columns j0 − w … j0 + w folded into [0, N_θ) (θ ± π is the same line, ρ from cos/sin of
+    // θ_j), as up to three contiguous ranges so the inner loop has no wrap test.
+    auto run = [&](int ja, int jb) {
+      for (int j = ja; j <= jb; ++j) {
+        const double x = q.x() * cs[j] + q.y() * sn[j] + c;
+        if (x >= 0 && x < n_rho) ++data[static_cast<int>(x) * n_theta + j];
+      }
+    };
+    int lo = j0 - w, hi = j0 + w;
+    if (lo < 0) {
+      run(lo + n_theta, n_theta - 1);
+      lo = 0;
     }
+    if (hi >= n_theta) {
+      run(0, hi - n_theta);
+      hi = n_theta - 1;
+    }
+    run(lo, hi);
   }
 }
 
@@ -113,36 +132,37 @@ int HoughAccumulator::wrapped(int i, int j) const {
 
 cv::Mat HoughAccumulator::enhanced_response() const { return enhanced_response(nullptr); }
 
-cv::Mat HoughAccumulator::enhanced_response(double* max_response) const {
+double HoughAccumulator::response_at(int i, int j) const {
   static const double kDiag = std::numbers::sqrt2 / 2;  // cos 45°
-  cv::Mat r(votes_.size(), CV_64F);  // every cell written below (one pass, no separate zeroing)
   const int n_theta = votes_.cols;
+  const int* row = votes_.ptr<int>(i);
+  const int z5 = row[j];
+  if (z5 == 0) return 0;
+  const bool interior = i > 0 && i + 1 < votes_.rows && j > 0 && j + 1 < n_theta;
+  double s = 0;
+  if (interior) {
+    const int* up = votes_.ptr<int>(i - 1);
+    const int* dn = votes_.ptr<int>(i + 1);
+    s = (z5 - up[j]) + (z5 - dn[j]) + (z5 - row[j - 1]) + (z5 - row[j + 1]) +
+        kDiag * ((z5 - up[j - 1]) + (z5 - up[j + 1]) + (z5 - dn[j - 1]) + (z5 - dn[j + 1]));
+  } else {
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        if (di == 0 && dj == 0) continue;
+        const double cm = (di != 0 && dj != 0) ? kDiag : 1.0;
+        s += cm * (z5 - wrapped(i + di, j + dj));
+      }
+  }
+  return std::max(0.0, s);
+}
+
+cv::Mat HoughAccumulator::enhanced_response(double* max_response) const {
+  cv::Mat r(votes_.size(), CV_64F);  // every cell written below (one pass, no separate zeroing)
   double max_r = 0;  // the responses are ≥ 0
   for (int i = 0; i < votes_.rows; ++i) {
-    const int* row = votes_.ptr<int>(i);
     double* out = r.ptr<double>(i);
-    for (int j = 0; j < n_theta; ++j) {
-      const int z5 = row[j];
-      if (z5 == 0) {
-        out[j] = 0;
-        continue;
-      }
-      const bool interior = i > 0 && i + 1 < votes_.rows && j > 0 && j + 1 < n_theta;
-      double s = 0;
-      if (interior) {
-        const int* up = votes_.ptr<int>(i - 1);
-        const int* dn = votes_.ptr<int>(i + 1);
-        s = (z5 - up[j]) + (z5 - dn[j]) + (z5 - row[j - 1]) + (z5 - row[j + 1]) +
-            kDiag * ((z5 - up[j - 1]) + (z5 - up[j + 1]) + (z5 - dn[j - 1]) + (z5 - dn[j + 1]));
-      } else {
-        for (int di = -1; di <= 1; ++di)
-          for (int dj = -1; dj <= 1; ++dj) {
-            if (di == 0 && dj == 0) continue;
-            const double cm = (di != 0 && dj != 0) ? kDiag : 1.0;
-            s += cm * (z5 - wrapped(i + di, j + dj));
-          }
-      }
-      out[j] = std::max(0.0, s);
+    for (int j = 0; j < votes_.cols; ++j) {
+      out[j] = response_at(i, j);
       max_r = std::max(max_r, out[j]);
     }
   }
@@ -150,57 +170,64 @@ cv::Mat HoughAccumulator::enhanced_response(double* max_response) const {
   return r;
 }
 
-std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, double min_score) const {
+std::vector<int> HoughAccumulator::cells_with_min_votes() const {
+  std::vector<int> cells;
+  for (int i = 0; i < votes_.rows; ++i) {
+    const int* row = votes_.ptr<int>(i);
+    for (int j = 0; j < votes_.cols; ++j)
+      if (row[j] >= options_.min_votes) cells.push_back(i * votes_.cols + j);
+  }
+  return cells;
+}
+
+template <class Score>
+std::vector<HoughLine> HoughAccumulator::select_peaks(const Score& score, double min_score,
+                                                      const std::vector<int>& candidates) const {
   const int k = std::max(1, options_.suppression_cells);
   const int n_theta = votes_.cols;
   auto score_at = [&](int i, int j) {
-    const auto cell = fold_cell(i, j, score.size());
-    return cell ? score.at<double>(*cell) : -1.0;
+    const auto cell = fold_cell(i, j, votes_.size());
+    return cell ? score(cell->y, cell->x) : -1.0;
   };
   std::vector<HoughLine> peaks;
-  for (int i = 0; i < votes_.rows; ++i) {
-    const int* vrow = votes_.ptr<int>(i);
-    const double* srow = score.ptr<double>(i);
-    for (int j = 0; j < n_theta; ++j) {
-      if (vrow[j] < options_.min_votes) continue;  // the cheap test first: most cells fail it
-      const double s = srow[j];
-      if (s < min_score || s <= 0) continue;
-      bool is_max = true;
-      // Strict maximum against cells earlier in scan order, ≥ against later ones, so a plateau
-      // yields exactly one peak; across the θ seam the folded cells take part the same way.
-      if (i >= k && i + k < votes_.rows && j >= k && j + k < n_theta) {  // interior: no folding
-        for (int di = -k; di <= k && is_max; ++di) {
-          const double* row = score.ptr<double>(i + di);
-          for (int dj = -k; dj <= k; ++dj) {
-            if (di == 0 && dj == 0) continue;
-            const double o = row[j + dj];
-            if (o > s || ((di < 0 || (di == 0 && dj < 0)) && o == s)) {
-              is_max = false;
-              break;
-            }
+  for (const int cell : candidates) {  // raster order, votes ≥ min_votes
+    const int i = cell / n_theta, j = cell % n_theta;
+    const double s = score(i, j);
+    if (s < min_score || s <= 0) continue;
+    bool is_max = true;
+    // Strict maximum against cells earlier in scan order, ≥ against later ones, so a plateau
+    // yields exactly one peak; across the θ seam the folded cells take part the same way.
+    if (i >= k && i + k < votes_.rows && j >= k && j + k < n_theta) {  // interior: no folding
+      for (int di = -k; di <= k && is_max; ++di) {
+        for (int dj = -k; dj <= k; ++dj) {
+          if (di == 0 && dj == 0) continue;
+          const double o = score(i + di, j + dj);
+          if (o > s || ((di < 0 || (di == 0 && dj < 0)) && o == s)) {
+            is_max = false;
+            break;
           }
         }
-      } else {
-        for (int di = -k; di <= k && is_max; ++di)
-          for (int dj = -k; dj <= k; ++dj) {
-            if (di == 0 && dj == 0) continue;
-            const double o = score_at(i + di, j + dj);
-            const int jj = j + dj;
-            const bool before = (jj < 0 || jj >= n_theta) ? (jj < 0) : (di < 0 || (di == 0 && dj < 0));
-            if (o > s || (before && o == s)) {
-              is_max = false;
-              break;
-            }
-          }
       }
-      if (!is_max) continue;
-      HoughLine line;
-      line.rho_px = rho_of(i);
-      line.theta_rad = theta_of(j);
-      line.votes = votes_.at<int>(i, j);
-      line.score = s;
-      peaks.push_back(line);
+    } else {
+      for (int di = -k; di <= k && is_max; ++di)
+        for (int dj = -k; dj <= k; ++dj) {
+          if (di == 0 && dj == 0) continue;
+          const double o = score_at(i + di, j + dj);
+          const int jj = j + dj;
+          const bool before = (jj < 0 || jj >= n_theta) ? (jj < 0) : (di < 0 || (di == 0 && dj < 0));
+          if (o > s || (before && o == s)) {
+            is_max = false;
+            break;
+          }
+        }
     }
+    if (!is_max) continue;
+    HoughLine line;
+    line.rho_px = rho_of(i);
+    line.theta_rad = theta_of(j);
+    line.votes = votes_.at<int>(i, j);
+    line.score = s;
+    peaks.push_back(line);
   }
   std::sort(peaks.begin(), peaks.end(), [](const HoughLine& a, const HoughLine& b) {
     return a.score != b.score ? a.score > b.score : a.votes > b.votes;
@@ -210,6 +237,15 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, doub
   const double tol_theta = k * theta_step_ + 1e-9, tol_rho = k * options_.rho_resolution_px + 1e-9;
   std::vector<char> claimed(points_.size(), 0);
   std::vector<int> near;
+  // The distances to the line of all points in a vectorisable loop on coordinate arrays (the
+  // same products and sums as n.dot(p) − c, so the same points pass the band test).
+  const std::size_t n_points = points_.size();
+  std::vector<double> xs(n_points), ys(n_points);
+  for (std::size_t m = 0; m < n_points; ++m) {
+    xs[m] = points_[m].x();
+    ys[m] = points_[m].y();
+  }
+  std::vector<double> dist(n_points);
   const std::size_t max_candidates = static_cast<std::size_t>(std::max(1, options_.max_lines)) * 8;
   for (std::size_t ci = 0; ci < peaks.size() && ci < max_candidates; ++ci) {
     const auto& p = peaks[ci];
@@ -230,9 +266,16 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, doub
       near.clear();
       unclaimed = 0;
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-      for (int m = 0; m < static_cast<int>(points_.size()); ++m)
-        if (std::abs(n.dot(points_[m]) - c) <= options_.claim_band_px) {
-          near.push_back(m);
+      {
+        const double nx = n.x(), ny = n.y();
+        double* d = dist.data();
+        const double* x = xs.data();
+        const double* y = ys.data();
+        for (std::size_t m = 0; m < n_points; ++m) d[m] = std::abs(nx * x[m] + ny * y[m] - c);
+      }
+      for (std::size_t m = 0; m < n_points; ++m)
+        if (dist[m] <= options_.claim_band_px) {
+          near.push_back(static_cast<int>(m));
           mean += points_[m];
           unclaimed += !claimed[m];
         }
@@ -261,15 +304,54 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const cv::Mat& score, doub
 }
 
 std::vector<HoughLine> HoughAccumulator::peaks_enhanced() const {
-  double max_r = 0;
-  const cv::Mat r = enhanced_response(&max_r);
-  return select_peaks(r, options_.min_response_ratio * max_r);
+  // The response is evaluated only where it is needed (the candidate cells and their
+  // suppression windows), cell by cell with the same arithmetic as enhanced_response(). Its
+  // maximum: r = Σ c_m (z5 − z_m) ≤ z5 Σ c_m = (4 + 4 cos 45°) z5 ≈ 6.83 z5 (votes ≥ 0), so a
+  // cell with 6.9 z5 ≤ the largest r found so far cannot hold the maximum. One pass lists the
+  // cells with enough votes (the peak candidates) and finds the cell with the most votes, whose
+  // r seeds the maximum; if the seed is ≥ 6.9 · min_votes only candidates can beat it, otherwise
+  // every cell is tested against the bound.
+  constexpr double kBound = 6.9;
+  std::vector<int> candidates;
+  const int min_votes = options_.min_votes;
+  int best_votes = -1, best_cell = 0;
+  for (int i = 0; i < votes_.rows; ++i) {
+    const int* row = votes_.ptr<int>(i);
+    // A row's largest count first (a vectorisable reduction): most rows hold no candidate and
+    // no new maximum, and are passed over.
+    int row_max = 0;
+    for (int j = 0; j < votes_.cols; ++j) row_max = std::max(row_max, row[j]);
+    if (row_max < min_votes && row_max <= best_votes) continue;
+    for (int j = 0; j < votes_.cols; ++j) {
+      const int z = row[j];
+      if (z >= min_votes) candidates.push_back(i * votes_.cols + j);
+      if (z > best_votes) {
+        best_votes = z;
+        best_cell = i * votes_.cols + j;
+      }
+    }
+  }
+  const int n_theta = votes_.cols;
+  double max_r = response_at(best_cell / n_theta, best_cell % n_theta);
+  if (max_r >= kBound * min_votes) {
+    for (const int cell : candidates) {
+      const int z = votes_.ptr<int>(0)[cell];
+      if (kBound * z > max_r) max_r = std::max(max_r, response_at(cell / n_theta, cell % n_theta));
+    }
+  } else {
+    for (int i = 0; i < votes_.rows; ++i) {
+      const int* row = votes_.ptr<int>(i);
+      for (int j = 0; j < n_theta; ++j)
+        if (kBound * row[j] > max_r) max_r = std::max(max_r, response_at(i, j));
+    }
+  }
+  return select_peaks([this](int i, int j) { return response_at(i, j); }, options_.min_response_ratio * max_r,
+                      candidates);
 }
 
 std::vector<HoughLine> HoughAccumulator::peaks_nms() const {
-  cv::Mat z;
-  votes_.convertTo(z, CV_64F);
-  return select_peaks(z, options_.min_votes);
+  return select_peaks([this](int i, int j) { return static_cast<double>(votes_.at<int>(i, j)); },
+                      options_.min_votes, cells_with_min_votes());
 }
 
 double line_angle_difference_rad(double theta_a, double theta_b) {

@@ -76,20 +76,35 @@ std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& point
   double band = options.initial_band_px;
   std::vector<int> idx;
   RefinedLine L;
+  std::vector<std::pair<double, int>> keyed;  // (position along the line, point index)
+  const int n_points = static_cast<int>(points.size());
+  std::vector<double> dist(points.size());
   for (int it = 0; it <= options.iterations; ++it) {
     idx.clear();
-    for (int k = 0; k < static_cast<int>(points.size()); ++k) {
-      if (std::abs(n.dot(points[k]) - c) > band) continue;
+    {
+      // Distances to the line in a vectorisable loop (the same products and sums as
+      // n.dot(p) − c, so the same points pass the band test).
+      const double nx = n.x(), ny = n.y();
+      const double* p = points.data()->data();
+      for (int k = 0; k < n_points; ++k) dist[static_cast<std::size_t>(k)] = std::abs(nx * p[2 * k] + ny * p[2 * k + 1] - c);
+    }
+    for (int k = 0; k < n_points; ++k) {
+      if (dist[static_cast<std::size_t>(k)] > band) continue;
       if (gradient_dirs && std::abs((*gradient_dirs)[k].dot(n)) < options.min_gradient_alignment) continue;
       idx.push_back(k);
     }
     if (static_cast<int>(idx.size()) < options.min_inliers) return std::nullopt;
     // Longest contiguous run along the line (a collinear edge elsewhere is another segment).
+    // Sorted on precomputed positions: the same comparisons as on dir.dot(point), so the same
+    // order.
     const Eigen::Vector2d dir(-n.y(), n.x());
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) { return dir.dot(points[a]) < dir.dot(points[b]); });
+    keyed.clear();
+    for (int k : idx) keyed.emplace_back(dir.dot(points[k]), k);
+    std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < keyed.size(); ++k) idx[k] = keyed[k].second;
     std::size_t best_start = 0, best_len = 0, start = 0;
     for (std::size_t k = 1; k <= idx.size(); ++k) {
-      if (k == idx.size() || dir.dot(points[idx[k]]) - dir.dot(points[idx[k - 1]]) > options.max_gap_px) {
+      if (k == idx.size() || keyed[k].first - keyed[k - 1].first > options.max_gap_px) {
         if (k - start > best_len) {
           best_len = k - start;
           best_start = start;

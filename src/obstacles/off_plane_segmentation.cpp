@@ -60,7 +60,7 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
       const float* mv = maps.map_v.ptr<float>(y);
       unsigned char* m = valid.ptr<unsigned char>(y);
       for (int x = 0; x < r.width; ++x)
-        m[x] = (mu[x] >= 0 && mu[x] <= u_max && mv[x] >= 0 && mv[x] <= v_max) ? 255 : 0;
+        m[x] = ((mu[x] >= 0) & (mu[x] <= u_max) & (mv[x] >= 0) & (mv[x] <= v_max)) ? 255 : 0;  // branch-free
     }
   }
   cv::erode(valid, valid, cv::Mat(), cv::Point(-1, -1), 2);

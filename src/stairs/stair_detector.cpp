@@ -12,6 +12,7 @@
 #include "stereoguide/geometry/plane_homography.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
+#include "stereoguide/stairs/colour_blob.hpp"
 
 namespace stereoguide::stairs {
 
@@ -130,6 +131,27 @@ class RegionUndistorter {
   std::vector<std::optional<Eigen::Vector2d>> nodes_;
 };
 
+// Full-size grey images for the SAD matching, all zero between uses (see detect_stairs, 6).
+struct GreyBands {
+  struct Band {
+    cv::Mat* image;
+    cv::Rect rect;
+  };
+  cv::Mat left, right;
+  std::vector<Band> used;
+  void clear_used() {
+    for (const Band& b : used) (*b.image)(b.rect).setTo(0);
+    used.clear();
+  }
+};
+GreyBands& grey_bands(const cv::Size& size) {
+  thread_local GreyBands g;
+  g.clear_used();  // after an exception between conversion and clearing
+  if (g.left.size() != size) g.left = cv::Mat::zeros(size, CV_8U);
+  if (g.right.size() != size) g.right = cv::Mat::zeros(size, CV_8U);
+  return g;
+}
+
 LineSegmentPx segment_px(const BrownCamera& cam, const features::RefinedLine& l) {
   return {to_distorted(cam, l.start()), to_distorted(cam, l.end())};
 }
@@ -184,6 +206,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     cv::inRange(hsv, options.hsv_low, options.hsv_high, m);
     return m;
   };
+  // Blob choice: exactly the largest component of connectedComponentsWithStats, from row runs
+  // (stairs/colour_blob.hpp).
   cv::Rect search;
   {
     // Every kCoarse-th pixel (what INTER_NEAREST resizing picks, without its set-up cost).
@@ -193,54 +217,29 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       cv::Vec3b* dst = small.ptr<cv::Vec3b>(y);
       for (int x = 0; x < small.cols; ++x) dst[x] = src[kCoarse * x];
     }
-    const cv::Mat m = colour_mask(small);
-    cv::Mat labels, stats, centroids;
-    const int n_cc = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
-    int best = -1;
-    for (int l = 1; l < n_cc; ++l)
-      if (kCoarse * kCoarse * stats.at<int>(l, cv::CC_STAT_AREA) >= options.min_blob_area_px &&
-          (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)))
-        best = l;
-    if (best < 0) {
+    const auto coarse = largest_blob(colour_mask(small));
+    if (!coarse || kCoarse * kCoarse * coarse->area_px < options.min_blob_area_px) {
       obs.timing.colour_ms = ms_since(t0);
       return not_found("no region of the stair colour");
     }
     const int pad = 2 * kCoarse;  // full-resolution pixels between the subsampled ones, and the opening
-    search = cv::Rect(kCoarse * stats.at<int>(best, cv::CC_STAT_LEFT) - pad,
-                      kCoarse * stats.at<int>(best, cv::CC_STAT_TOP) - pad,
-                      kCoarse * stats.at<int>(best, cv::CC_STAT_WIDTH) + 2 * pad,
-                      kCoarse * stats.at<int>(best, cv::CC_STAT_HEIGHT) + 2 * pad) &
+    search = cv::Rect(kCoarse * coarse->bbox.x - pad, kCoarse * coarse->bbox.y - pad,
+                      kCoarse * coarse->bbox.width + 2 * pad, kCoarse * coarse->bbox.height + 2 * pad) &
              image_rect;
   }
   cv::Mat mask = colour_mask(left_bgr(search));
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  cv::Mat labels, stats, centroids;
-  const int n_cc = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
-  int best = -1;
-  for (int l = 1; l < n_cc; ++l)
-    if (stats.at<int>(l, cv::CC_STAT_AREA) >= options.min_blob_area_px &&
-        (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)))
-      best = l;
+  const auto fine = largest_blob(mask);
   obs.timing.colour_ms = ms_since(t0);
-  if (best < 0) return not_found("no region of the stair colour");
-  const cv::Rect blob(search.x + stats.at<int>(best, cv::CC_STAT_LEFT), search.y + stats.at<int>(best, cv::CC_STAT_TOP),
-                      stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  if (!fine || fine->area_px < options.min_blob_area_px) return not_found("no region of the stair colour");
+  const cv::Rect blob = fine->bbox + search.tl();
   const int margin = 8;
   const cv::Rect roi =
       cv::Rect(blob.x - margin, blob.y - margin, blob.width + 2 * margin, blob.height + 2 * margin) & image_rect;
   obs.candidate_px = roi;
   // The blob's mask over the candidate region (region-sized; the blob lies inside `search`).
   cv::Mat blob_mask = cv::Mat::zeros(roi.size(), CV_8U);
-  {
-    const cv::Rect overlap = roi & search;
-    const cv::Mat lab = labels(overlap - search.tl());
-    cv::Mat dst = blob_mask(overlap - roi.tl());
-    for (int y = 0; y < overlap.height; ++y) {
-      const int* lr = lab.ptr<int>(y);
-      unsigned char* d = dst.ptr<unsigned char>(y);
-      for (int x = 0; x < overlap.width; ++x) d[x] = lr[x] == best ? 255 : 0;
-    }
-  }
+  paint_blob(*fine, blob_mask, search.tl() - roi.tl());
 
   // 2. Off the floor plane (METHODS A3): a flat patch of the colour painted on the floor is no stair.
   if (options.require_off_plane) {
@@ -277,28 +276,46 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   const cv::Mat left_roi = left_bgr(roi);
   cv::Mat dilated;
   cv::dilate(blob_mask, dilated, cv::getStructuringElement(cv::MORPH_RECT, {9, 9}));
-  // Mean colour of the blob and of the ring around it (dilated − blob), in one pass.
+  // Mean colour of the blob and of the ring around it (dilated − blob, the dilation contains the
+  // blob): integer sums over the blob's runs and over the runs of the dilated mask, the ring's
+  // as their difference (the same sums as a pixel-by-pixel pass, without its per-pixel tests).
   cv::Scalar c_in, c_out;
   {
-    std::array<long, 3> s_in{}, s_out{};
-    long n_in = 0, n_out = 0;
+    std::array<long, 3> s_in{}, s_dil{};
+    long n_in = 0, n_dil = 0;
+    auto add_range = [](const unsigned char* px, int a, int b, std::array<long, 3>& sum) {
+      int s0 = 0, s1 = 0, s2 = 0;  // one row: ≤ 640 · 255, no overflow
+      for (int x = a; x <= b; ++x) {
+        s0 += px[3 * x];
+        s1 += px[3 * x + 1];
+        s2 += px[3 * x + 2];
+      }
+      sum[0] += s0;
+      sum[1] += s1;
+      sum[2] += s2;
+    };
+    const cv::Point off = search.tl() - roi.tl();
+    for (const PixelRun& run : fine->runs) {
+      const int a = run.x0 + off.x, b = run.x1 + off.x;
+      add_range(left_roi.ptr<unsigned char>(run.y + off.y), a, b, s_in);
+      n_in += b - a + 1;
+    }
     for (int y = 0; y < roi.height; ++y) {
-      const unsigned char* px = left_roi.ptr<unsigned char>(y);
-      const unsigned char* b = blob_mask.ptr<unsigned char>(y);
       const unsigned char* d = dilated.ptr<unsigned char>(y);
-      for (int x = 0; x < roi.width; ++x) {
-        if (b[x]) {
-          ++n_in;
-          for (int ch = 0; ch < 3; ++ch) s_in[ch] += px[3 * x + ch];
-        } else if (d[x]) {
-          ++n_out;
-          for (int ch = 0; ch < 3; ++ch) s_out[ch] += px[3 * x + ch];
-        }
+      const unsigned char* px = left_roi.ptr<unsigned char>(y);
+      for (int x = 0; x < roi.width;) {
+        while (x < roi.width && !d[x]) ++x;
+        if (x == roi.width) break;
+        const int a = x;
+        while (x < roi.width && d[x]) ++x;
+        add_range(px, a, x - 1, s_dil);
+        n_dil += x - a;
       }
     }
+    const long n_out = n_dil - n_in;
     for (int ch = 0; ch < 3; ++ch) {
       c_in[ch] = n_in ? static_cast<double>(s_in[ch]) / static_cast<double>(n_in) : 0.0;
-      c_out[ch] = n_out ? static_cast<double>(s_out[ch]) / static_cast<double>(n_out) : 0.0;
+      c_out[ch] = n_out ? static_cast<double>(s_dil[ch] - s_in[ch]) / static_cast<double>(n_out) : 0.0;
     }
   }
   Eigen::Vector3d w(c_in[0] - c_out[0], c_in[1] - c_out[1], c_in[2] - c_out[2]);
@@ -480,14 +497,26 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
 
   // 6 + 7b. ROI SAD matching of the end points and triangulation.
   t0 = Clock::now();
-  // Grey images only where the blocks are read: full-size images whose rows are converted only in
-  // bands around the left end points and around the right search curves (SAD ROIs).
-  cv::Mat lg(left_bgr.size(), CV_8U, cv::Scalar(0)), rg(right_bgr.size(), CV_8U, cv::Scalar(0));
-  auto grey_rows = [](const cv::Mat& bgr, cv::Mat& grey, double v_lo, double v_hi) {
+  // Grey images only where the blocks are read: full-size zero images converted only in
+  // rectangles around the left end points and around the right search curves (SAD ROIs), with a
+  // 4 px margin beyond the blocks. The two images are kept from call to call (per thread) and
+  // the rectangles zeroed again after use, so each call starts from all-zero images without
+  // allocating and clearing 2 × w × h bytes.
+  GreyBands& grey = grey_bands(left_bgr.size());
+  cv::Mat& lg = grey.left;
+  cv::Mat& rg = grey.right;
+  auto grey_rect = [&grey](const cv::Mat& bgr, cv::Mat& g, double u_lo, double u_hi, double v_lo, double v_hi) {
     const int pad = 4;
     const int a = std::clamp(static_cast<int>(std::floor(v_lo)) - pad, 0, bgr.rows);
     const int b = std::clamp(static_cast<int>(std::ceil(v_hi)) + pad + 1, 0, bgr.rows);
-    if (b > a) cv::cvtColor(bgr.rowRange(a, b), grey.rowRange(a, b), cv::COLOR_BGR2GRAY);
+    const int c = std::clamp(static_cast<int>(std::floor(u_lo)) - pad, 0, bgr.cols);
+    const int d = std::clamp(static_cast<int>(std::ceil(u_hi)) + pad + 1, 0, bgr.cols);
+    if (b > a && d > c) {
+      const cv::Rect r(c, a, d - c, b - a);
+      cv::Mat dst = g(r);
+      cv::cvtColor(bgr(r), dst, cv::COLOR_BGR2GRAY);
+      grey.used.push_back({&g, r});
+    }
   };
   std::array<features::SadOptions, 2> sad_options;
   for (int e = 0; e < 2; ++e) {
@@ -498,21 +527,31 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     so.min_depth_m = std::max(so.min_depth_m, 0.6 * z);
     so.max_depth_m = std::min(so.max_depth_m, 1.6 * z);
     const double h = so.half_window_px + 1;
-    grey_rows(left_bgr, lg, ends_px[e].y() - h, ends_px[e].y() + h);
+    grey_rect(left_bgr, lg, ends_px[e].x() - h, ends_px[e].x() + h, ends_px[e].y() - h, ends_px[e].y() + h);
     if (so.max_depth_m <= so.min_depth_m) continue;
-    // The right curve's rows between the depth limits (its v is monotonic in depth for a
-    // near-parallel rig; sampled at a few depths for the distortion's bend).
+    // The right curve's box between the depth limits (u and v are monotonic in depth for a
+    // near-parallel rig; sampled at a few depths for the distortion's bend). Whole rows if a
+    // sample does not project (the box would not be known to hold the curve).
     const auto ray = rig.left.unproject(ends_px[e]);
     if (!ray) continue;
-    double v_lo = 1e300, v_hi = -1e300;
+    double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300;
+    bool all_projected = true;
     for (int k = 0; k <= 8; ++k) {
       const double depth = so.min_depth_m + (so.max_depth_m - so.min_depth_m) * k / 8.0;
       if (const auto q = rig.right.project_if_in_front(rig.T_right_left * (*ray * (depth / ray->z())))) {
+        u_lo = std::min(u_lo, q->x());
+        u_hi = std::max(u_hi, q->x());
         v_lo = std::min(v_lo, q->y());
         v_hi = std::max(v_hi, q->y());
+      } else {
+        all_projected = false;
       }
     }
-    if (v_hi >= v_lo) grey_rows(right_bgr, rg, v_lo - h, v_hi + h);
+    if (!all_projected) {
+      u_lo = 0;
+      u_hi = right_bgr.cols;
+    }
+    if (v_hi >= v_lo) grey_rect(right_bgr, rg, u_lo - h, u_hi + h, v_lo - h, v_hi + h);
   }
   std::array<std::optional<StereoPoint>, 2> tri;
   std::array<Eigen::Vector2d, 2> q_right;
@@ -525,6 +564,7 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     obs.endpoints_right_px[e] = m->q_right_px;
     tri[e] = triangulate_linear(rig, ends_px[e], m->q_right_px);
   }
+  grey.clear_used();
   obs.timing.matching_ms = ms_since(t0);
   if (tri[0] && tri[1] && std::abs(rig.ground->signed_distance_m(tri[0]->p_left)) < options.max_baseline_height_m &&
       std::abs(rig.ground->signed_distance_m(tri[1]->p_left)) < options.max_baseline_height_m) {

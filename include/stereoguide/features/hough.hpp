@@ -81,8 +81,13 @@ class HoughAccumulator {
   std::vector<HoughLine> peaks_nms() const;
 
  private:
-  std::vector<HoughLine> select_peaks(const cv::Mat& score, double min_score) const;
+  // score(i, j): the detector's value at an in-range cell; candidates: cells (i·N_θ + j) with
+  // votes ≥ min_votes, in raster order.
+  template <class Score>
+  std::vector<HoughLine> select_peaks(const Score& score, double min_score, const std::vector<int>& candidates) const;
+  std::vector<int> cells_with_min_votes() const;
   cv::Mat enhanced_response(double* max_response) const;
+  double response_at(int i, int j) const;  // enhanced response of one cell
   HoughOptions options_;
   double theta_step_ = 0;
   cv::Mat votes_;
