@@ -112,6 +112,7 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
     lost_at_base_ = predict_ball(std::max(0.0, now_s - s.capture_time_s) + options_.search_lead_s);
     lost_since_s_ = now_s;
     filter_.reset();
+    intercept_at_s_.reset();
   }
   if (!filter_.initialised()) {
     search(now_s);
@@ -129,6 +130,9 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
   out.ball_base = p_now;
   out.ball_velocity_base = v_ball;
 
+  // The frame interval (the time this frame's commands stay in force).
+  const double frame_s = last_now_s_ && now_s > *last_now_s_ ? std::clamp(now_s - *last_now_s_, 0.005, 0.1) : 1.0 / 30;
+
   // 2. Head: visual servo on the image error of the ball at now_s, plus feed-forward.
   const robot::PanTilt q = head_.joint_angles();
   const Eigen::Isometry3d T_base_left_now = head_.T_base_left(q);
@@ -142,7 +146,7 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
       // The direction's rate over the next frame interval h from two predictions (the bounce at
       // a known rim included, which the instantaneous ω = (r_x v_y − r_y v_x)/ρ², … misses):
       // ω_pan = Δatan2(r_y, r_x)/h, ω_tilt = Δatan2(r_z, ρ)/h, r = p − camera centre.
-      const double h = last_now_s_ && now_s > *last_now_s_ ? std::clamp(now_s - *last_now_s_, 0.005, 0.1) : 1.0 / 30;
+      const double h = frame_s;
       const Eigen::Vector3d c = T_base_left_now.translation();
       const Eigen::Vector3d r0 = p_now - c, r1 = predict_ball(lead + h) - c;
       auto pan_of = [](const Eigen::Vector3d& r) { return std::atan2(r.y(), r.x()); };
@@ -165,30 +169,53 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
   last_hand_ = hand;
   last_now_s_ = now_s;
   const double latency = arm_.limits().latency_s;
+  // The hand follows a target that is held for a frame interval (the next command replaces it):
+  // riding along, it lags the ball by the hold plus the braking law's own lag (measured:
+  // hold_lead_frames of a frame interval), so the ride-along target leads by that much.
+  const double ride_along_s = latency + options_.hold_lead_frames * frame_s;
+  // Velocity matching: the arm approaches a target at the braking speed √(2 a d), so a target
+  // led by d = |v|²/(2 a) along the ball's velocity makes the hand arrive moving with the ball
+  // instead of stopping where the ball was. The ball's velocity at the target time, not now: a
+  // bounce at the known rim before then reverses it (the lead would point over the rim).
+  const double a_max = arm_.limits().max_accel_mps2;
+  auto led_target = [&](double t) {
+    const double eps = 1e-3;
+    const Eigen::Vector3d p = predict_ball(lead + t);
+    const Eigen::Vector3d v_then = (predict_ball(lead + t + eps) - p) / eps;
+    return Eigen::Vector3d((p + v_then * (v_then.norm() / (2 * a_max))).cwiseMax(ws.min_base_m).cwiseMin(ws.max_base_m));
+  };
   Eigen::Vector3d target = p_now;
   if (phase_ == GraspPhase::closing) {
-    if (options_.use_prediction) target = predict_ball(lead + std::max(0.0, *close_done_s_ - now_s));
+    // Keep riding along while the gripper closes: the hand moves with the ball until it has closed.
+    if (options_.use_prediction) target = led_target(ride_along_s);
   } else if (options_.use_prediction) {
-    double tau = options_.max_intercept_horizon_s;
-    for (double t = latency; t <= options_.max_intercept_horizon_s + 1e-9; t += 0.01) {
-      const Eigen::Vector3d p = predict_ball(lead + t).cwiseMax(ws.min_base_m).cwiseMin(ws.max_base_m);
-      if (move_time_s((p - hand).norm()) <= t - latency) {
-        tau = t;
-        break;
+    // The intercept is a time committed to, not re-chosen every frame: the earliest feasible
+    // intercept of a hand waiting on the ball's path moves toward the ball as it comes, which
+    // would send the hand head-on into it (a relative speed of twice the ball's, an overshoot
+    // of Δv²/(2a) the arm cannot avoid). Waiting at the committed point (led by v|v|/(2a)), the
+    // hand starts when the ball's ride-along position reaches it and, accelerating at a,
+    // reaches the ball's speed as the ball reaches it — then it rides along.
+    auto feasible = [&](double t) { return move_time_s((led_target(t) - hand).norm()) <= t - latency; };
+    const double lead_m = v_ball.squaredNorm() / (2 * a_max);
+    const bool riding = intercept_at_s_ && *intercept_at_s_ <= now_s + ride_along_s;
+    bool plan = !intercept_at_s_;
+    if (riding && (p_now - hand).norm() > options_.ride_along_radius_m + lead_m) plan = true;  // fell off (a bounce)
+    if (!riding && intercept_at_s_ && !feasible(*intercept_at_s_ - now_s)) plan = true;          // no longer reachable
+    if (plan) {
+      double tau = options_.max_intercept_horizon_s;
+      for (double t = latency; t <= options_.max_intercept_horizon_s + 1e-9; t += 0.01) {
+        if (feasible(t)) {
+          tau = t;
+          break;
+        }
       }
+      // Near the ball the hand rides along with it at once.
+      if ((p_now - hand).norm() <= options_.ride_along_radius_m) tau = ride_along_s;
+      intercept_at_s_ = now_s + tau;
     }
-    // Near the ball the hand rides along with it (the latency-compensated position); far from
-    // it, it heads for the intercept.
-    if (tau <= options_.ride_along_within_s || (p_now - hand).norm() <= options_.ride_along_radius_m) tau = latency;
-    target = predict_ball(lead + tau);
+    const double tau = std::max(*intercept_at_s_ - now_s, ride_along_s);
+    target = led_target(tau);
     out.intercept_s = tau;
-  }
-  if (options_.use_prediction) {
-    // Velocity matching: the arm approaches a target at the braking speed √(2 a d), so a target
-    // led by d = |v|²/(2 a) along the ball's velocity makes the hand arrive moving with the ball
-    // instead of stopping where the ball was.
-    const double a = arm_.limits().max_accel_mps2;
-    target += v_ball * (v_ball.norm() / (2 * a));
   }
   target = target.cwiseMax(ws.min_base_m).cwiseMin(ws.max_base_m);
   if (!arm_.move_to(target)) out.arm_target_base = target;
@@ -198,11 +225,13 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
     const double horizon = options_.use_prediction ? options_.gripper_close_time_s : 0.0;
     const Eigen::Vector3d p_close = predict_ball(lead + horizon);
     const Eigen::Vector3d hand_close = options_.use_prediction ? Eigen::Vector3d(hand + horizon * hand_v) : hand;
-    const bool matched = !options_.use_prediction || (hand_v - v_ball).norm() <= options_.max_relative_speed_mps;
-    if (matched && (p_close - hand_close).norm() <= options_.close_tolerance_m) {
+    out.predicted_close_distance_m = (p_close - hand_close).norm();
+    out.relative_speed_mps = (hand_v - v_ball).norm();
+    const bool matched = !options_.use_prediction || *out.relative_speed_mps <= options_.max_relative_speed_mps;
+    if (matched && *out.predicted_close_distance_m <= options_.close_tolerance_m) {
       arm_.close_gripper();
+      out.close_commanded = true;
       phase_ = GraspPhase::closing;
-      close_done_s_ = now_s + options_.gripper_close_time_s;
     }
   } else if (phase_ == GraspPhase::closing && arm_.gripper() == robot::GripperState::closed) {
     phase_ = GraspPhase::closed;

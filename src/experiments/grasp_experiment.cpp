@@ -170,11 +170,22 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
       head.advance(step);
       arm.advance(step);
       t += step;
+      if (o.close && !o.close->ball_bounced) {
+        const Eigen::Vector3d v = ball.velocity_world();
+        const Eigen::Vector3d& v0 = o.close->ball_velocity_true;
+        for (int k = 0; k < 2; ++k)
+          if (v(k) * v0(k) < 0 && std::abs(v(k)) > 0.02 && std::abs(v0(k)) > 0.02) o.close->ball_bounced = true;
+      }
       if (controller.phase() == ball::GraspPhase::closing && arm.gripper() == robot::GripperState::closed) {
         done = true;
         const double d = (arm.reported_position() - ball.center_world()).norm();
         o.time_to_grasp_s = t;
         o.distance_at_close_m = d;
+        if (o.close) {
+          o.close->ball_at_close = ball.center_world();
+          o.close->hand_at_close = arm.reported_position();
+          o.close->close_duration_s = t - o.close->decided_at_s;
+        }
         o.success = d <= c.capture_radius_m;
         o.status = o.success ? GraspStatus::grasped : GraspStatus::missed;
       }
@@ -248,6 +259,19 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
     advance_world(c.processing_latency_s);
     if (!done) {
       const ball::GraspControlStep step = controller.update(sighting, t);
+      if (step.close_commanded) {
+        GraspCloseRecord cr;
+        cr.decided_at_s = t;
+        cr.predicted_distance_m = step.predicted_close_distance_m.value_or(0);
+        cr.relative_speed_mps = step.relative_speed_mps.value_or(0);
+        cr.ball_true = ball.center_world();
+        cr.ball_velocity_true = ball.velocity_world();
+        cr.hand_true = arm.reported_position();
+        cr.hand_velocity_true = arm.velocity_mps();
+        cr.ball_estimate = step.ball_base.value_or(Eigen::Vector3d::Zero());
+        cr.ball_velocity_estimate = step.ball_velocity_base.value_or(Eigen::Vector3d::Zero());
+        o.close = cr;
+      }
       rec.ball_estimate = step.ball_base;
       rec.arm_target = step.arm_target_base;
       advance_world(t_capture + dt - t);
@@ -340,6 +364,26 @@ GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& c) {
   return r;
 }
 
+namespace {
+nlohmann::json vec_json(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json close_json(const std::optional<GraspCloseRecord>& c) {
+  if (!c) return nullptr;
+  return {{"decided_at_s", c->decided_at_s},
+          {"predicted_distance_m", c->predicted_distance_m},
+          {"relative_speed_mps", c->relative_speed_mps},
+          {"ball_true_m", vec_json(c->ball_true)},
+          {"ball_velocity_true_mps", vec_json(c->ball_velocity_true)},
+          {"hand_true_m", vec_json(c->hand_true)},
+          {"hand_velocity_true_mps", vec_json(c->hand_velocity_true)},
+          {"ball_estimate_m", vec_json(c->ball_estimate)},
+          {"ball_velocity_estimate_mps", vec_json(c->ball_velocity_estimate)},
+          {"ball_at_close_m", vec_json(c->ball_at_close)},
+          {"hand_at_close_m", vec_json(c->hand_at_close)},
+          {"close_duration_s", c->close_duration_s},
+          {"ball_bounced", c->ball_bounced}};
+}
+}  // namespace
+
 nlohmann::json to_json(const GraspExperimentResult& r) {
   auto opt = [](const std::optional<double>& v) -> nlohmann::json { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   nlohmann::json trials = nlohmann::json::array();
@@ -357,7 +401,8 @@ nlohmann::json to_json(const GraspExperimentResult& r) {
                       {"p95_latency_ms", o.p95_latency_ms},
                       {"perception_rms_mm", o.perception_rms_mm},
                       {"frames", o.frames},
-                      {"frames_found", o.frames_found}});
+                      {"frames_found", o.frames_found},
+                      {"close", close_json(o.close)}});
   }
   nlohmann::json summary = nlohmann::json::array();
   for (const GraspSummary& s : r.summary) {

@@ -1,7 +1,9 @@
 // ball::GraspController on the simulated neck and arm: search and re-acquisition when the ball is
 // lost (the head turns to the last predicted position, then to the table's centre). The grasp
 // statistics themselves: tests/experiments/grasp_experiment_test.cpp.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include <gtest/gtest.h>
@@ -68,6 +70,63 @@ TEST(GraspController, LostBallIsSearchedAtItsPredictedPositionThenOverTheTable) 
   EXPECT_NE(controller.phase(), GraspPhase::searching);  // tracking (or already closing on the still ball)
   EXPECT_TRUE(controller.filter().initialised());
   EXPECT_LT(off_axis_m(head, *seen_at), 0.01);
+}
+
+// Riding along a ball that rolls straight at 0.5 m/s (exact measurements, 30 Hz, 20 ms
+// processing, the simulated arm's 50 ms latency): the hand waits on the ball's path, starts
+// ahead of it and lets it catch up — it never moves against the ball once near it (the earliest
+// intercept re-chosen every frame slid toward the oncoming ball: a head-on meeting) — and then
+// rides along without lag (targets held for a frame without the hold lead: ≈ 12 mm behind).
+TEST(GraspController, HandMeetsAStraightRollingBallMovingWithItAndRidesAlongWithoutLag) {
+  sim::NeckHeadConfig hc;
+  const Eigen::Vector3d start(0.45, -0.35, 0.74), v(0.1, 0.49, 0.0);  // |v| = 0.5 m/s
+  hc.start = robot::aim_left_camera_at(sim::NeckHead(hc), start, {});
+  sim::NeckHead head(hc);
+  sim::GraspingArm arm(sim::GraspingArmConfig{}, Eigen::Vector3d(0.75, 0.1, 0.95));
+  GraspControllerOptions o;
+  o.close_tolerance_m = 1e-9;  // never close: this test watches the approach and the ride
+  GraspController controller(head, arm, o);
+  const Eigen::Vector3d u = v.normalized();
+  const double dt = 1.0 / 30, latency = 0.02, h = 1e-3;
+  double t = 0, min_along_near_mps = 1, max_relative_touching_mps = 0, lag_sum_m = 0;
+  int lag_n = 0;
+  bool touched = false;
+  auto advance = [&](double span, double t0) {  // 1 ms steps: the hand sampled finely near the ball
+    for (int k = 1; k <= static_cast<int>(std::lround(span / h)); ++k) {
+      head.advance(h);
+      arm.advance(h);
+      const double tk = t0 + k * h;
+      const Eigen::Vector3d ball = start + tk * v, hand = arm.reported_position();
+      const double d = (hand - ball).norm();
+      if (d < 0.05) min_along_near_mps = std::min(min_along_near_mps, arm.velocity_mps().dot(u));
+      if (d < 0.005) {
+        touched = true;
+        max_relative_touching_mps = std::max(max_relative_touching_mps, (arm.velocity_mps() - v).norm());
+      }
+      if (tk > 1.1) {
+        lag_sum_m += (hand - ball).dot(u);
+        ++lag_n;
+      }
+    }
+  };
+  while (t < 1.5) {
+    BallSighting s;
+    s.capture_time_s = t;
+    s.joints_at_capture = head.joint_angles();
+    s.p_left = head.T_base_left(s.joints_at_capture).inverse() * (start + t * v);
+    advance(latency, t);
+    controller.update(s, t + latency);
+    advance(dt - latency, t + latency);
+    t += dt;
+  }
+  std::printf("[grasp controller] near the ball: hand speed along the ball's path ≥ %.2f m/s, relative speed "
+              "within 5 mm ≤ %.2f m/s, mean lag %.1f mm\n",
+              min_along_near_mps, max_relative_touching_mps, 1e3 * lag_sum_m / std::max(1, lag_n));
+  EXPECT_GT(min_along_near_mps, -0.02);        // measured 0.00 (waiting); head-on ≈ −0.2 or worse
+  ASSERT_TRUE(touched);
+  EXPECT_LT(max_relative_touching_mps, 0.15);  // measured 0.11
+  ASSERT_GT(lag_n, 0);
+  EXPECT_LT(std::abs(lag_sum_m / lag_n), 0.003);  // measured ≈ 0.3 mm
 }
 
 }  // namespace

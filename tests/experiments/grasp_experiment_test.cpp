@@ -44,6 +44,32 @@ TEST(GraspExperiment, SyntheticPredictionGraspsAHalfMetrePerSecondBallAndBeatsCh
   }
 }
 
+// Above the 0.5 m/s: at 0.7 m/s (the arm's speed limit is 1 m/s) the hand must meet the
+// ball moving with it and follow its bounces. Measured 90 % here (5 s; 600-trial sweeps, 8 s: 98 %; 61 %
+// before the committed intercept, the hold lead and the lead along the post-bounce velocity).
+TEST(GraspExperiment, SyntheticPredictionGraspsASevenTenthsMetrePerSecondBall) {
+  const GraspExperimentConfig c = [] {
+    GraspExperimentConfig k = synthetic_config(20, {0.7});
+    k.predictions = {GraspPrediction::on};
+    return k;
+  }();
+  const GraspExperimentResult r = run_grasp_experiment(c);
+  ASSERT_EQ(r.summary.size(), 1u);
+  std::printf("[grasp] synthetic 0.7 m/s: prediction on %.0f %% (median %.1f mm at close)\n", 100 * r.summary[0].success_rate,
+              1e3 * r.summary[0].median_distance_at_close_m);
+  EXPECT_GE(r.summary[0].success_rate, 0.85);
+  for (const auto& t : r.trials) {
+    if (!t.close) continue;
+    // The close record: the controller's prediction was within its tolerance, the truth within
+    // the capture radius for every grasp.
+    EXPECT_LE(t.close->predicted_distance_m, c.controller.close_tolerance_m + 1e-12);
+    EXPECT_GT(t.close->close_duration_s, 0.0);
+    if (t.success) {
+      EXPECT_LE((t.close->hand_at_close - t.close->ball_at_close).norm(), c.capture_radius_m);
+    }
+  }
+}
+
 TEST(GraspExperiment, ResultsDoNotDependOnTheThreadCount) {
   GraspExperimentConfig c = synthetic_config(3, {0.3, 0.8});
   c.threads = 1;

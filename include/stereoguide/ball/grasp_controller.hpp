@@ -18,21 +18,26 @@
 //     the head when it happens, not a frame later); clamped by the head.
 //     The filter state itself is reflected at a known rim (ball_region), and a fix outside the
 //     gate is accepted as a manoeuvre when a velocity change explains it (BallFilter).
-//  3. Arm. With prediction: the earliest intercept τ ∈ [L, horizon] (L = arm latency) at which
-//     the hand can be where the ball will be, t_move(|p(t+τ) − hand|) ≤ τ − L, t_move the
-//     rest-to-rest time under the arm's speed/acceleration limits; the hand goes there and waits.
-//     Once the intercept is nearer than ride_along_within_s (or the hand within ride_along_radius_m
-//     of the ball; the rest-to-rest time is pessimistic for a hand already moving along) the hand rides along with the ball
-//     (the position predicted L ahead). The target is led by v|v|/(2 a_max) along the ball's
-//     velocity so that the arm's braking approach arrives moving with the ball.
+//  3. Arm. With prediction: an intercept time t* is committed to — the earliest τ ∈ [L, horizon]
+//     (L = arm latency) at which the hand can be where the ball will be, t_move(|p(t+τ) − hand|)
+//     ≤ τ − L, t_move the rest-to-rest time under the arm's speed/acceleration limits — and kept
+//     while it stays feasible (re-chosen every frame it would slide toward the oncoming ball and
+//     send the hand head-on into it). The hand waits at p(t*); once the ball's position
+//     ride-along time ahead reaches it (or the hand is within ride_along_radius_m of the ball)
+//     it rides along with the ball: the target is the ball predicted L + hold_lead_frames frame
+//     intervals ahead (the command's latency, and the hand's lag behind a target held for a
+//     frame). Every target is led by v|v|/(2 a_max) along the ball's velocity at the target
+//     time (reversed by a predicted bounce) so that the arm's braking approach arrives moving
+//     with the ball. It plans again when the hand falls off the ball (a bounce it could not
+//     follow) or t* becomes unreachable.
 //     Without prediction: the hand chases the filtered position itself (the lag the prediction
 //     removes). Targets are clamped into the arm's workspace box; a refused one keeps the last.
 //     Lost (no fix for lost_timeout_s): search (see search_last_position_s); the arm holds.
 //  4. Close when the ball's (predicted, or current without prediction) position at the end of
 //     the closing time is within close_tolerance_m of where the hand will be then (its reported
-//     position extrapolated with its velocity from the last two readings); while the gripper
-//     closes the hand goes to where the ball will be when it has closed (without prediction: to
-//     the current estimate).
+//     position extrapolated with its velocity from the last two readings) and, with prediction,
+//     the hand moves with the ball (max_relative_speed_mps); while the gripper closes the hand
+//     keeps riding along (without prediction: goes to the current estimate).
 #include <optional>
 
 #include <Eigen/Core>
@@ -58,9 +63,17 @@ struct GraspControllerOptions {
   double close_tolerance_m = 0.008;
   double gripper_close_time_s = 0.1;   // the gripper's closing time (a robot parameter)
   double max_intercept_horizon_s = 1.5;
-  double ride_along_within_s = 0.35;   // intercept nearer than this: follow the ball instead
-  double ride_along_radius_m = 0.10;   // … or the hand this close to the ball
-  double max_relative_speed_mps = 0.15; // close only with the hand moving with the ball (prediction)
+  double ride_along_radius_m = 0.10;   // the hand this close to the ball: ride along at once
+  // Riding along, the target leads the ball by the arm latency plus this many frame intervals:
+  // a target held for one frame is on average half a frame behind the ball, and the braking
+  // approach √(2 a d) adds about a quarter (sim::GraspingArm, 0.1–0.8 m/s: 0.74 frames).
+  double hold_lead_frames = 0.75;
+  // Close only with the hand moving with the ball (prediction): the hand's extrapolation over the
+  // closing time T is off by up to |Δv| T if its transient does not persist; 0.10 m/s × 0.1 s
+  // keeps that within what the 8 mm tolerance leaves of a 20 mm capture radius (measured: 0.15
+  // let 1 in 600 trials miss at 0.1 and 0.5 m/s, 0.10 none; each step down costs grasps above
+  // 0.7 m/s as timeouts).
+  double max_relative_speed_mps = 0.10;
   double lost_timeout_s = 0.5;         // coast this long without a measurement, then drop the track
   // Search when the track is dropped: the head turns to where the ball was predicted to be (the
   // coasted estimate search_lead_s further on, folded into ball_region) for search_last_position_s,
@@ -98,6 +111,11 @@ struct GraspControlStep {
   std::optional<double> intercept_s;                  // τ of the commanded intercept (prediction only)
   std::optional<Eigen::Vector2d> image_error_rad;     // (atan(x/z), atan(y/z)) of the ball, left camera
   bool measurement_used = false;
+  // The close test of this frame (tracking phase): predicted |ball − hand| when the gripper would
+  // have closed, and the relative speed |hand v − ball v|.
+  std::optional<double> predicted_close_distance_m;
+  std::optional<double> relative_speed_mps;
+  bool close_commanded = false;  // the gripper was told to close this frame
 };
 
 class GraspController {
@@ -128,7 +146,7 @@ class GraspController {
   GraspPhase phase_ = GraspPhase::searching;
   std::optional<Eigen::Vector3d> last_hand_;
   std::optional<double> last_now_s_;
-  std::optional<double> close_done_s_;  // when the gripper will have closed
+  std::optional<double> intercept_at_s_;  // the committed intercept time (prediction)
   std::optional<Eigen::Vector3d> lost_at_base_;  // where the search looks first
   std::optional<double> lost_since_s_;
 };

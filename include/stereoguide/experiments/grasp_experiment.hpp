@@ -84,6 +84,20 @@ struct GraspFrameRecord {
   double tracking_error_px = 0;  // true ball centre's projection − image centre (left camera)
 };
 
+// What the controller believed when it decided to close, against the truth then and when the
+// gripper had closed: where the hand–ball error at closing comes from.
+struct GraspCloseRecord {
+  double decided_at_s = 0;
+  double predicted_distance_m = 0;         // the controller's close test
+  double relative_speed_mps = 0;           // the controller's |hand v − ball v|
+  Eigen::Vector3d ball_true = Eigen::Vector3d::Zero(), ball_velocity_true = Eigen::Vector3d::Zero();  // at the decision
+  Eigen::Vector3d hand_true = Eigen::Vector3d::Zero(), hand_velocity_true = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ball_estimate = Eigen::Vector3d::Zero(), ball_velocity_estimate = Eigen::Vector3d::Zero();  // the filter's
+  Eigen::Vector3d ball_at_close = Eigen::Vector3d::Zero(), hand_at_close = Eigen::Vector3d::Zero();  // truth, gripper closed
+  double close_duration_s = 0;
+  bool ball_bounced = false;               // a rim bounce between decision and closed
+};
+
 enum class GraspStatus { grasped, missed, timeout };
 const char* to_string(GraspStatus s);
 
@@ -100,6 +114,7 @@ struct GraspTrialOutcome {
   double mean_latency_ms = 0, p95_latency_ms = 0;  // perception per frame (thread CPU time, one core)
   double perception_rms_mm = 0;                  // |measured − true ball centre| over found frames
   int frames = 0, frames_found = 0;
+  std::optional<GraspCloseRecord> close;
   std::vector<GraspFrameRecord> track;
 };
 
@@ -129,7 +144,8 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& config, int trial
 GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& config);
 
 // {"config": {…}, "trials": [{trial, speed_mps, prediction, success, status, time_to_grasp_s,
-//  distance_at_close_m, head_rms_error_px, mean_latency_ms, …}], "summary": [{speed_mps,
+//  distance_at_close_m, head_rms_error_px, mean_latency_ms, …, close: GraspCloseRecord or null
+//  (vectors as [x, y, z])}], "summary": [{speed_mps,
 //  prediction, success_rate, median_time_to_grasp_s, median_distance_at_close_m,
 //  head_rms_error_px, mean_latency_ms, …}], "seconds"}.
 nlohmann::json to_json(const GraspExperimentResult& result);
