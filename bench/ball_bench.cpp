@@ -23,8 +23,8 @@ struct Frame {
   sim::StereoImages images;
 };
 
-// The ball 2 m ahead (r ≈ 15 px: the accuracy target's range) or 0.8 m (r ≈ 37 px: the
-// `sim grasp` loop's range, where the silhouette has the most rays).
+// The ball 0.8 m (r ≈ 37 px: the `sim grasp` loop's range, the largest silhouette), 1, 2 (r ≈ 15 px:
+// the accuracy target's range) or 3 m ahead.
 Frame make_frame(double distance_m) {
   {
     Frame fr;
@@ -49,8 +49,13 @@ Frame make_frame(double distance_m) {
 }
 
 const Frame& frame(int distance_mm = 2000) {
-  static const Frame at_2m = make_frame(2.0), at_08m = make_frame(0.8);
-  return distance_mm == 800 ? at_08m : at_2m;
+  static const Frame at_08m = make_frame(0.8), at_1m = make_frame(1.0), at_2m = make_frame(2.0), at_3m = make_frame(3.0);
+  switch (distance_mm) {
+    case 800: return at_08m;
+    case 1000: return at_1m;
+    case 3000: return at_3m;
+    default: return at_2m;
+  }
 }
 
 double thread_cpu_ms() {
@@ -74,7 +79,8 @@ double baseline_once(const cv::Mat& left, const cv::Mat& right) {
   return area;
 }
 
-// Args: ball distance (mm: 2000 or 800), silhouette ray cap (EdgeOptions::max_rays; 0: default).
+// Args: ball distance (mm: 800, 1000, 2000 or 3000), silhouette ray cap (EdgeOptions::max_rays;
+// 0: the default).
 void BM_BallTrackingStep(benchmark::State& state) {
   const Frame& f = frame(static_cast<int>(state.range(0)));
   ball::BallTrackerOptions options;
@@ -110,10 +116,10 @@ void BM_BallTrackingStep(benchmark::State& state) {
 }
 BENCHMARK(BM_BallTrackingStep)
     ->ArgNames({"distance_mm", "max_rays"})
-    ->Args({2000, 0})
     ->Args({800, 0})
-    ->Args({800, 360})
-    ->Args({800, 90})
+    ->Args({1000, 0})
+    ->Args({2000, 0})
+    ->Args({3000, 0})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_BallBaselineInRangeContours(benchmark::State& state) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/core/error.hpp"
@@ -15,6 +16,25 @@ int to_cv_hue(double hue_deg) {
   double h = std::fmod(hue_deg, 360.0);
   if (h < 0) h += 360.0;
   return std::clamp(static_cast<int>(std::lround(h / 2.0)), 0, 180);
+}
+
+// OpenCV's 8-bit BGR→HSV in fixed point (12 fractional bits), whose rounding the one-pass box
+// test reproduces exactly: S = round(255 · (max − min) / max), H = round(30 · h′) with h′ the
+// hexcone sector coordinate in [−1, 5), negative hues wrapped by +180.
+constexpr int kHsvShift = 12;
+
+struct HsvTables {
+  std::array<int, 256> sdiv{}, hdiv{};  // round(255·2¹²/v), round(180·2¹²/(6 d)); 0 at 0
+  HsvTables() {
+    for (int i = 1; i < 256; ++i) {
+      sdiv[static_cast<std::size_t>(i)] = static_cast<int>(std::lrint((255 << kHsvShift) / static_cast<double>(i)));
+      hdiv[static_cast<std::size_t>(i)] = static_cast<int>(std::lrint((180 << kHsvShift) / (6.0 * i)));
+    }
+  }
+};
+const HsvTables& hsv_tables() {
+  static const HsvTables t;
+  return t;
 }
 
 std::array<double, 3> contrast_for_colour(const cv::Vec3d& mean_bgr) {
@@ -33,6 +53,73 @@ ColorModel::ColorModel(const HsvRange& range, const std::array<double, 3>& contr
     : kind_(ColorModelKind::hsv_range), range_(range), w_(contrast_bgr) {
   if (!(range.saturation_min >= 0 && range.saturation_min <= 1 && range.value_min >= 0 && range.value_min <= 1))
     throw Error("saturation_min and value_min must lie in [0, 1]", "ball colour model");
+  hue_lo_ = to_cv_hue(range.hue_min_deg);
+  hue_hi_ = to_cv_hue(range.hue_max_deg);
+  // cv::inRange rounds scalar bounds to the nearest integer (ties to even), as lrint does.
+  const int s_lo = static_cast<int>(std::lrint(range.saturation_min * 255.0));
+  const int v_lo = static_cast<int>(std::lrint(range.value_min * 255.0));
+  prefilter_value_ = static_cast<std::uint16_t>(std::clamp(v_lo, 0, 255));
+  prefilter_saturation_ = static_cast<std::uint16_t>(std::clamp(s_lo - 1, 0, 255));
+  const auto& t = hsv_tables();
+  for (int v = 0; v < 256; ++v) {
+    std::uint16_t m = 256;
+    if (v >= v_lo) {
+      // S grows with the chroma max − min at fixed V: the first chroma that reaches s_lo.
+      for (int d = 0; d <= v; ++d) {
+        if (((d * t.sdiv[static_cast<std::size_t>(v)] + (1 << (kHsvShift - 1))) >> kHsvShift) >= s_lo) {
+          m = static_cast<std::uint16_t>(d);
+          break;
+        }
+      }
+    }
+    min_chroma_[static_cast<std::size_t>(v)] = m;
+  }
+}
+
+void ColorModel::box_likelihood(const cv::Mat& bgr_roi, cv::Mat& out) const {
+  out.create(bgr_roi.size(), CV_8UC1);
+  const auto& t = hsv_tables();
+  const bool wraps = hue_lo_ > hue_hi_;  // red: [lo, 180) ∪ [0, hi]
+  auto classify = [&](const uchar* p) -> uchar {
+    const int b = p[0], g = p[1], r = p[2];
+    const int v = std::max({b, g, r});
+    const int diff = v - std::min({b, g, r});
+    if (diff < min_chroma_[static_cast<std::size_t>(v)]) return 0;  // value and saturation floor
+    int h = v == r ? g - b : (v == g ? b - r + 2 * diff : r - g + 4 * diff);
+    h = (h * t.hdiv[static_cast<std::size_t>(diff)] + (1 << (kHsvShift - 1))) >> kHsvShift;
+    if (h < 0) h += 180;
+    const bool in = wraps ? (h >= hue_lo_ || h <= hue_hi_) : (h >= hue_lo_ && h <= hue_hi_);
+    return in ? 255 : 0;
+  };
+  for (int y = 0; y < bgr_roi.rows; ++y) {
+    const uchar* p = bgr_roi.ptr<uchar>(y);
+    uchar* o = out.ptr<uchar>(y);
+    int x = 0;
+#if CV_SIMD128
+    // 16 pixels at a time, a necessary condition first: V ≥ v_lo and 255 (max − min) ≥
+    // (s_lo − 1) V — S = round(255 (max − min) / V) to within 0.04, so every pixel with S ≥ s_lo
+    // passes. Most background pixels (grey, dark) fail it in all 16 lanes; any other group of 16 is
+    // classified exactly, pixel by pixel.
+    const cv::v_uint16x8 v_lo = cv::v_setall_u16(prefilter_value_), s_lo = cv::v_setall_u16(prefilter_saturation_),
+                         k255 = cv::v_setall_u16(255);
+    for (; x + 16 <= bgr_roi.cols; x += 16, p += 48) {
+      cv::v_uint8x16 b, g, r;
+      cv::v_load_deinterleave(p, b, g, r);
+      const cv::v_uint8x16 vmax = cv::v_max(b, cv::v_max(g, r)), vmin = cv::v_min(b, cv::v_min(g, r));
+      cv::v_uint16x8 v0, v1, d0, d1;
+      cv::v_expand(vmax, v0, v1);
+      cv::v_expand(vmax - vmin, d0, d1);
+      const cv::v_uint16x8 pass0 = (v0 >= v_lo) & (cv::v_mul_wrap(d0, k255) >= cv::v_mul_wrap(v0, s_lo));
+      const cv::v_uint16x8 pass1 = (v1 >= v_lo) & (cv::v_mul_wrap(d1, k255) >= cv::v_mul_wrap(v1, s_lo));
+      if (!cv::v_check_any(pass0 | pass1)) {
+        cv::v_store(o + x, cv::v_setzero_u8());
+        continue;
+      }
+      for (int i = 0; i < 16; ++i) o[x + i] = classify(p + 3 * i);
+    }
+#endif
+    for (; x < bgr_roi.cols; ++x, p += 3) o[x] = classify(p);
+  }
 }
 
 bool ColorModel::hue_in_range(double hue_deg) const {
@@ -83,22 +170,14 @@ std::optional<ColorModel> ColorModel::learn_hue_histogram_from_disc(const cv::Ma
 cv::Mat ColorModel::likelihood(const cv::Mat& bgr, const cv::Rect& roi) const {
   SG_EXPECTS(bgr.type() == CV_8UC3);
   const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  cv::Mat out;
+  if (kind_ == ColorModelKind::hsv_range) {
+    box_likelihood(bgr(r), out);
+    return out;
+  }
   cv::Mat hsv;
   cv::cvtColor(bgr(r), hsv, cv::COLOR_BGR2HSV);
   const double s_min = range_.saturation_min * 255.0, v_min = range_.value_min * 255.0;
-  cv::Mat out;
-  if (kind_ == ColorModelKind::hsv_range) {
-    const int lo = to_cv_hue(range_.hue_min_deg), hi = to_cv_hue(range_.hue_max_deg);
-    if (lo <= hi) {
-      cv::inRange(hsv, cv::Scalar(lo, s_min, v_min), cv::Scalar(hi, 255, 255), out);
-    } else {  // wraps through hue 0 (red)
-      cv::Mat a, b;
-      cv::inRange(hsv, cv::Scalar(lo, s_min, v_min), cv::Scalar(180, 255, 255), a);
-      cv::inRange(hsv, cv::Scalar(0, s_min, v_min), cv::Scalar(hi, 255, 255), b);
-      cv::bitwise_or(a, b, out);
-    }
-    return out;
-  }
   const int channels[] = {0};
   const float hue_range[] = {0.f, 180.f};
   const float* ranges[] = {hue_range};

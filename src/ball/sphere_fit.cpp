@@ -1,5 +1,6 @@
 #include "stereoguide/ball/sphere_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -9,18 +10,83 @@
 namespace stereoguide::ball {
 namespace {
 
+// Newton on distort(x) = xy_d from x0, for a start already close to the root. The acceptance is
+// BrownCamera::undistort's: residual below 1e-13 (1 + |xy_d|) and det J > 0 at the root; iterates
+// to the rounding floor (no further improvement, or below 4e-16 (1 + |xy_d|)). nullopt when that is
+// not reached within a few steps (the caller then falls back to BrownCamera::undistort).
+std::optional<Eigen::Vector2d> undistort_near(const BrownCamera& camera, const Eigen::Vector2d& xy_d,
+                                              const Eigen::Vector2d& x0, Eigen::Matrix2d& J) {
+  const double tolerance = 4e-16 * (1 + xy_d.norm()), accept = 1e-13 * (1 + xy_d.norm());
+  Eigen::Vector2d x = x0;
+  Eigen::Vector2d f = camera.distort(x, &J) - xy_d;
+  double residual = f.norm();
+  for (int iteration = 0; iteration < 6 && residual > tolerance; ++iteration) {
+    const double det = J.determinant();
+    if (!(std::abs(det) > 1e-12)) return std::nullopt;
+    Eigen::Matrix2d trial_J;
+    const Eigen::Vector2d trial = x - J.inverse() * f;
+    const Eigen::Vector2d trial_f = camera.distort(trial, &trial_J) - xy_d;
+    const double trial_residual = trial_f.norm();
+    if (!(trial_residual < residual)) break;  // rounding floor
+    x = trial;
+    f = trial_f;
+    J = trial_J;
+    residual = trial_residual;
+  }
+  if (!(residual < accept) || !(J.determinant() > 0)) return std::nullopt;
+  return x;
+}
+
+// Unit rays of silhouette pixels. The points come ordered along the silhouette, ≈ 1 px apart, so
+// each is undistorted by Newton from its neighbour's root moved by one linear step
+// (x_prev + J⁻¹ Δxy_d): 1–2 iterations instead of BrownCamera::undistort's start from the distorted
+// point, with the same root and acceptance. The lens' radial monotonicity (BrownCamera::undistort's
+// domain check, which holds on a disc about the axis) is checked once, on the point farthest from
+// the axis; the first point, and any point the warm start does not settle, go through
+// BrownCamera::undistort itself.
 std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera, const std::vector<Eigen::Vector2d>& px) {
   std::vector<Eigen::Vector3d> rays;
   rays.reserve(px.size());
-  for (const auto& q : px) {
-    const auto ray = camera.unproject(q);
-    if (!ray) return std::nullopt;
-    rays.push_back(ray->normalized());
+  if (!camera.has_distortion()) {
+    for (const auto& q : px) {
+      const auto ray = camera.unproject(q);
+      if (!ray) return std::nullopt;
+      rays.push_back(ray->normalized());
+    }
+    return rays;
   }
+  bool have_prev = false;
+  Eigen::Vector2d x_prev = Eigen::Vector2d::Zero(), xd_prev = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d J_prev = Eigen::Matrix2d::Identity();
+  double farthest_s = -1;
+  std::size_t farthest = 0;
+  for (std::size_t i = 0; i < px.size(); ++i) {
+    const Eigen::Vector2d xy_d = camera.pixel_to_normalized(px[i]);
+    if (!xy_d.allFinite()) return std::nullopt;
+    Eigen::Matrix2d J;
+    std::optional<Eigen::Vector2d> x;
+    if (have_prev) x = undistort_near(camera, xy_d, x_prev + J_prev.inverse() * (xy_d - xd_prev), J);
+    if (!x) {
+      x = camera.undistort(xy_d);
+      if (!x) return std::nullopt;
+      camera.distort(*x, &J);
+    } else if (x->squaredNorm() > farthest_s) {
+      farthest_s = x->squaredNorm();
+      farthest = i;
+    }
+    have_prev = true;
+    x_prev = *x;
+    xd_prev = xy_d;
+    J_prev = J;
+    rays.push_back(Eigen::Vector3d(x->x(), x->y(), 1.0).normalized());
+  }
+  if (farthest_s >= 0 && !camera.undistort(camera.pixel_to_normalized(px[farthest]))) return std::nullopt;
   return rays;
 }
 
-std::optional<SilhouetteCone> cone_from_rays(const BrownCamera& camera, const std::vector<Eigen::Vector3d>& rays) {
+// with_rms: also the RMS angular residual (one acos per ray; the stereo fit does not use it).
+std::optional<SilhouetteCone> cone_from_rays(const BrownCamera& camera, const std::vector<Eigen::Vector3d>& rays,
+                                             bool with_rms = true) {
   if (rays.size() < 5) return std::nullopt;
   // u_i · w = 1 in least squares: (Σ u uᵀ) w = Σ u.
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
@@ -35,12 +101,14 @@ std::optional<SilhouetteCone> cone_from_rays(const BrownCamera& camera, const st
   SilhouetteCone cone;
   cone.axis_camera = w / norm;
   cone.half_angle_rad = std::acos(1.0 / norm);
-  double ss = 0;
-  for (const auto& u : rays) {
-    const double angle = std::acos(std::clamp(u.dot(cone.axis_camera), -1.0, 1.0));
-    ss += (angle - cone.half_angle_rad) * (angle - cone.half_angle_rad);
+  if (with_rms) {
+    double ss = 0;
+    for (const auto& u : rays) {
+      const double angle = std::acos(std::clamp(u.dot(cone.axis_camera), -1.0, 1.0));
+      ss += (angle - cone.half_angle_rad) * (angle - cone.half_angle_rad);
+    }
+    cone.rms_rad = std::sqrt(ss / static_cast<double>(rays.size()));
   }
-  cone.rms_rad = std::sqrt(ss / static_cast<double>(rays.size()));
   cone.center_projection_px = camera.project(cone.axis_camera);
   return cone;
 }
@@ -59,8 +127,8 @@ std::optional<SphereEstimate> fit_sphere_stereo(const StereoRig& rig, const std:
   const auto rays_l = unit_rays(rig.left, edge_left_px);
   const auto rays_r = unit_rays(rig.right, edge_right_px);
   if (!rays_l || !rays_r) return std::nullopt;
-  const auto cone_l = cone_from_rays(rig.left, *rays_l);
-  const auto cone_r = cone_from_rays(rig.right, *rays_r);
+  const auto cone_l = cone_from_rays(rig.left, *rays_l, false);
+  const auto cone_r = cone_from_rays(rig.right, *rays_r, false);
   if (!cone_l || !cone_r) return std::nullopt;
   // Start: midpoint triangulation of the two cone axes (through their pixels), R from the left cone.
   const auto start = triangulate_midpoint(rig, cone_l->center_projection_px, cone_r->center_projection_px);

@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -30,6 +32,44 @@ TEST(ColorModel, NonWrappingRangeForOtherColours) {
   const ColorModel m(HsvRange{100, 140, 0.4, 0.2});  // green
   EXPECT_EQ(cv::countNonZero(m.mask(patch({10, 200, 10}), cv::Rect(0, 0, 4, 4))), 16);
   EXPECT_EQ(cv::countNonZero(m.mask(patch({20, 10, 200}), cv::Rect(0, 0, 4, 4))), 0);
+}
+
+// The one-pass HSV box against OpenCV's own pipeline (cvtColor to 8-bit HSV, then inRange on
+// the box, two ranges OR-ed when the hue wraps) on every 24-bit colour, for a wrapping red box, a
+// green box and bounds that are rounding ties between even and odd (0.3 · 255 = 76.5,
+// 0.7 · 255 = 178.5).
+TEST(ColorModel, HsvBoxEqualsCvtColorAndInRangeOnEveryColour) {
+  cv::Mat all(4096, 4096, CV_8UC3);
+  for (int y = 0; y < all.rows; ++y) {
+    auto* p = all.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < all.cols; ++x) {
+      const int i = y * all.cols + x;
+      p[x] = cv::Vec3b(static_cast<uchar>(i & 255), static_cast<uchar>((i >> 8) & 255), static_cast<uchar>(i >> 16));
+    }
+  }
+  cv::Mat hsv;
+  cv::cvtColor(all, hsv, cv::COLOR_BGR2HSV);
+  const cv::Rect full(0, 0, all.cols, all.rows);
+  for (const HsvRange& range : {HsvRange{}, HsvRange{100, 140, 0.4, 0.2}, HsvRange{30, 90, 0.3, 0.7}}) {
+    const double s_min = range.saturation_min * 255.0, v_min = range.value_min * 255.0;
+    const double lo = std::lround(range.hue_min_deg / 2), hi = std::lround(range.hue_max_deg / 2);
+    cv::Mat expected;
+    if (lo <= hi) {
+      cv::inRange(hsv, cv::Scalar(lo, s_min, v_min), cv::Scalar(hi, 255, 255), expected);
+    } else {
+      cv::Mat a, b;
+      cv::inRange(hsv, cv::Scalar(lo, s_min, v_min), cv::Scalar(180, 255, 255), a);
+      cv::inRange(hsv, cv::Scalar(0, s_min, v_min), cv::Scalar(hi, 255, 255), b);
+      cv::bitwise_or(a, b, expected);
+    }
+    const cv::Mat got = ColorModel(range).mask(all, full);
+    ASSERT_EQ(got.size(), expected.size());
+    EXPECT_EQ(cv::countNonZero(got != expected), 0) << range.hue_min_deg << ".." << range.hue_max_deg;
+    EXPECT_GT(cv::countNonZero(expected), 100000);  // the box is not empty
+    // A region of interest gives the same pixels as the full image.
+    const cv::Rect roi(1000, 2000, 333, 77);
+    EXPECT_EQ(cv::countNonZero(ColorModel(range).mask(all, roi) != expected(roi)), 0);
+  }
 }
 
 TEST(ColorModel, ContrastIsLinearInPixelMixing) {

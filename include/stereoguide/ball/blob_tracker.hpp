@@ -12,7 +12,7 @@
 // anti-aliased or symmetrically blurred straight edge this crossing is the true boundary; rays
 // that leave the image, end within `border_margin_px` of it, or have contrast below
 // `min_contrast` are dropped (ball partly out of view, occlusion), and edges farther than 3 MAD
-// from a first circle fit are rejected before the final ellipse fit (cv::fitEllipseDirect).
+// from a first circle fit are rejected before the final ellipse fit (fit_ellipse).
 #include <optional>
 #include <vector>
 
@@ -52,8 +52,8 @@ std::optional<BlobCandidate> camshift_step(const ColorModel& model, const cv::Ma
 struct EdgeOptions {
   // N = clamp(rays_per_px · 2π r, min, max). The cap binds from r ≈ 14 px on (a 5 cm ball nearer
   // than 2 m): a near ball has more edge than the centre needs (its noise falls as 1/√N from an
-  // already small per-edge error), and the rays and their undistortion in the sphere fit are most
-  // of the step's cost (bench/ball_bench.cpp: 1.75 → 1.18 ms at 0.8 m for 360 → 180).
+  // already small per-edge error), and the rays are the largest share of the step's cost (≈ 35 %
+  // at 0.8 m; 360 → 180 rays once took a step from 1.75 to 1.18 ms, docs/results/ball.md).
   int min_rays = 24, max_rays = 180;
   double rays_per_px = 2.0;
   // Gaussian smoothing of the contrast image before sampling: averages pixel noise; a symmetric
@@ -77,6 +77,17 @@ struct BlobObservation {
   bool touches_border = false; // some rays were dropped at the image border
   cv::Rect window() const;     // bounding box of the ellipse, for the next CamShift step
 };
+
+// Least-squares ellipse through points: the conic A u² + B v² + C uv + D u + E v = 1 (points
+// centred and scaled) for the centre, then the quadratic part refitted with the centre fixed for
+// the axes and orientation — the estimator of cv::fitEllipse, here on 5×5 and 3×3 normal
+// equations instead of an n×5 SVD (2 µs instead of 22 µs on 180 points). cv::fitEllipseDirect,
+// which refine_blob used before, gives the same centre and axes within 0.02 px on ball-like
+// silhouettes (OpenCV 4.6 often falls back to this estimator inside it);
+// tests/ball/blob_tracker_test.cpp compares with both. The RotatedRect's `width` is the axis along
+// `angle` (degrees from +u towards +v). nullopt with fewer than 6 points or when the conic is not
+// an ellipse (collinear points, a short arc).
+std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& pts);
 
 // Sub-pixel edge and ellipse fit around a seed; nullopt if fewer than min_edges edges survive.
 std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Mat& bgr,

@@ -15,6 +15,7 @@
 // ≈ R − (G + B)/2. A mixed pixel α·ball + (1 − α)·background maps to α·w·ball + (1 − α)·w·bg, so the
 // half-level crossing of a radial profile is the silhouette edge (see blob_tracker.hpp).
 #include <array>
+#include <cstdint>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -53,6 +54,9 @@ class ColorModel {
 
   // Likelihood 0..255 (CV_8U) of `bgr(roi)` being ball: 255 inside the HSV box (hsv_range) or
   // the normalised histogram bin (hue_histogram); 0 below the saturation/value floor.
+  // The HSV box is tested in one pass straight from BGR, bit-identical to cv::cvtColor(BGR2HSV)
+  // followed by cv::inRange on the box (tests/ball/color_model_test.cpp checks all 2²⁴ colours):
+  // no HSV image, and the hue is computed only for pixels that pass the saturation/value floor.
   cv::Mat likelihood(const cv::Mat& bgr, const cv::Rect& roi) const;
   // Binary mask (0/255) of likelihood ≥ threshold (for the HSV box: inside the box).
   cv::Mat mask(const cv::Mat& bgr, const cv::Rect& roi) const;
@@ -74,6 +78,13 @@ class ColorModel {
   std::array<double, 3> w_{-0.5, -0.5, 1.0};
   cv::Mat hue_hist_;  // CV_32F, bins × 1, max-normalised to 255 (hue_histogram only)
   double mask_threshold_ = 128;
+  // HSV box in OpenCV's 8-bit units (H = degrees / 2, S and V 0..255), bounds rounded as
+  // cv::inRange rounds them; min_chroma_[v] = smallest max − min of a pixel with value v that
+  // reaches saturation_min and value_min (256: none), so the floor costs one lookup per pixel.
+  int hue_lo_ = 0, hue_hi_ = 0;
+  std::array<std::uint16_t, 256> min_chroma_{};
+  std::uint16_t prefilter_value_ = 0, prefilter_saturation_ = 0;  // v_lo, max(s_lo − 1, 0)
+  void box_likelihood(const cv::Mat& bgr_roi, cv::Mat& out) const;
 };
 
 }  // namespace stereoguide::ball
