@@ -67,9 +67,12 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   warped.copyTo(res.right_to_left(out_r));
   valid.copyTo(res.valid(out_r));
 
-  // Photometric normalisation: right' = a·right + b per channel, (a, b) from the medians and
-  // MADs of the two images over the valid area (robust to the off-plane part). The channels are
-  // 8-bit, so medians and MADs come exactly from 256-bin histograms (O(N), no sorting).
+  // Photometric normalisation: right' = a·right + b per channel. b from the medians; a, the
+  // gain, as the median of (left − median_l) / (right − median_r) over the pixels that differ from
+  // the median by at least kMinSpread levels. A ratio of spreads (MADs) would be robust to the
+  // off-plane part too, but not to a region mostly of uniform paint, whose MAD is the noise: a
+  // solid mat filling the region then gave the floor texture around it a gain off by ±20 %, and
+  // the texture looked off the plane. All from 256-bin histograms and one ratio histogram (O(N)).
   cv::Mat left_r = left_bgr(rf);
   if (t > 1) {
     cv::Mat sub(r.size(), CV_8UC3);
@@ -99,18 +102,44 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
       }
     }
   }
+  std::array<int, 3> med_l{}, med_r{};
+  for (int ch = 0; ch < 3; ++ch) {
+    med_l[ch] = histogram_median(hl[ch], n_valid);
+    med_r[ch] = histogram_median(hr[ch], n_valid);
+  }
+  // Gain ratios in log₂, bins of 1/128 over [−1, 1] (gains 0.5–2); outside: clamped to the ends.
+  constexpr int kMinSpread = 8, kRatioBins = 256;
+  std::array<std::vector<int>, 3> h_ratio;
+  std::array<long, 3> n_ratio{};
+  for (auto& h : h_ratio) h.assign(kRatioBins, 0);
+  static const std::array<float, 256> log2_of = [] {  // log₂ k for the 8-bit differences
+    std::array<float, 256> t{};
+    for (int k = 1; k < 256; ++k) t[static_cast<std::size_t>(k)] = static_cast<float>(std::log2(k));
+    return t;
+  }();
+  for (int y = 0; y < r.height; ++y) {
+    const unsigned char* pl = left_r.ptr<unsigned char>(y);
+    const unsigned char* pr = warped.ptr<unsigned char>(y);
+    const unsigned char* m = valid.ptr<unsigned char>(y);
+    for (int x = 0; x < r.width; ++x) {
+      if (!m[x]) continue;
+      for (int ch = 0; ch < 3; ++ch) {
+        const int dr = pr[3 * x + ch] - med_r[ch], dl = pl[3 * x + ch] - med_l[ch];
+        if (std::abs(dr) < kMinSpread || (dl > 0) != (dr > 0) || dl == 0) continue;
+        const float lg = log2_of[static_cast<std::size_t>(std::abs(dl))] - log2_of[static_cast<std::size_t>(std::abs(dr))];
+        ++h_ratio[ch][std::clamp(static_cast<int>((lg + 1.0f) * (kRatioBins / 2)), 0, kRatioBins - 1)];
+        ++n_ratio[ch];
+      }
+    }
+  }
   std::array<float, 3> gain{1, 1, 1}, bias{0, 0, 0};
   for (int ch = 0; ch < 3; ++ch) {
-    const int ml = histogram_median(hl[ch], n_valid), mr = histogram_median(hr[ch], n_valid);
-    std::vector<int> dl(256, 0), dr(256, 0);  // histograms of |x − median|
-    for (int k = 0; k < 256; ++k) {
-      dl[std::abs(k - ml)] += hl[ch][k];
-      dr[std::abs(k - mr)] += hr[ch][k];
-    }
-    const double sl = histogram_median(dl, n_valid), sr = histogram_median(dr, n_valid);
-    const double a = sr > 1e-6 ? sl / sr : 1.0;
+    // Too few spread pixels (a region of one flat colour): equal gains, the medians' offset only.
+    const double a = n_ratio[ch] >= 50
+                         ? std::exp2((histogram_median(h_ratio[ch], n_ratio[ch]) + 0.5) / (kRatioBins / 2) - 1.0)
+                         : 1.0;
     gain[ch] = static_cast<float>(a);
-    bias[ch] = static_cast<float>(ml - a * mr);
+    bias[ch] = static_cast<float>(med_l[ch] - a * med_r[ch]);
   }
   cv::Mat diff(r.size(), CV_32F);
   for (int y = 0; y < r.height; ++y) {

@@ -242,6 +242,7 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   paint_blob(*fine, blob_mask, search.tl() - roi.tl());
 
   // 2. Off the floor plane (METHODS A3): a flat patch of the colour painted on the floor is no stair.
+  bool off_plane_unconfirmed = false;
   if (options.require_off_plane) {
     t0 = Clock::now();
     obstacles::OffPlaneOptions oo;
@@ -268,7 +269,11 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const double frac =
         static_cast<double>(cv::countNonZero(off.mask & near_blob)) / std::max(1, cv::countNonZero(blob_sub));
     obs.timing.off_plane_ms = ms_since(t0);
-    if (frac < options.min_off_plane_fraction) return not_found("the colour region lies on the floor plane");
+    // Below the threshold the difference image is not proof either way: a far stair seen with a
+    // short baseline shows its outline displaced by only ~1 px, mostly along near-horizontal
+    // edges where horizontal parallax leaves no trace. Its riser top is then checked by stereo
+    // matching (after step 6) instead of rejected here.
+    off_plane_unconfirmed = frac < options.min_off_plane_fraction;
   }
 
   // 3. Colour-contrast image: projection on the chroma of (stair colour − surroundings colour).
@@ -386,36 +391,32 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     }
     return refined[k];
   };
-  const auto families = features::group_line_families(lines, options.family_angle_tol_deg / kRadToDeg);
   struct Candidate {
     int line = -1;
-    int family = -1;
     double length = 0;
   };
   std::optional<Candidate> base;
-  for (int f = 0; f < static_cast<int>(families.size()); ++f) {
-    for (int k : families[f]) {
-      // The refit moves a line by a fraction of a degree, so a Hough line steeper than ~66° cannot
-      // pass the 60° test below: skip its refit.
-      if (std::abs(std::sin(lines[k].theta_rad)) < 0.4) continue;
-      if (!refined_line(k)) continue;
-      const auto& L = *refined[k];
-      // Orient the normal downward in the image (toward larger v: the floor side below the baseline).
-      features::RefinedLine Lo = L;
-      if (Lo.normal.y() < 0) {
-        Lo.normal = -Lo.normal;
-        Lo.offset_px = -Lo.offset_px;
-        Lo.direction = -Lo.direction;
-        std::swap(Lo.t_min, Lo.t_max);
-        Lo.t_min = -Lo.t_min;
-        Lo.t_max = -Lo.t_max;
-      }
-      if (std::abs(Lo.normal.y()) < 0.5) continue;  // the baseline is not steeper than 60° in the image
-      const double above = mask_fraction_along(blob_mask, roi, rig.left, Lo, -options.side_probe_px);
-      const double below = mask_fraction_along(blob_mask, roi, rig.left, Lo, options.side_probe_px);
-      if (above < 0.7 || below > 0.3) continue;
-      if (!base || Lo.length_px() > base->length) base = Candidate{k, f, Lo.length_px()};
+  for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
+    // The refit moves a line by a fraction of a degree, so a Hough line steeper than ~66° cannot
+    // pass the 60° test below: skip its refit.
+    if (std::abs(std::sin(lines[k].theta_rad)) < 0.4) continue;
+    if (!refined_line(k)) continue;
+    const auto& L = *refined[k];
+    // Orient the normal downward in the image (toward larger v: the floor side below the baseline).
+    features::RefinedLine Lo = L;
+    if (Lo.normal.y() < 0) {
+      Lo.normal = -Lo.normal;
+      Lo.offset_px = -Lo.offset_px;
+      Lo.direction = -Lo.direction;
+      std::swap(Lo.t_min, Lo.t_max);
+      Lo.t_min = -Lo.t_min;
+      Lo.t_max = -Lo.t_max;
     }
+    if (std::abs(Lo.normal.y()) < 0.5) continue;  // the baseline is not steeper than 60° in the image
+    const double above = mask_fraction_along(blob_mask, roi, rig.left, Lo, -options.side_probe_px);
+    const double below = mask_fraction_along(blob_mask, roi, rig.left, Lo, options.side_probe_px);
+    if (above < 0.7 || below > 0.3) continue;
+    if (!base || Lo.length_px() > base->length) base = Candidate{k, Lo.length_px()};
   }
   if (!base) return not_found("no stair-coloured region with a straight lower edge on the floor");
   features::RefinedLine B = *refined[base->line];
@@ -431,8 +432,14 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   std::optional<features::RefinedLine> top;
   double top_gap = 1e300;
   const Eigen::Vector2d down = B.normal.y() > 0 ? B.normal : Eigen::Vector2d(-B.normal);
-  for (int k : families[base->family]) {
-    if (k == base->line || !refined_line(k)) continue;
+  // Candidates: every Hough line near-parallel to the baseline itself, not the baseline's greedy
+  // family: families are seeded by their strongest line, so the edges of a stair seen at 30° yaw,
+  // which converge by 4–5° in the image, can be split and leave the baseline alone in its own.
+  const double base_theta = lines[base->line].theta_rad;
+  const double family_tol_rad = options.family_angle_tol_deg / kRadToDeg;
+  for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
+    if (k == base->line || features::line_angle_difference_rad(lines[k].theta_rad, base_theta) > family_tol_rad) continue;
+    if (!refined_line(k)) continue;
     const auto& L = *refined[k];
     obs.family_lines_px.push_back(segment_px(rig.left, L));
     const double gap = -down.dot(L.centroid - B.centroid);  // > 0: above the baseline
@@ -466,26 +473,43 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   fc.distance_m = fm.distance_m;
   fc.yaw_deg = fm.yaw_deg;
   if (top) fc.step_height_m = height_on_riser(rig, fc.endpoints_left_m[0], fc.endpoints_left_m[1], *top);
-  // 1σ by first-order propagation of the line-fit uncertainty (offset, angle) — numerical.
+  // 1σ by first-order propagation of the line-fit uncertainty (offset, angle) — numerical. The
+  // step height depends on both lines: the baseline places the riser plane, the top line cuts it.
   {
-    auto measure_shifted = [&](double d_offset, double d_angle) {
-      const Eigen::Vector2d c = B.centroid + d_offset * B.normal;
+    auto shifted = [](features::RefinedLine L, double d_offset, double d_angle) {
+      L.centroid += d_offset * L.normal;
       const Eigen::Rotation2Dd rot(d_angle);
-      const Eigen::Vector2d a = c + rot * (ends_ideal[0] - B.centroid), b = c + rot * (ends_ideal[1] - B.centroid);
-      const auto pa = floor_point_ideal(rig, a), pb = floor_point_ideal(rig, b);
-      if (!pa || !pb) return fm;
-      return measure_floor_line(*rig.ground, *pa, *pb);
+      L.normal = rot * L.normal;
+      L.direction = rot * L.direction;
+      L.offset_px = L.normal.dot(L.centroid);
+      return L;
     };
-    const auto m_off = measure_shifted(B.sigma_offset_px, 0), m_ang = measure_shifted(0, B.sigma_angle_rad);
-    obs.floor_constraint_sigma.distance_m = std::hypot(m_off.distance_m - fm.distance_m, m_ang.distance_m - fm.distance_m);
-    obs.floor_constraint_sigma.yaw_deg = std::hypot(m_off.yaw_deg - fm.yaw_deg, m_ang.yaw_deg - fm.yaw_deg);
-    if (fc.step_height_m) {
-      features::RefinedLine T2 = *top;
-      T2.centroid += T2.sigma_offset_px * T2.normal;
-      T2.offset_px = T2.normal.dot(T2.centroid);
-      const auto h2 = height_on_riser(rig, fc.endpoints_left_m[0], fc.endpoints_left_m[1], T2);
-      if (h2) obs.floor_constraint_sigma.step_height_m = std::abs(*h2 - *fc.step_height_m);
+    struct Shifted {
+      FloorLineMeasure floor;
+      std::optional<double> height_m;
+    };
+    auto measure = [&](const features::RefinedLine& base, const std::optional<features::RefinedLine>& riser_top) {
+      const auto pa = floor_point_ideal(rig, base.point_at(B.t_min)), pb = floor_point_ideal(rig, base.point_at(B.t_max));
+      if (!pa || !pb) return Shifted{fm, fc.step_height_m};
+      return Shifted{measure_floor_line(*rig.ground, *pa, *pb),
+                     riser_top ? height_on_riser(rig, *pa, *pb, *riser_top) : std::nullopt};
+    };
+    std::vector<Shifted> perturbed{measure(shifted(B, B.sigma_offset_px, 0), top),
+                                   measure(shifted(B, 0, B.sigma_angle_rad), top)};
+    if (top) {
+      perturbed.push_back(
+          measure(B, shifted(*top, std::hypot(top->sigma_offset_px, options.riser_top_systematic_px), 0)));
+      perturbed.push_back(measure(B, shifted(*top, 0, top->sigma_angle_rad)));
     }
+    double vd = 0, vy = 0, vh = 0;
+    for (const auto& m : perturbed) {
+      vd += std::pow(m.floor.distance_m - fm.distance_m, 2);
+      vy += std::pow(m.floor.yaw_deg - fm.yaw_deg, 2);
+      if (fc.step_height_m && m.height_m) vh += std::pow(*m.height_m - *fc.step_height_m, 2);
+    }
+    obs.floor_constraint_sigma.distance_m = std::sqrt(vd);
+    obs.floor_constraint_sigma.yaw_deg = std::sqrt(vy);
+    if (fc.step_height_m) obs.floor_constraint_sigma.step_height_m = std::sqrt(vh);
   }
   obs.floor_constraint = fc;
   // A stair has a riser: an edge of the colour above the baseline at a real height (a mat or a
@@ -518,22 +542,20 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       grey.used.push_back({&g, r});
     }
   };
-  std::array<features::SadOptions, 2> sad_options;
-  for (int e = 0; e < 2; ++e) {
-    // Search depths bracketing the floor-constraint point (a small ROI along the epipolar curve).
-    features::SadOptions& so = sad_options[e];
-    so = options.sad;
-    const double z = fc.endpoints_left_m[e].z();
-    so.min_depth_m = std::max(so.min_depth_m, 0.6 * z);
-    so.max_depth_m = std::min(so.max_depth_m, 1.6 * z);
+  // The ROI of a left point's search: depths bracketing its expected depth z_m (a small stretch of
+  // the epipolar curve), with the grey pixels both blocks read converted.
+  auto sad_roi = [&](const Eigen::Vector2d& q_px, double z_m) {
+    features::SadOptions so = options.sad;
+    so.min_depth_m = std::max(so.min_depth_m, 0.6 * z_m);
+    so.max_depth_m = std::min(so.max_depth_m, 1.6 * z_m);
     const double h = so.half_window_px + 1;
-    grey_rect(left_bgr, lg, ends_px[e].x() - h, ends_px[e].x() + h, ends_px[e].y() - h, ends_px[e].y() + h);
-    if (so.max_depth_m <= so.min_depth_m) continue;
+    grey_rect(left_bgr, lg, q_px.x() - h, q_px.x() + h, q_px.y() - h, q_px.y() + h);
+    if (so.max_depth_m <= so.min_depth_m) return so;
     // The right curve's box between the depth limits (u and v are monotonic in depth for a
     // near-parallel rig; sampled at a few depths for the distortion's bend). Whole rows if a
     // sample does not project (the box would not be known to hold the curve).
-    const auto ray = rig.left.unproject(ends_px[e]);
-    if (!ray) continue;
+    const auto ray = rig.left.unproject(q_px);
+    if (!ray) return so;
     double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300;
     bool all_projected = true;
     for (int k = 0; k <= 8; ++k) {
@@ -552,17 +574,46 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       u_hi = right_bgr.cols;
     }
     if (v_hi >= v_lo) grey_rect(right_bgr, rg, u_lo - h, u_hi + h, v_lo - h, v_hi + h);
-  }
+    return so;
+  };
+  struct Match {
+    Eigen::Vector2d q_right_px;
+    StereoPoint point;
+  };
+  auto match = [&](const Eigen::Vector2d& q_px, double z_m) -> std::optional<Match> {
+    const features::SadOptions so = sad_roi(q_px, z_m);
+    if (so.max_depth_m <= so.min_depth_m) return std::nullopt;
+    const auto m = features::match_point_sad(rig, lg, rg, q_px, so);
+    if (!m || m->at_search_limit) return std::nullopt;
+    const auto t = triangulate_linear(rig, q_px, m->q_right_px);
+    if (!t) return std::nullopt;
+    return Match{m->q_right_px, *t};
+  };
   std::array<std::optional<StereoPoint>, 2> tri;
   std::array<Eigen::Vector2d, 2> q_right;
   for (int e = 0; e < 2; ++e) {
-    const features::SadOptions& so = sad_options[e];
-    if (so.max_depth_m <= so.min_depth_m) continue;
-    const auto m = features::match_point_sad(rig, lg, rg, ends_px[e], so);
-    if (!m || m->at_search_limit) continue;
+    const auto m = match(ends_px[e], fc.endpoints_left_m[e].z());
+    if (!m) continue;
     q_right[e] = m->q_right_px;
     obs.endpoints_right_px[e] = m->q_right_px;
-    tri[e] = triangulate_linear(rig, ends_px[e], m->q_right_px);
+    tri[e] = m->point;
+  }
+  if (off_plane_unconfirmed) {
+    // Step 2 left it open: the riser top's end points, matched and triangulated, must stand above
+    // the floor by at least half the step height the floor constraint measured (a pattern painted
+    // on a flat patch triangulates onto the floor).
+    const double z_hint = 0.5 * (fc.endpoints_left_m[0].z() + fc.endpoints_left_m[1].z());
+    bool raised = false;
+    for (const Eigen::Vector2d& qi : {top->start(), top->end()}) {
+      const Eigen::Vector2d q = to_distorted(rig.left, qi);
+      if (!rig.left.contains(q, options.border_margin_px)) continue;
+      if (const auto m = match(q, z_hint))
+        raised = raised || rig.ground->signed_distance_m(m->point.p_left) > 0.5 * *fc.step_height_m;
+    }
+    if (!raised) {
+      grey.clear_used();
+      return not_found("the colour region lies on the floor plane");
+    }
   }
   grey.clear_used();
   obs.timing.matching_ms = ms_since(t0);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <future>
 #include <random>
 #include <thread>
@@ -12,6 +13,7 @@
 
 #include "stairs/stair_scene_support.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/sim/scene_file.hpp"
 
 namespace sg = stereoguide;
 using sg::testing::HeadSample;
@@ -117,6 +119,7 @@ TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
   const int n = 24;
   const auto cases = parallel_map(n, [](int i) { return make_positive(static_cast<std::uint64_t>(i)); });
   int found = 0;
+  double z2[3] = {0, 0, 0};  // Σ (error / 1σ)² for distance, yaw, step height
   double max_dist_rel = 0, max_yaw = 0, max_h = 0, max_ep_rel = 0, min_d = 1e9, max_d = 0, min_yaw = 1e9, max_yaw_t = -1e9;
   for (int i = 0; i < n; ++i) {
     const auto& c = cases[i];
@@ -151,6 +154,20 @@ TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
     // The reported 1σ is a real number and small.
     EXPECT_GT(o.uncertainty.distance_m, 0);
     EXPECT_LT(o.uncertainty.distance_m, 0.05);
+    ASSERT_TRUE(o.uncertainty.step_height_m) << "scene " << i;
+    z2[0] += std::pow((o.combined.distance_m - c.truth.distance_m) / o.uncertainty.distance_m, 2);
+    z2[1] += std::pow((o.combined.yaw_deg - c.truth.yaw_deg) / o.uncertainty.yaw_deg, 2);
+    z2[2] += std::pow((*o.combined.step_height_m - c.truth.step_height_m) / *o.uncertainty.step_height_m, 2);
+  }
+  // The 1σ means what it says: errors divided by it have an RMS near 1 (0.25–2 allows for 23
+  // samples and for the model's approximations; the height's was 5.5 while it ignored the
+  // baseline and the riser top's systematic part).
+  const char* z_names[3] = {"distance", "yaw", "step height"};
+  for (int k = 0; k < 3; ++k) {
+    const double z_rms = std::sqrt(z2[k] / std::max(found, 1));
+    std::printf("%s: RMS of error / reported 1 sigma = %.2f\n", z_names[k], z_rms);
+    EXPECT_GT(z_rms, 0.25) << z_names[k];
+    EXPECT_LT(z_rms, 2.0) << z_names[k];
   }
   // Plain NMS peaks on the same images (METHODS A4 comparison): detections, worst errors, and
   // missed / doubled stair edges for both detectors.
@@ -311,4 +328,49 @@ TEST(StairDetector, FloorLineMeasureMatchesDefinition) {
   const auto m = sg::stairs::measure_floor_line(g, b, a);
   EXPECT_NEAR(m.distance_m, d, 1e-9);
   EXPECT_NEAR(m.yaw_deg, 20.0, 1e-7);
+}
+
+// Two stairs the detector once missed, from scenes with random rigs and poses outside this file's
+// generator (tests/data/stairs/*.yaml): at 2.8 m turned 30°, its edges converge by ~4° and greedy
+// line families split the baseline from its riser tops; at 3 m with a 7.3 cm baseline, its
+// outline moves ~1 px against the floor homography, so the difference image alone cannot tell it
+// from paint, and the riser top's triangulated height decides.
+TEST(StairDetector, FarStairsThatOnceFailed) {
+  const std::filesystem::path dir = std::filesystem::path(SG_TEST_DATA_DIR) / "stairs";
+  for (const char* name : {"far_steep_yaw.yaml", "far_short_baseline.yaml"}) {
+    const auto rendered = sg::sim::render_scene_file(sg::sim::read_scene_file(dir / name));
+    const auto o = sg::stairs::detect_stairs(rendered.rig, rendered.images.left, rendered.images.right);
+    ASSERT_TRUE(o.found) << name << ": " << o.reason;
+    const auto& t = rendered.truth["stairs"][0]["measurement"];
+    EXPECT_NEAR(o.combined.distance_m, t["distance_m"].get<double>(), 0.002 * t["distance_m"].get<double>()) << name;
+    EXPECT_NEAR(o.combined.yaw_deg, t["yaw_deg"].get<double>(), 0.1) << name;
+    ASSERT_TRUE(o.combined.step_height_m) << name;
+    EXPECT_NEAR(*o.combined.step_height_m, t["step_height_m"].get<double>(), 0.002) << name;
+  }
+}
+
+// The stereo check that replaces the difference image when its evidence is weak must still reject
+// paint: a green mat with a darker green stripe across it, flat on the floor, has a "riser top"
+// with the colour on both sides, but it triangulates onto the floor.
+TEST(StairDetector, StripedMatOnTheFloorIsNoStair) {
+  auto s = sg::sim::default_stair_scene(2.0, 0.0, 3);
+  s.stairs.clear();
+  s.spheres.clear();
+  auto flat_box = [](double x, double size_x, double z, Eigen::Vector3d rgb) {
+    sg::sim::Box b;
+    b.T_world_box = Eigen::Translation3d(x, 0.0, z / 2) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
+    b.size_m = {size_x, 0.8, z};
+    b.material.albedo_rgb = rgb;
+    b.material.texture = sg::sim::Texture::solid;
+    return b;
+  };
+  s.boxes.push_back(flat_box(2.2, 0.6, 0.002, {0.15, 0.65, 0.2}));
+  s.boxes.push_back(flat_box(2.1, 0.08, 0.003, {0.08, 0.35, 0.1}));  // the stripe, 8 cm wide
+  for (int i = 0; i < 4; ++i) {
+    const auto head = sg::testing::random_head_for_lens(600 + i, i);
+    const auto img = sg::testing::render(s, head, 700 + i);
+    const auto o = sg::stairs::detect_stairs(head.rig, img.left, img.right);
+    std::printf("striped mat %d: found %d (%s)\n", i, o.found, o.reason.c_str());
+    EXPECT_FALSE(o.found) << "head " << i;
+  }
 }

@@ -45,6 +45,13 @@ struct StairOptions {
   features::EdgeOptions edges{1.0, 15, 40};
   features::HoughOptions hough{1.0, 0.75 * 3.14159265358979323846 / 180.0, 25, 0.02, 2, 40, 1.0, 0.5};
   features::RefineOptions refine{};
+  // 1σ of the riser top's sub-pixel position that does not average out along the line as the
+  // fit's rms/√N does: that edge is riser against tread, two shades of the stair's colour, which
+  // the colour projection (scaled for stair against floor) renders with low, shading-dependent
+  // contrast. Added in quadrature to its offset in the step-height uncertainty. Measured on 50
+  // rendered stairs at 1–3.6 m: height errors of 0.1–0.5 mm, biased low, where rms/√N alone gave
+  // normalised errors of rms 3.2 (the baseline's, stair against floor, were 1.1).
+  double riser_top_systematic_px = 0.02;
   double family_angle_tol_deg = 4.0;
   double side_probe_px = 4.0;        // colour probed this far on either side of a candidate line
   features::SadOptions sad{7, 0.3, 30.0, 1.0, 0.98};
