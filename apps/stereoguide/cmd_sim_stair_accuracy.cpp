@@ -24,8 +24,7 @@ struct SimStairAccuracyOptions {
   int threads = 0;
   bool no_sgbm = false;
   std::string json_path;
-  std::string results_path = "docs/results.md";
-  bool no_results = false;
+  ResultsDocOption results;
 };
 
 void run(const SimStairAccuracyOptions& o, const std::string& command_line) {
@@ -40,12 +39,13 @@ void run(const SimStairAccuracyOptions& o, const std::string& command_line) {
   cfg.seed = o.seed;
   cfg.threads = o.threads;
   cfg.sgbm = !o.no_sgbm;
+  const auto results_doc = results_doc_target(o.results);
   const auto result = experiments::run_stair_accuracy_experiment(cfg);
   std::cerr << "sim stair-accuracy: " << result.trials.size() << " detections in " << result.seconds
             << " s\n";
   emit_json(experiments::to_json(result), o.json_path);
-  if (!o.no_results) {
-    const std::filesystem::path md_path(o.results_path);
+  if (results_doc) {
+    const std::filesystem::path& md_path = *results_doc;
     const std::filesystem::path fig_dir = md_path.parent_path() / "results";
     std::filesystem::create_directories(fig_dir);
     const std::string plot = "stair_accuracy_vs_distance.png";
@@ -72,10 +72,7 @@ void add_sim_stair_accuracy_command(CLI::App& sim) {
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--no-sgbm", o->no_sgbm, "skip the dense StereoSGBM + plane-fit baseline");
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
-  cmd->add_option("--results-doc", o->results_path,
-                  "markdown file whose `sim stair-accuracy` section is replaced")
-      ->capture_default_str();
-  cmd->add_flag("--no-results", o->no_results, "do not touch the results markdown");
+  add_results_doc_options(*cmd, o->results, "`sim stair-accuracy`");
   cmd->callback([o] {
     std::ostringstream line;
     line << "stereoguide sim stair-accuracy --detections " << o->detections << " --seed "

@@ -26,8 +26,7 @@ struct SimStairsOptions {
   int stage_steps = 4;
   int threads = 0;
   std::string json_path;
-  std::string results_path = "docs/results.md";
-  bool no_results = false;
+  ResultsDocOption results;
 };
 
 void run(const SimStairsOptions& o, const std::string& command_line) {
@@ -58,6 +57,7 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
   if (!src) throw Error("unknown source '" + o.source + "' (floor_constraint, triangulation, combined)", "--source");
   cfg.source = *src;
 
+  const auto results_doc = results_doc_target(o.results);
   ProgressBar bar("sim stairs", cfg.trials * static_cast<int>(cfg.strategies.size()));
   cfg.progress = bar.callback();
   const experiments::StairApproachExperimentResult result = experiments::run_stair_approach_experiment(cfg);
@@ -65,8 +65,8 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
   std::cerr << "sim stairs: " << result.trials.size() << " runs in " << result.seconds << " s\n";
   emit_json(experiments::to_json(result), o.json_path);
 
-  if (!o.no_results) {
-    const std::filesystem::path md_path(o.results_path);
+  if (results_doc) {
+    const std::filesystem::path& md_path = *results_doc;
     const std::filesystem::path fig_dir = md_path.parent_path() / "results";
     std::filesystem::create_directories(fig_dir);
     // One section (and one set of figures) per perception and measurement source, so that the
@@ -127,9 +127,7 @@ void add_sim_stairs_command(CLI::App& sim) {
   cmd->add_option("--stage-steps", o->stage_steps, "K of the staged strategy")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
-  cmd->add_option("--results-doc,--results", o->results_path, "markdown file whose `sim stairs` section is replaced")
-      ->capture_default_str();
-  cmd->add_flag("--no-results", o->no_results, "do not touch the results markdown");
+  add_results_doc_options(*cmd, o->results, "`sim stairs (<perception>)`");
   cmd->callback([o] {
     std::ostringstream line;
     line << "stereoguide sim stairs --trials " << o->trials << " --seed " << o->seed;

@@ -1,6 +1,8 @@
 #pragma once
 // One file per subcommand (DESIGN.md: the CLI parses, calls the library, prints; no algorithms).
 // Each add_*_command registers its options and callback on the root app.
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +31,21 @@ struct NotYetAvailable {
   std::string what;
 };
 [[noreturn]] void not_yet_available(const std::string& command, int issue);
+
+// The results document of a Monte-Carlo command (DESIGN.md: its latest results are written into
+// docs/results.md by the command itself). Registers --results-doc PATH (aliases --results,
+// --results-md) and --no-results on `cmd`.
+struct ResultsDocOption {
+  std::string path = "docs/results.md";
+  bool disabled = false;
+  const CLI::Option* given = nullptr;  // set by add_results_doc_options: was --results-doc passed?
+};
+void add_results_doc_options(CLI::App& cmd, ResultsDocOption& option, const std::string& what);
+// The document to update: nullopt with --no-results, or with the default path when the current
+// directory has no docs/results.md (the command runs outside a clone's root: a note on stderr,
+// nothing written there). An explicit --results-doc whose directory does not exist is an Error.
+// Call before the experiment runs, so a bad path fails in a second, not after the run.
+std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& option);
 
 // JSON to stdout (json_path empty or "-") or atomically to a file; pretty-printed, newline-terminated.
 void emit_json(const nlohmann::json& value, const std::string& json_path = {});

@@ -33,7 +33,7 @@ std::string slurp(const fs::path& p) {
 }
 }  // namespace
 
-CliResult run_cli(const std::vector<std::string>& args) {
+CliResult run_cli(const std::vector<std::string>& args, const fs::path& cwd) {
   ScratchDir dir;
   const fs::path out_path = dir / "stdout", err_path = dir / "stderr";
   const pid_t pid = ::fork();
@@ -45,6 +45,7 @@ CliResult run_cli(const std::vector<std::string>& args) {
     for (auto& a : copy) argv.push_back(a.data());
     argv.push_back(nullptr);
     if (!std::freopen(out_path.c_str(), "w", stdout) || !std::freopen(err_path.c_str(), "w", stderr)) _exit(127);
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) _exit(127);
     ::execv(exe.c_str(), argv.data());
     _exit(127);
   }

@@ -29,7 +29,8 @@ struct CliResult {
   std::string out;  // stdout
   std::string err;  // stderr
 };
-// Runs build/bin/stereoguide with `args` (no shell quoting needed) and captures both streams.
-CliResult run_cli(const std::vector<std::string>& args);
+// Runs build/bin/stereoguide with `args` (no shell quoting needed) and captures both streams;
+// in directory `cwd` when given (as a user outside the repository would).
+CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
 
 }  // namespace stereoguide::testing
