@@ -23,32 +23,48 @@ void add_sim_handeye_command(CLI::App& sim) {
     std::string json, corners = "rendered", ratio = "unity", update = "broyden", zoom_k = "image_size";
     double vertical_offset_m = 0.02;
     int threads = 0;
-    std::string results_md = "docs/results.md";
-    bool no_results = false;
+    ResultsDocOption results;
     bool robustness = false;
     // Error-source knobs (studies of what limits the accuracy; defaults = the paper's setting).
     std::optional<double> arm_repeatability_m, plate_thickness_m, image_noise_grey, pan_tilt_sigma_rad,
         analytic_noise_px;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--trials", o->trials, "trials per setting")->check(CLI::Range(1, 100000));
-  cmd->add_option("--seed", o->seed, "seed (trial i seeded from (seed, i))");
-  cmd->add_option("--focal-mm", o->focal, "final focal lengths, mm (comma separated)")->delimiter(',');
-  cmd->add_option("--mode", o->mode, "static|fixating|both")->check(CLI::IsMember({"static", "fixating", "both"}));
-  cmd->add_option("--baseline-m", o->baseline_m, "stereo baseline (m)")->check(CLI::PositiveNumber);
-  cmd->add_option("--depth-m", o->depth_m, "farthest target depth from the baseline (m)")->check(CLI::PositiveNumber);
-  cmd->add_option("--json", o->json, "write JSON here (default stdout)");
-  cmd->add_option("--corners", o->corners, "rendered|analytic")->check(CLI::IsMember({"rendered", "analytic"}));
-  cmd->add_option("--ratio", o->ratio, "rsd ratio: unity|common_fit|per_point")
-      ->check(CLI::IsMember({"unity", "common_fit", "per_point"}));
-  cmd->add_option("--update", o->update, "map update: broyden|rls|none")->check(CLI::IsMember({"broyden", "rls", "none"}));
-  cmd->add_option("--zoom-k", o->zoom_k, "zoom factor source: image_size|lens_model")
-      ->check(CLI::IsMember({"image_size", "lens_model"}));
-  cmd->add_option("--vertical-offset-m", o->vertical_offset_m, "approach offset above the target (m)")
+  cmd->add_option("--trials", o->trials, "trials per setting")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", o->seed, "seed (trial i seeded from (seed, i))")->capture_default_str();
+  cmd->add_option("--focal-mm", o->focal, "final focal lengths, mm (comma separated)")
+      ->capture_default_str()
+      ->delimiter(',');
+  cmd->add_option("--mode", o->mode, "static|fixating|both")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"static", "fixating", "both"}));
+  cmd->add_option("--baseline-m", o->baseline_m, "stereo baseline (m)")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)");
-  cmd->add_option("--results-doc,--results-md", o->results_md, "results document to update");
-  cmd->add_flag("--no-results,--no-results-md", o->no_results, "do not update the results document");
+  cmd->add_option("--depth-m", o->depth_m, "farthest target depth from the baseline (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--json", o->json, "write JSON here (default stdout)");
+  cmd->add_option("--corners", o->corners, "rendered|analytic")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rendered", "analytic"}));
+  cmd->add_option("--ratio", o->ratio, "rsd ratio: unity|common_fit|per_point")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"unity", "common_fit", "per_point"}));
+  cmd->add_option("--update", o->update, "map update: broyden|rls|none")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"broyden", "rls", "none"}));
+  cmd->add_option("--zoom-k", o->zoom_k, "zoom factor source: image_size|lens_model")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"image_size", "lens_model"}));
+  cmd->add_option("--vertical-offset-m", o->vertical_offset_m,
+                  "approach offset above the target (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
+  add_results_doc_options(*cmd, o->results, "`sim-handeye` (or `sim-handeye-robustness`)");
   cmd->add_option("--arm-repeatability-m", o->arm_repeatability_m,
                   "arm repeatability, 1σ per axis (m; default 2e-05)")
       ->check(CLI::NonNegativeNumber);
@@ -97,11 +113,12 @@ void add_sim_handeye_command(CLI::App& sim) {
     knob("--image-noise", o->image_noise_grey, c.image_noise_grey);
     knob("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad, c.pan_tilt_sigma_rad);
     knob("--analytic-noise-px", o->analytic_noise_px, c.analytic_noise_px);
+    const auto results_doc = results_doc_target(o->results);
     if (o->robustness) {
       const experiments::RobustnessResult rr =
           experiments::run_robustness_experiment(c, experiments::default_perturbations());
       emit_json(experiments::to_json(rr), o->json);
-      if (!o->no_results) {
+      if (results_doc) {
         std::string cmdline = "stereoguide sim handeye --robustness --trials ";
         cmdline += std::to_string(c.trials);
         cmdline += " --seed ";
@@ -113,7 +130,7 @@ void add_sim_handeye_command(CLI::App& sim) {
         cmdline += " --corners ";
         cmdline += o->corners;
         cmdline += knobs.str();
-        update_results_section(o->results_md, "sim-handeye-robustness", experiments::to_markdown(rr, cmdline));
+        update_results_section(*results_doc, "sim-handeye-robustness", experiments::to_markdown(rr, cmdline));
       }
       return;
     }
@@ -122,14 +139,14 @@ void add_sim_handeye_command(CLI::App& sim) {
     const experiments::HandeyeExperimentResult r = experiments::run_handeye_experiment(c);
     bar.finish();
     emit_json(experiments::to_json(r), o->json);
-    if (!o->no_results) {
+    if (results_doc) {
       std::ostringstream cmdline;
       cmdline << "stereoguide sim handeye --trials " << c.trials << " --seed " << c.seed << " --focal-mm ";
       for (std::size_t i = 0; i < c.focal_mm.size(); ++i) cmdline << (i ? "," : "") << c.focal_mm[i];
       cmdline << " --mode " << o->mode << " --baseline-m " << c.baseline_m << " --depth-m " << c.depth_m
               << " --corners " << o->corners << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k "
               << o->zoom_k << knobs.str();
-      update_results_section(o->results_md, "sim-handeye", experiments::to_markdown(r, cmdline.str()));
+      update_results_section(*results_doc, "sim-handeye", experiments::to_markdown(r, cmdline.str()));
     }
   });
 }
