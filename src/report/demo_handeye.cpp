@@ -73,7 +73,37 @@ StageOutput run_handeye_stage(const StageContext& context) {
     panel.chart = Chart{grouped_bar_chart(title, "focal length", "error (mm)", bars, limits)};
     panels.push_back(std::move(panel));
   }
-  // The table sits beside the first chart; the second chart follows with the commands.
+  // What limits the error: per axis, the spread of the error, of its side-face part (the plates'
+  // 1 mm edges: each camera sees the opposite side face, fixed in mm) and of the rest, which is
+  // what a longer focal length can shrink.
+  {
+    std::vector<XYPoint> points;
+    Table limits;
+    limits.header = {"focal", "axis", "std mm", "side faces mm", "rest mm"};
+    for (const auto& s : result.settings) {
+      if (s.mode != config.modes.front()) continue;
+      for (int a = 0; a < 3; ++a) {
+        const std::string axis = std::string(1, "XYZ"[a]);
+        if (a != 1) {  // Y: its side-face part is ~0.03 mm, the chart would only repeat the table
+          points.push_back({axis + " error", s.focal_mm, s.axes[static_cast<std::size_t>(a)].std_mm});
+          points.push_back({axis + " side-face part", s.focal_mm, s.side_face_std_mm[a]});
+          points.push_back({axis + " rest", s.focal_mm, s.without_side_face_std_mm[a]});
+        }
+        limits.rows.push_back({focal_label(s.focal_mm), axis, fixed(s.axes[static_cast<std::size_t>(a)].std_mm, 3),
+                               fixed(s.side_face_std_mm[a], 3), fixed(s.without_side_face_std_mm[a], 3)});
+      }
+    }
+    Panel panel;
+    panel.title = std::string("What limits the error (") + experiments::to_string(config.modes.front()) + " cameras)";
+    panel.text =
+        "Spread of the final error per axis, split into the part the plates' side faces cause (each camera sees the "
+        "opposite 1 mm edge, so a silhouette corner is not the same 3-D point in both images: fixed in mm) and the "
+        "rest (image noise, sampling, the map), which shrinks with focal length.";
+    panel.chart = Chart{xy_chart("Error spread against focal length", {"focal length (mm)", "std (mm)"}, points, true)};
+    panel.table = limits;
+    panels.push_back(std::move(panel));
+  }
+  // The table sits beside the first chart; the last panel carries the commands.
   panels.front().table = table;
   std::string command = "stereoguide sim handeye --trials ";
   command += std::to_string(config.trials);
