@@ -24,8 +24,7 @@ struct SimGraspOptions {
   int threads = 0;
   double max_time_s = 8.0;
   std::string json_path;
-  std::string results_path = "docs/results.md";
-  bool no_results = false;
+  ResultsDocOption results;
 };
 
 void run(const SimGraspOptions& o, const std::string& command_line) {
@@ -47,13 +46,14 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
   if (!perc) throw Error("unknown perception '" + o.perception + "' (rendered, synthetic)", "--perception");
   cfg.perception = *perc;
 
+  const auto results_doc = results_doc_target(o.results);
   const experiments::GraspExperimentResult result = experiments::run_grasp_experiment(cfg);
   std::cerr << "sim grasp: " << result.trials.size() << " runs in " << result.seconds << " s on " << result.threads_used
             << " threads\n";
   emit_json(experiments::to_json(result), o.json_path);
 
-  if (!o.no_results) {
-    const std::filesystem::path md_path(o.results_path);
+  if (results_doc) {
+    const std::filesystem::path& md_path = *results_doc;
     const std::filesystem::path fig_dir = md_path.parent_path() / "results";
     std::filesystem::create_directories(fig_dir);
     const std::string tag = experiments::to_string(cfg.perception);
@@ -104,9 +104,7 @@ void add_sim_grasp_command(CLI::App& sim) {
   cmd->add_option("--max-time-s", o->max_time_s, "give up a trial after this long")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
-  cmd->add_option("--results-doc", o->results_path, "markdown file whose `sim grasp (<perception>)` section is replaced")
-      ->capture_default_str();
-  cmd->add_flag("--no-results", o->no_results, "do not touch the results markdown");
+  add_results_doc_options(*cmd, o->results, "`sim grasp (<perception>)`");
   cmd->callback([o] {
     std::ostringstream line;
     line << "stereoguide sim grasp --trials " << o->trials << " --seed " << o->seed;
