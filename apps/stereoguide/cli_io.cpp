@@ -12,11 +12,13 @@ void not_yet_available(const std::string& command, int issue) {
 }
 
 void add_results_doc_options(CLI::App& cmd, ResultsDocOption& option, const std::string& what) {
-  option.given = cmd.add_option("--results-doc,--results,--results-md", option.path,
-                                "markdown file whose " + what +
-                                    " section is replaced (default: docs/results.md, when the current directory "
-                                    "has one)");
-  cmd.add_flag("--no-results,--no-results-md", option.disabled, "do not touch the results markdown");
+  option.given = cmd.add_option(
+      "--results-doc,--results,--results-md", option.path,
+      "markdown file whose " + what +
+          " section is replaced (default: docs/results.md, when the current directory "
+          "has one)");
+  cmd.add_flag("--no-results,--no-results-md", option.disabled,
+               "do not touch the results markdown");
 }
 
 std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& option) {
@@ -24,12 +26,18 @@ std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& 
   if (option.disabled) return std::nullopt;
   const fs::path path(option.path);
   if (option.given && option.given->count() > 0) {
+    if (path.empty() || fs::is_directory(path))
+      throw Error("the results document must be a markdown file, not '" + option.path + "'",
+                  "--results-doc");
     const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    if (!fs::is_directory(dir)) throw Error("the directory of the results document does not exist: " + dir.string(), "--results-doc");
+    if (!fs::is_directory(dir))
+      throw Error("the directory of the results document does not exist: " + dir.string(),
+                  "--results-doc");
     return path;
   }
   if (fs::is_regular_file(path)) return path;
-  std::cerr << "note: no " << path.string() << " here, so no results section is written (--results-doc FILE to choose one)\n";
+  std::cerr << "note: no " << path.string()
+            << " here, so no results section is written (--results-doc FILE to choose one)\n";
   return std::nullopt;
 }
 

@@ -68,8 +68,9 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   valid.copyTo(res.valid(out_r));
 
   // Photometric normalisation: right' = a·right + b per channel. b from the medians; a, the
-  // gain, as the median of (left − median_l) / (right − median_r) over the pixels that differ from
-  // the median by at least kMinSpread levels. A ratio of spreads (MADs) would be robust to the
+  // gain, as the median of (left − median_l) / (right − median_r) over the pixels whose left and
+  // right values both differ from their medians by at least kMinSpread levels, on the same side
+  // (symmetric in the two images, so noise pushing one value over the cut biases neither way). A ratio of spreads (MADs) would be robust to the
   // off-plane part too, but not to a region mostly of uniform paint, whose MAD is the noise: a
   // solid mat filling the region then gave the floor texture around it a gain off by ±20 %, and
   // the texture looked off the plane. All from 256-bin histograms and one ratio histogram (O(N)).
@@ -125,7 +126,7 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
       if (!m[x]) continue;
       for (int ch = 0; ch < 3; ++ch) {
         const int dr = pr[3 * x + ch] - med_r[ch], dl = pl[3 * x + ch] - med_l[ch];
-        if (std::abs(dr) < kMinSpread || (dl > 0) != (dr > 0) || dl == 0) continue;
+        if (std::min(std::abs(dl), std::abs(dr)) < kMinSpread || (dl > 0) != (dr > 0)) continue;
         const float lg = log2_of[static_cast<std::size_t>(std::abs(dl))] - log2_of[static_cast<std::size_t>(std::abs(dr))];
         ++h_ratio[ch][std::clamp(static_cast<int>((lg + 1.0f) * (kRatioBins / 2)), 0, kRatioBins - 1)];
         ++n_ratio[ch];
@@ -135,7 +136,7 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   std::array<float, 3> gain{1, 1, 1}, bias{0, 0, 0};
   for (int ch = 0; ch < 3; ++ch) {
     // Too few spread pixels (a region of one flat colour): equal gains, the medians' offset only.
-    const double a = n_ratio[ch] >= 50
+    const double a = n_ratio[ch] >= std::max(50L, n_valid / 50)
                          ? std::exp2((histogram_median(h_ratio[ch], n_ratio[ch]) + 0.5) / (kRatioBins / 2) - 1.0)
                          : 1.0;
     gain[ch] = static_cast<float>(a);

@@ -242,7 +242,6 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   paint_blob(*fine, blob_mask, search.tl() - roi.tl());
 
   // 2. Off the floor plane (METHODS A3): a flat patch of the colour painted on the floor is no stair.
-  bool off_plane_unconfirmed = false;
   if (options.require_off_plane) {
     t0 = Clock::now();
     obstacles::OffPlaneOptions oo;
@@ -269,11 +268,7 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const double frac =
         static_cast<double>(cv::countNonZero(off.mask & near_blob)) / std::max(1, cv::countNonZero(blob_sub));
     obs.timing.off_plane_ms = ms_since(t0);
-    // Below the threshold the difference image is not proof either way: a far stair seen with a
-    // short baseline shows its outline displaced by only ~1 px, mostly along near-horizontal
-    // edges where horizontal parallax leaves no trace. Its riser top is then checked by stereo
-    // matching (after step 6) instead of rejected here.
-    off_plane_unconfirmed = frac < options.min_off_plane_fraction;
+    if (frac < options.min_off_plane_fraction) return not_found("the colour region lies on the floor plane");
   }
 
   // 3. Colour-contrast image: projection on the chroma of (stair colour − surroundings colour).
@@ -430,15 +425,16 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   }
   // The riser top: the nearest family line above the baseline with the colour on both sides.
   std::optional<features::RefinedLine> top;
-  double top_gap = 1e300;
+  double top_gap_px = 1e300;
   const Eigen::Vector2d down = B.normal.y() > 0 ? B.normal : Eigen::Vector2d(-B.normal);
   // Candidates: every Hough line near-parallel to the baseline itself, not the baseline's greedy
   // family: families are seeded by their strongest line, so the edges of a stair seen at 30° yaw,
   // which converge by 4–5° in the image, can be split and leave the baseline alone in its own.
-  const double base_theta = lines[base->line].theta_rad;
+  const double base_theta_rad = lines[base->line].theta_rad;
   const double family_tol_rad = options.family_angle_tol_deg / kRadToDeg;
   for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
-    if (k == base->line || features::line_angle_difference_rad(lines[k].theta_rad, base_theta) > family_tol_rad) continue;
+    if (k == base->line || features::line_angle_difference_rad(lines[k].theta_rad, base_theta_rad) > family_tol_rad)
+      continue;
     if (!refined_line(k)) continue;
     const auto& L = *refined[k];
     obs.family_lines_px.push_back(segment_px(rig.left, L));
@@ -447,8 +443,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const double a = mask_fraction_along(blob_mask, roi, rig.left, L, options.side_probe_px);
     const double b = mask_fraction_along(blob_mask, roi, rig.left, L, -options.side_probe_px);
     if (a < 0.7 || b < 0.7) continue;
-    if (gap < top_gap) {
-      top_gap = gap;
+    if (gap < top_gap_px) {
+      top_gap_px = gap;
       top = L;
     }
   }
@@ -475,32 +471,35 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   if (top) fc.step_height_m = height_on_riser(rig, fc.endpoints_left_m[0], fc.endpoints_left_m[1], *top);
   // 1σ by first-order propagation of the line-fit uncertainty (offset, angle) — numerical. The
   // step height depends on both lines: the baseline places the riser plane, the top line cuts it.
+  auto shifted = [](features::RefinedLine L, double d_offset, double d_angle) {
+    L.centroid += d_offset * L.normal;
+    const Eigen::Rotation2Dd rot(d_angle);
+    L.normal = rot * L.normal;
+    L.direction = rot * L.direction;
+    L.offset_px = L.normal.dot(L.centroid);
+    return L;
+  };
+  // The riser top moved by its 1σ in offset (fit plus systematic part) and in angle.
+  std::vector<features::RefinedLine> top_perturbed;
+  if (top)
+    top_perturbed = {shifted(*top, std::hypot(top->sigma_offset_px, options.riser_top_systematic_px), 0),
+                     shifted(*top, 0, top->sigma_angle_rad)};
   {
-    auto shifted = [](features::RefinedLine L, double d_offset, double d_angle) {
-      L.centroid += d_offset * L.normal;
-      const Eigen::Rotation2Dd rot(d_angle);
-      L.normal = rot * L.normal;
-      L.direction = rot * L.direction;
-      L.offset_px = L.normal.dot(L.centroid);
-      return L;
-    };
     struct Shifted {
       FloorLineMeasure floor;
       std::optional<double> height_m;
     };
-    auto measure = [&](const features::RefinedLine& base, const std::optional<features::RefinedLine>& riser_top) {
-      const auto pa = floor_point_ideal(rig, base.point_at(B.t_min)), pb = floor_point_ideal(rig, base.point_at(B.t_max));
-      if (!pa || !pb) return Shifted{fm, fc.step_height_m};
-      return Shifted{measure_floor_line(*rig.ground, *pa, *pb),
-                     riser_top ? height_on_riser(rig, *pa, *pb, *riser_top) : std::nullopt};
+    std::vector<Shifted> perturbed;  // a perturbation whose rays miss the floor adds nothing
+    auto measure = [&](const features::RefinedLine& base_line, const std::optional<features::RefinedLine>& riser_top) {
+      const auto pa = floor_point_ideal(rig, base_line.point_at(B.t_min));
+      const auto pb = floor_point_ideal(rig, base_line.point_at(B.t_max));
+      if (pa && pb)
+        perturbed.push_back({measure_floor_line(*rig.ground, *pa, *pb),
+                             riser_top ? height_on_riser(rig, *pa, *pb, *riser_top) : std::nullopt});
     };
-    std::vector<Shifted> perturbed{measure(shifted(B, B.sigma_offset_px, 0), top),
-                                   measure(shifted(B, 0, B.sigma_angle_rad), top)};
-    if (top) {
-      perturbed.push_back(
-          measure(B, shifted(*top, std::hypot(top->sigma_offset_px, options.riser_top_systematic_px), 0)));
-      perturbed.push_back(measure(B, shifted(*top, 0, top->sigma_angle_rad)));
-    }
+    measure(shifted(B, B.sigma_offset_px, 0), top);
+    measure(shifted(B, 0, B.sigma_angle_rad), top);
+    for (const auto& T : top_perturbed) measure(B, T);
     double vd = 0, vy = 0, vh = 0;
     for (const auto& m : perturbed) {
       vd += std::pow(m.floor.distance_m - fm.distance_m, 2);
@@ -598,23 +597,6 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     obs.endpoints_right_px[e] = m->q_right_px;
     tri[e] = m->point;
   }
-  if (off_plane_unconfirmed) {
-    // Step 2 left it open: the riser top's end points, matched and triangulated, must stand above
-    // the floor by at least half the step height the floor constraint measured (a pattern painted
-    // on a flat patch triangulates onto the floor).
-    const double z_hint = 0.5 * (fc.endpoints_left_m[0].z() + fc.endpoints_left_m[1].z());
-    bool raised = false;
-    for (const Eigen::Vector2d& qi : {top->start(), top->end()}) {
-      const Eigen::Vector2d q = to_distorted(rig.left, qi);
-      if (!rig.left.contains(q, options.border_margin_px)) continue;
-      if (const auto m = match(q, z_hint))
-        raised = raised || rig.ground->signed_distance_m(m->point.p_left) > 0.5 * *fc.step_height_m;
-    }
-    if (!raised) {
-      grey.clear_used();
-      return not_found("the colour region lies on the floor plane");
-    }
-  }
   grey.clear_used();
   obs.timing.matching_ms = ms_since(t0);
   if (tri[0] && tri[1] && std::abs(rig.ground->signed_distance_m(tri[0]->p_left)) < options.max_baseline_height_m &&
@@ -641,6 +623,13 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       if (te.step_height_m)
         if (const auto h2 = height_on_riser(rig, pts2[0], pts2[1], *top)) vh += std::pow(*h2 - *te.step_height_m, 2);
     }
+    // The height also cuts the riser plane with the riser top, whose error the floor constraint
+    // shares (the fusion below treats the two as independent; the floor constraint's far smaller
+    // σ dominates it, so the shared part is counted about once).
+    if (te.step_height_m)
+      for (const auto& T : top_perturbed)
+        if (const auto h2 = height_on_riser(rig, te.endpoints_left_m[0], te.endpoints_left_m[1], T))
+          vh += std::pow(*h2 - *te.step_height_m, 2);
     obs.triangulation_sigma.distance_m = std::sqrt(vd);
     obs.triangulation_sigma.yaw_deg = std::sqrt(vy);
     if (te.step_height_m) obs.triangulation_sigma.step_height_m = std::sqrt(vh);

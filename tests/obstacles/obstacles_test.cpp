@@ -3,6 +3,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "stereoguide/geometry/plane_homography.hpp"
 #include "stereoguide/obstacles/floor_plane_fit.hpp"
@@ -109,4 +110,43 @@ TEST(OffPlane, RegionSizedResultEqualsTheFullSizeOne) {
   EXPECT_GT(cv::countNonZero(crop.mask), 100);
   EXPECT_TRUE(crop.regions.empty());
   EXPECT_FALSE(full.regions.empty());
+}
+
+// The photometric normalisation on a region mostly of one flat colour (a mat on the floor filling
+// it), with the right camera 15 % brighter: the gain comes from the textured pixels, so neither
+// mat nor floor looks off the plane. (A ratio of MADs took the gain from the mat's noise and made
+// the floor texture around it look off-plane.)
+TEST(OffPlane, FlatMatFillingTheRegionWithUnequalExposures) {
+  auto scene = sg::sim::default_stair_scene(2.0, 0.0, 3);
+  scene.stairs.clear();
+  scene.spheres.clear();
+  sg::sim::Box mat;
+  mat.T_world_box = Eigen::Translation3d(2.2, 0.0, 0.001) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
+  mat.size_m = {0.6, 0.8, 0.002};
+  mat.material.albedo_rgb = {0.15, 0.65, 0.2};
+  mat.material.texture = sg::sim::Texture::solid;
+  scene.boxes.push_back(mat);
+  for (int i : {2, 3}) {  // the two long lenses: the mat fills most of the region
+    const auto head = sg::testing::random_head_for_lens(600 + i, i);
+    const auto img = sg::testing::render(scene, head, 700 + i);
+    cv::Mat brighter;
+    img.right.convertTo(brighter, -1, 1.15, -6.0);
+    // The region: the mat's image plus a 10 px margin.
+    std::vector<cv::Point2f> corners;
+    for (double x : {-0.3, 0.3})
+      for (double y : {-0.4, 0.4}) {
+        const Eigen::Vector3d p_world = mat.T_world_box * Eigen::Vector3d(x, y, 0.001);
+        const auto q = head.rig.left.project_if_in_front(head.T_world_left.inverse() * p_world);
+        ASSERT_TRUE(q);
+        corners.emplace_back(static_cast<float>(q->x()), static_cast<float>(q->y()));
+      }
+    const cv::Rect box = cv::boundingRect(corners);
+    sg::obstacles::OffPlaneOptions o;
+    o.region = cv::Rect(box.x - 10, box.y - 10, box.width + 20, box.height + 20) & cv::Rect(0, 0, 640, 480);
+    o.find_regions = false;
+    o.full_size_outputs = false;
+    const auto res = sg::obstacles::segment_off_plane(head.rig, img.left, brighter, o);
+    const double frac = static_cast<double>(cv::countNonZero(res.mask)) / static_cast<double>(res.mask.total());
+    EXPECT_LT(frac, 0.005) << "head " << i;
+  }
 }

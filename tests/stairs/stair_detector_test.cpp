@@ -333,8 +333,8 @@ TEST(StairDetector, FloorLineMeasureMatchesDefinition) {
 // Two stairs the detector once missed, from scenes with random rigs and poses outside this file's
 // generator (tests/data/stairs/*.yaml): at 2.8 m turned 30°, its edges converge by ~4° and greedy
 // line families split the baseline from its riser tops; at 3 m with a 7.3 cm baseline, its
-// outline moves ~1 px against the floor homography, so the difference image alone cannot tell it
-// from paint, and the riser top's triangulated height decides.
+// outline moves ~1 px against the floor homography, and the difference image, its photometric gain
+// then estimated from the spread of a region mostly of flat paint, missed it.
 TEST(StairDetector, FarStairsThatOnceFailed) {
   const std::filesystem::path dir = std::filesystem::path(SG_TEST_DATA_DIR) / "stairs";
   for (const char* name : {"far_steep_yaw.yaml", "far_short_baseline.yaml"}) {
@@ -349,13 +349,11 @@ TEST(StairDetector, FarStairsThatOnceFailed) {
   }
 }
 
-// The stereo check that replaces the difference image when its evidence is weak must still reject
-// paint: a green mat with a darker green stripe across it, flat on the floor, has a "riser top"
-// with the colour on both sides, but it triangulates onto the floor.
+// Paint is no stair: a green mat with a darker green stripe across it, flat on the floor, has a
+// "riser top" with the colour on both sides, so only the floor-plane check can reject it — at
+// 2.2 m with each lens, and at 3.4 m seen with a 6 cm baseline. (Before the photometric gain came
+// from pixel ratios, the flat mat filling the region made the floor around it look off-plane.)
 TEST(StairDetector, StripedMatOnTheFloorIsNoStair) {
-  auto s = sg::sim::default_stair_scene(2.0, 0.0, 3);
-  s.stairs.clear();
-  s.spheres.clear();
   auto flat_box = [](double x, double size_x, double z, Eigen::Vector3d rgb) {
     sg::sim::Box b;
     b.T_world_box = Eigen::Translation3d(x, 0.0, z / 2) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
@@ -364,13 +362,19 @@ TEST(StairDetector, StripedMatOnTheFloorIsNoStair) {
     b.material.texture = sg::sim::Texture::solid;
     return b;
   };
-  s.boxes.push_back(flat_box(2.2, 0.6, 0.002, {0.15, 0.65, 0.2}));
-  s.boxes.push_back(flat_box(2.1, 0.08, 0.003, {0.08, 0.35, 0.1}));  // the stripe, 8 cm wide
-  for (int i = 0; i < 4; ++i) {
-    const auto head = sg::testing::random_head_for_lens(600 + i, i);
+  for (int i = 0; i < 6; ++i) {
+    const double x = i < 4 ? 2.2 : 3.4;
+    auto s = sg::sim::default_stair_scene(2.0, 0.0, 3);
+    s.stairs.clear();
+    s.spheres.clear();
+    s.boxes.push_back(flat_box(x, 0.6, 0.002, {0.15, 0.65, 0.2}));
+    s.boxes.push_back(flat_box(x - 0.1, 0.08, 0.003, {0.08, 0.35, 0.1}));  // the stripe, 8 cm wide
+    auto head = sg::testing::random_head_for_lens(600 + i, i);
+    if (i >= 4) head.rig.T_right_left.translation() *= 0.06 / head.rig.T_right_left.translation().norm();
     const auto img = sg::testing::render(s, head, 700 + i);
     const auto o = sg::stairs::detect_stairs(head.rig, img.left, img.right);
-    std::printf("striped mat %d: found %d (%s)\n", i, o.found, o.reason.c_str());
+    std::printf("striped mat %d at %.1f m: found %d (%s)\n", i, x, o.found, o.reason.c_str());
     EXPECT_FALSE(o.found) << "head " << i;
+    EXPECT_EQ(o.reason, "the colour region lies on the floor plane") << "head " << i;
   }
 }

@@ -1,13 +1,15 @@
 #pragma once
 // Stair detection and measurement (METHODS A3–A5, paper A §III.C–F). Pipeline:
 //  1. colour candidates (HSV range, green by default) in the left image; the largest blob;
-//  2. optionally required to be off the floor plane (METHODS A3 warp difference inside the blob);
+//  2. optionally required to be off the floor plane (METHODS A3 warp difference around the blob);
 //  3. Gaussian + Canny on the colour-contrast image of the blob's region (the stair's chroma
 //     direction, so grey floor texture is suppressed while riser/tread shading remains), sub-pixel
 //     edge points, undistorted to the left camera's ideal pixels (only these points are undistorted);
-//  4. standard Hough with the enhanced peak detector (METHODS A4), families of near-parallel lines;
-//  5. baseline = the longest family line with the stair colour just above and none just below
-//     (where the first riser meets the floor); every used line is refitted by TLS (sub-pixel);
+//  4. standard Hough with the enhanced peak detector (METHODS A4);
+//  5. baseline = the longest near-horizontal line with the stair colour just above and none just
+//     below (where the first riser meets the floor); its riser top = the nearest line above it
+//     within family_angle_tol_deg of its angle with the colour on both sides; every used line is
+//     refitted by TLS (sub-pixel);
 //  6. baseline end points = ends of its contiguous edge support; matched in the right image by ROI
 //     SAD along the epipolar curve (sub-pixel parabola) and triangulated;
 //  7. distance and yaw from the floor constraint (rays of the refined baseline ∩ ground plane) and
@@ -48,9 +50,10 @@ struct StairOptions {
   // 1σ of the riser top's sub-pixel position that does not average out along the line as the
   // fit's rms/√N does: that edge is riser against tread, two shades of the stair's colour, which
   // the colour projection (scaled for stair against floor) renders with low, shading-dependent
-  // contrast. Added in quadrature to its offset in the step-height uncertainty. Measured on 50
-  // rendered stairs at 1–3.6 m: height errors of 0.1–0.5 mm, biased low, where rms/√N alone gave
-  // normalised errors of rms 3.2 (the baseline's, stair against floor, were 1.1).
+  // contrast. Added in quadrature to its offset in the step-height uncertainty. On 50 rendered
+  // stairs at 1–3.6 m the height errors were 0.1–0.5 mm, biased low, and error/σ had an RMS of 3.2
+  // with the baseline's terms but without this one (1.05 with it; the baseline, stair against
+  // floor, needs none: distance error/σ RMS 1.1).
   double riser_top_systematic_px = 0.02;
   double family_angle_tol_deg = 4.0;
   double side_probe_px = 4.0;        // colour probed this far on either side of a candidate line
@@ -99,7 +102,7 @@ struct StairObservation {
   StairUncertainty floor_constraint_sigma, triangulation_sigma;
   // Image evidence, distorted left pixels.
   cv::Rect candidate_px;
-  std::vector<LineSegmentPx> family_lines_px;
+  std::vector<LineSegmentPx> family_lines_px;  // lines near-parallel to the baseline (riser-top candidates)
   std::optional<LineSegmentPx> baseline_px;
   std::optional<LineSegmentPx> riser_top_px;
   std::array<std::optional<Eigen::Vector2d>, 2> endpoints_right_px;

@@ -1,7 +1,8 @@
 %YAML:1.0
 ---
 # A stair 3 m away seen with a 7.3 cm baseline: its outline moves ~1 px against the floor
-# homography, too little for the difference image alone (stair_detector_test.cpp, FarStairsThatOnceFailed).
+# homography; the difference image missed it while its gain came from a spread dominated by the
+# flat paint (stair_detector_test.cpp, FarStairsThatOnceFailed).
 # Render: stereoguide sim render --scene tests/data/stairs/far_short_baseline.yaml --out out/
 rig:
   image_width: 640
