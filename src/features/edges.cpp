@@ -38,6 +38,20 @@ double bilinear(const cv::Mat& m, double x, double y) {
   return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x1]);
 }
 
+// The edge point at integer pixel (u, v) with unit gradient (nx, ny), moved along the gradient to
+// the peak of the parabola through |∇I| at −1, 0, +1 (mm, m0, mp):
+// δ = (m₋ − m₊) / (2 (m₋ − 2 m₀ + m₊)), clamped to half a pixel.
+EdgePoint parabola_peak_point(double u, double v, double nx, double ny, double mm, double m0, double mp) {
+  const double denom = mm - 2 * m0 + mp;
+  double delta = 0;
+  if (denom < -1e-12) delta = std::clamp(0.5 * (mm - mp) / denom, -0.5, 0.5);
+  EdgePoint p;
+  p.q_px = {u + delta * nx, v + delta * ny};
+  p.gradient_dir = {nx, ny};
+  p.gradient_mag = m0;
+  return p;
+}
+
 }  // namespace
 
 cv::Mat canny_edges_in_region(const cv::Mat& gray, const cv::Rect& region, const EdgeOptions& options) {
@@ -70,17 +84,8 @@ std::vector<EdgePoint> points_from_gradients(const cv::Mat& edges, const cv::Rec
       const double g = std::hypot(dx, dy);
       if (g <= 1e-9) continue;
       const double nx = dx / g, ny = dy / g;
-      // Parabola through |∇I| at −1, 0, +1 along the gradient: peak offset
-      // δ = (m₋ − m₊) / (2 (m₋ − 2 m₀ + m₊)).
-      const double mm = bilinear(mag, x - nx, y - ny), m0 = mag.at<float>(y, x), mp = bilinear(mag, x + nx, y + ny);
-      const double denom = mm - 2 * m0 + mp;
-      double delta = 0;
-      if (denom < -1e-12) delta = std::clamp(0.5 * (mm - mp) / denom, -0.5, 0.5);
-      EdgePoint p;
-      p.q_px = {u + delta * nx, v + delta * ny};
-      p.gradient_dir = {nx, ny};
-      p.gradient_mag = m0;
-      points.push_back(p);
+      points.push_back(parabola_peak_point(u, v, nx, ny, bilinear(mag, x - nx, y - ny), mag.at<float>(y, x),
+                                           bilinear(mag, x + nx, y + ny)));
     }
   }
   return points;
@@ -121,15 +126,8 @@ std::vector<EdgePoint> points_from_integer_gradients(const cv::Mat& edges, const
       const double g = std::hypot(gxv, gyv);
       if (g <= 1e-9) continue;
       const double nx = gxv / g, ny = gyv / g;
-      const double mm = mag_bilinear(x - nx, y - ny), m0 = mag_at(x, y), mp = mag_bilinear(x + nx, y + ny);
-      const double denom = mm - 2 * m0 + mp;
-      double delta = 0;
-      if (denom < -1e-12) delta = std::clamp(0.5 * (mm - mp) / denom, -0.5, 0.5);
-      EdgePoint p;
-      p.q_px = {u + delta * nx, v + delta * ny};
-      p.gradient_dir = {nx, ny};
-      p.gradient_mag = m0;
-      points.push_back(p);
+      points.push_back(
+          parabola_peak_point(u, v, nx, ny, mag_bilinear(x - nx, y - ny), mag_at(x, y), mag_bilinear(x + nx, y + ny)));
     }
   }
   return points;

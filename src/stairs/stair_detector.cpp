@@ -156,6 +156,17 @@ LineSegmentPx segment_px(const BrownCamera& cam, const features::RefinedLine& l)
   return {to_distorted(cam, l.start()), to_distorted(cam, l.end())};
 }
 
+// The same line with its normal, direction and extent turned around.
+features::RefinedLine reversed(features::RefinedLine L) {
+  L.normal = -L.normal;
+  L.offset_px = -L.offset_px;
+  L.direction = -L.direction;
+  std::swap(L.t_min, L.t_max);
+  L.t_min = -L.t_min;
+  L.t_max = -L.t_max;
+  return L;
+}
+
 }  // namespace
 
 FloorLineMeasure measure_floor_line(const GroundPlane& ground, const Eigen::Vector3d& a_left, const Eigen::Vector3d& b_left) {
@@ -398,15 +409,7 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     if (!refined_line(k)) continue;
     const auto& L = *refined[k];
     // Orient the normal downward in the image (toward larger v: the floor side below the baseline).
-    features::RefinedLine Lo = L;
-    if (Lo.normal.y() < 0) {
-      Lo.normal = -Lo.normal;
-      Lo.offset_px = -Lo.offset_px;
-      Lo.direction = -Lo.direction;
-      std::swap(Lo.t_min, Lo.t_max);
-      Lo.t_min = -Lo.t_min;
-      Lo.t_max = -Lo.t_max;
-    }
+    const features::RefinedLine Lo = L.normal.y() < 0 ? reversed(L) : L;
     if (std::abs(Lo.normal.y()) < 0.5) continue;  // the baseline is not steeper than 60° in the image
     const double above = mask_fraction_along(blob_mask, roi, rig.left, Lo, -options.side_probe_px);
     const double below = mask_fraction_along(blob_mask, roi, rig.left, Lo, options.side_probe_px);
@@ -415,15 +418,9 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   }
   if (!base) return not_found("no stair-coloured region with a straight lower edge on the floor");
   features::RefinedLine B = *refined[base->line];
-  if (B.direction.x() < 0) {  // direction toward increasing u
-    B.direction = -B.direction;
-    B.normal = -B.normal;
-    B.offset_px = -B.offset_px;
-    std::swap(B.t_min, B.t_max);
-    B.t_min = -B.t_min;
-    B.t_max = -B.t_max;
-  }
-  // The riser top: the nearest family line above the baseline with the colour on both sides.
+  if (B.direction.x() < 0) B = reversed(B);  // direction toward increasing u
+  // The riser top: the nearest line above the baseline, near-parallel to it, with the colour on
+  // both sides.
   std::optional<features::RefinedLine> top;
   double top_gap_px = 1e300;
   const Eigen::Vector2d down = B.normal.y() > 0 ? B.normal : Eigen::Vector2d(-B.normal);
