@@ -82,9 +82,9 @@ StageOutput run_grasp_stage(const StageContext& context) {
   intro += std::to_string(config.trials);
   intro += " trials per speed and mode.";
   out.section = {"grasp", "Ball grasp", intro, {success, track}};
-  std::string measured = "success ≥ ";
+  std::string measured = "lowest success up to 0.5 m/s ";
   measured += fixed(worst_upto_half * 100, 0);
-  measured += " % at every speed ≤ 0.5 m/s (prediction on, ";
+  measured += " % (prediction on, ";
   measured += std::to_string(config.trials);
   measured += " trials each)";
   out.summary_rows.push_back({"ball grasp", measured, "≥ 95 % up to 0.5 m/s", verdict(any_upto_half && worst_upto_half >= 0.95)});
