@@ -146,6 +146,8 @@ std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& p
   // 2. Centre: the conic's gradient vanishes, [2A, C; C, 2B] x0 = (D, E).
   Eigen::Matrix2d Q;
   Q << 2 * g(0), g(2), g(2), 2 * g(1);
+  // An ellipse, not a parabola or hyperbola (a short arc can fit those): det Q = 4AB − C² > 0.
+  if (!(Q.determinant() > 1e-12 * Q.squaredNorm())) return std::nullopt;
   const Eigen::Vector2d x0 = Q.fullPivLu().solve(Eigen::Vector2d(g(3), g(4)));
   if (!x0.allFinite()) return std::nullopt;
   // 3. Quadratic part refitted with the centre fixed: A x² + B y² + C xy = 1 about x0; the
@@ -170,6 +172,7 @@ std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& p
   const Eigen::Vector2d lambda = qs.eigenvalues();
   if (!q.allFinite() || !(lambda(0) > 0) || !(lambda(1) > 0)) return std::nullopt;
   const double ax0 = 1.0 / (std::sqrt(lambda(0)) * scale), ax1 = 1.0 / (std::sqrt(lambda(1)) * scale);
+  if (!std::isfinite(ax0) || !std::isfinite(ax1) || std::max(ax0, ax1) > 1e6) return std::nullopt;
   const Eigen::Vector2d e0 = qs.eigenvectors().col(0);
   const Eigen::Vector2d centre = x0 / scale + c;
   return cv::RotatedRect(cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())),

@@ -101,6 +101,7 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
       out.measurement_used = true;
     } else if (++gate_failures_ >= 3) {  // the track itself is wrong: restart from the sensor
       filter_.initialise(z, R);
+      intercept_at_s_.reset();  // planned for the old track
       gate_failures_ = 0;
       out.measurement_used = true;
     }

@@ -60,6 +60,7 @@ std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera,
   Eigen::Matrix2d J_prev = Eigen::Matrix2d::Identity();
   double farthest_s = -1;
   std::size_t farthest = 0;
+  Eigen::Vector2d x_farthest = Eigen::Vector2d::Zero();
   for (std::size_t i = 0; i < px.size(); ++i) {
     const Eigen::Vector2d xy_d = camera.pixel_to_normalized(px[i]);
     if (!xy_d.allFinite()) return std::nullopt;
@@ -73,6 +74,7 @@ std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera,
     } else if (x->squaredNorm() > farthest_s) {
       farthest_s = x->squaredNorm();
       farthest = i;
+      x_farthest = *x;
     }
     have_prev = true;
     x_prev = *x;
@@ -80,7 +82,12 @@ std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera,
     J_prev = J;
     rays.push_back(Eigen::Vector3d(x->x(), x->y(), 1.0).normalized());
   }
-  if (farthest_s >= 0 && !camera.undistort(camera.pixel_to_normalized(px[farthest]))) return std::nullopt;
+  // The warm starts must not have walked onto a root beyond the lens's fold: the farthest of them
+  // is the root undistort itself finds (which checks the radially monotonic region), or none is used.
+  if (farthest_s >= 0) {
+    const auto u = camera.undistort(camera.pixel_to_normalized(px[farthest]));
+    if (!u || (*u - x_farthest).norm() > 1e-9 * (1.0 + x_farthest.norm())) return std::nullopt;
+  }
   return rays;
 }
 

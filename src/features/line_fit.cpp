@@ -85,7 +85,8 @@ std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& point
       // Distances to the line in a vectorisable loop (the same products and sums as
       // n.dot(p) − c, so the same points pass the band test).
       const double nx = n.x(), ny = n.y();
-      const double* p = points.data()->data();
+      static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
+      const double* p = reinterpret_cast<const double*>(points.data());
       for (int k = 0; k < n_points; ++k) dist[static_cast<std::size_t>(k)] = std::abs(nx * p[2 * k] + ny * p[2 * k + 1] - c);
     }
     for (int k = 0; k < n_points; ++k) {

@@ -526,11 +526,11 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   cv::Mat& lg = grey.left;
   cv::Mat& rg = grey.right;
   auto grey_rect = [&grey](const cv::Mat& bgr, cv::Mat& g, double u_lo, double u_hi, double v_lo, double v_hi) {
-    const int pad = 4;
-    const int a = std::clamp(static_cast<int>(std::floor(v_lo)) - pad, 0, bgr.rows);
-    const int b = std::clamp(static_cast<int>(std::ceil(v_hi)) + pad + 1, 0, bgr.rows);
-    const int c = std::clamp(static_cast<int>(std::floor(u_lo)) - pad, 0, bgr.cols);
-    const int d = std::clamp(static_cast<int>(std::ceil(u_hi)) + pad + 1, 0, bgr.cols);
+    // Clamped as doubles first: a projection far outside the image must not overflow the int.
+    const double pad = 4;
+    auto bound = [](double x, int n) { return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(n))); };
+    const int a = bound(std::floor(v_lo) - pad, bgr.rows), b = bound(std::ceil(v_hi) + pad + 1, bgr.rows);
+    const int c = bound(std::floor(u_lo) - pad, bgr.cols), d = bound(std::ceil(u_hi) + pad + 1, bgr.cols);
     if (b > a && d > c) {
       const cv::Rect r(c, a, d - c, b - a);
       cv::Mat dst = g(r);
