@@ -42,6 +42,19 @@ StereoRig humanoid_head_rig() {
   return rig;
 }
 
+StereoRig humanoid_head_rig(double focal_px, double k1_scale_left, double k1_scale_right, double baseline_m) {
+  StereoRig rig = humanoid_head_rig();
+  const double scale = focal_px / rig.left.fx;
+  for (BrownCamera* c : {&rig.left, &rig.right}) {
+    c->fx *= scale;
+    c->fy *= scale;
+  }
+  rig.left.dist[0] *= k1_scale_left;
+  rig.right.dist[0] *= k1_scale_right;
+  rig.T_right_left.translation() *= baseline_m / rig.T_right_left.translation().norm();
+  return rig;
+}
+
 Eigen::Isometry3d humanoid_head_pose(double height_m, double pitch_down_deg) {
   return T_world_camera_from_angles(Eigen::Vector3d(0, 0.5 * kBaseline_m, height_m), 0.0, pitch_down_deg * kDeg);
 }

@@ -512,6 +512,18 @@ void PreparedScene::shade_batch(const Eigen::Vector3d* d, std::size_t count, Eig
   }
   cache.hits.resize(count);
   cache.floor_samples.clear();
+  // Each sample's hit: kept, and shaded now unless it is the floor (shaded in a batch later).
+  auto record = [&](std::size_t i, const NearestHit& h) {
+    cache.hits[i] = h;
+    if (h.index < 0) {
+      rgb[i] = scene_.background_rgb;
+    } else if (h.kind == PrimitiveKind::floor) {
+      cache.floor_samples.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      const Intersection x{h.t, h.kind, h.index, h.n_local, local_point(h.kind, h.index, h.t, d[i])};
+      rgb[i] = shade_hit(x, d[i], &cache);
+    }
+  };
   if (!any_object) {
     // Floor and wall only: nearest() inlined for them (the same arithmetic and comparisons).
     const bool floor_on = scene_.floor.enabled, wall_on = scene_.wall.has_value();
@@ -539,28 +551,12 @@ void PreparedScene::shade_batch(const Eigen::Vector3d* d, std::size_t count, Eig
       }
       h.t = t_best;
       h.n_local = Eigen::Vector3d::UnitZ();
-      cache.hits[i] = h;
-      if (h.index < 0) {
-        rgb[i] = scene_.background_rgb;
-      } else if (h.kind == PrimitiveKind::floor) {
-        cache.floor_samples.push_back(static_cast<std::uint32_t>(i));
-      } else {
-        const Intersection x{h.t, h.kind, h.index, h.n_local, local_point(h.kind, h.index, h.t, d[i])};
-        rgb[i] = shade_hit(x, d[i], &cache);
-      }
+      record(i, h);
     }
   } else {
     for (std::size_t i = 0; i < count; ++i) {
       const NearestHit h = nearest(d[i], 1e30, active);
-      cache.hits[i] = h;
-      if (h.index < 0) {
-        rgb[i] = scene_.background_rgb;
-      } else if (h.kind == PrimitiveKind::floor) {
-        cache.floor_samples.push_back(static_cast<std::uint32_t>(i));
-      } else {
-        const Intersection x{h.t, h.kind, h.index, h.n_local, local_point(h.kind, h.index, h.t, d[i])};
-        rgb[i] = shade_hit(x, d[i], &cache);
-      }
+      record(i, h);
     }
   }
   // Floor hits in a tight loop of their own (the renderer's bulk): the same arithmetic as

@@ -20,15 +20,11 @@ inline HeadSample random_head(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   HeadSample h;
-  h.rig = sim::humanoid_head_rig();
-  const double f = U(500, 750), scale = f / h.rig.left.fx;
-  for (BrownCamera* c : {&h.rig.left, &h.rig.right}) {
-    c->fx *= scale;
-    c->fy *= scale;
-    c->dist[0] *= U(0.5, 2.0);
-  }
+  const double f = U(500, 750);
+  const double k1_scale_left = U(0.5, 2.0);
+  const double k1_scale_right = U(0.5, 2.0);
   const double b = U(0.06, 0.12);
-  h.rig.T_right_left.translation() *= b / h.rig.T_right_left.translation().norm();
+  h.rig = sim::humanoid_head_rig(f, k1_scale_left, k1_scale_right, b);
   h.T_world_left = sim::humanoid_head_pose(U(1.4, 1.7), U(20, 35));
   h.rig.ground = sim::ground_plane_in_camera(h.T_world_left);
   return h;
@@ -43,18 +39,10 @@ inline HeadSample random_head_for_lens(std::uint64_t seed, int lens) {
   std::mt19937_64 rng(seed);
   auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   HeadSample h;
-  h.rig = sim::humanoid_head_rig();
   const int k = ((lens % kLenses) + kLenses) % kLenses;
-  const double f = 500.0 + 250.0 * k / (kLenses - 1), scale = f / h.rig.left.fx;
   const double k1_scale_left[kLenses] = {0.5, 1.0, 1.5, 2.0}, k1_scale_right[kLenses] = {1.6, 0.7, 2.0, 1.1};
-  h.rig.left.fx *= scale;
-  h.rig.left.fy *= scale;
-  h.rig.right.fx *= scale;
-  h.rig.right.fy *= scale;
-  h.rig.left.dist[0] *= k1_scale_left[k];
-  h.rig.right.dist[0] *= k1_scale_right[k];
   const double b = U(0.06, 0.12);
-  h.rig.T_right_left.translation() *= b / h.rig.T_right_left.translation().norm();
+  h.rig = sim::humanoid_head_rig(500.0 + 250.0 * k / (kLenses - 1), k1_scale_left[k], k1_scale_right[k], b);
   h.T_world_left = sim::humanoid_head_pose(U(1.4, 1.7), U(20, 35));
   h.rig.ground = sim::ground_plane_in_camera(h.T_world_left);
   return h;

@@ -16,6 +16,10 @@ namespace stereoguide::sim {
 // the right camera slightly different (f 602/601 px, principal point shifted, 0.3° of toe-in/roll)
 // as a real pair would be. No ground plane (it depends on the pose; see humanoid_head_ground()).
 StereoRig humanoid_head_rig();
+// The same pair with another lens and baseline (random heads over the issues' ranges): both
+// cameras' focal lengths scaled so that the left one is focal_px, each camera's k1 scaled by its
+// factor, the baseline set to baseline_m along the same direction.
+StereoRig humanoid_head_rig(double focal_px, double k1_scale_left, double k1_scale_right, double baseline_m);
 
 // Left camera pose in the world for the head: at (0, baseline/2, height_m) so the rig's midpoint
 // is above the world origin, heading +x, pitched down by pitch_down_deg.
