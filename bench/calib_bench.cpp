@@ -15,7 +15,7 @@ const StereoCornerSet& corners() {
   static const StereoCornerSet set = [] {
     const std::string dir = std::string(SG_TEST_DATA_DIR) + "/opencv-samples/";
     return detect_stereo_corners(expand_image_glob(dir + "left*.jpg", "left"), expand_image_glob(dir + "right*.jpg", "right"),
-                                 BoardSpec{9, 6, 0.025});
+                                 BoardSpec{9, 6, 0.025}, 3, SubpixWindow::fixed);  // OpenCV sample reference
   }();
   return set;
 }

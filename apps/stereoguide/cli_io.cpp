@@ -41,6 +41,19 @@ std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& 
   return std::nullopt;
 }
 
+void require_output_path(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw Error("the output file name is empty", option);
+  if (fs::is_directory(path)) throw Error("is a directory, not a file: " + path, option);
+  const fs::path dir = fs::path(path).parent_path();
+  if (!dir.empty() && !fs::is_directory(dir)) throw Error("output directory does not exist: " + dir.string(), option);
+}
+
+void check_json_target(const std::string& json_path, const std::string& option) {
+  if (json_path.empty() || json_path == "-") return;
+  require_output_path(json_path, option);
+}
+
 void emit_json(const nlohmann::json& value, const std::string& json_path) {
   const std::string text = value.dump(2) + "\n";
   if (json_path.empty() || json_path == "-") {

@@ -1,6 +1,7 @@
 // stereoguide calibrate: chessboard images → rig file + JSON summary (issue 3; library in calib/).
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -34,7 +35,7 @@ nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::stri
   nlohmann::json skipped = nlohmann::json::array();
   for (const auto& s : cal.skipped) skipped.push_back({{"left", s.left_name}, {"right", s.right_name}, {"reason", s.reason}});
   const Eigen::Vector3d t = cal.rig.T_right_left.translation();
-  return {{"method", cal.method == calib::CalibrationMethod::opencv ? "opencv" : "ekf"},
+  nlohmann::json out = {{"method", cal.method == calib::CalibrationMethod::opencv ? "opencv" : "ekf"},
           {"rig", rig_path},
           {"image_width", cal.rig.left.width},
           {"image_height", cal.rig.left.height},
@@ -49,6 +50,11 @@ nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::stri
           {"right", camera_json(cal.right)},
           {"per_view", views},
           {"outlier_views", flagged}};
+  if (cal.method == calib::CalibrationMethod::ekf) {
+    out["ekf_passes"] = cal.ekf_passes;
+    out["ekf_converged"] = cal.ekf_converged;
+  }
+  return out;
 }
 
 std::string fmt(double v, const char* f = "%.6f") {
@@ -115,9 +121,9 @@ std::string comparison_markdown(const calib::StereoCalibration& cv, const calib:
 void add_calibrate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("calibrate", "Calibrate a stereo pair from chessboard images (opencv or the paper's EKF)");
   struct Args {
-    std::string board, left, right, out, method = "opencv", json, results_doc, subpix_window = "fixed";
+    std::string board, left, right, out, method = "opencv", json, results_doc, subpix_window = "adaptive";
     double square_m = 0;
-    int ekf_passes = 12;
+    int ekf_passes = 100;
     bool ekf_tangential = false;
   };
   auto args = std::make_shared<Args>();
@@ -129,10 +135,13 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--method", args->method, "opencv (calibrateCamera + stereoCalibrate) or ekf (the paper's filter)")
       ->capture_default_str();
   cmd->add_option("--subpix-window", args->subpix_window,
-                  "cornerSubPix window: fixed (half-window 11, as OpenCV's stereo_calib) or adaptive (shrunk so it never "
-                  "reaches a neighbouring corner: small or distant boards)")
+                  "cornerSubPix window: adaptive (half-window 11, shrunk so it never reaches a neighbouring corner: "
+                  "small or distant boards) or fixed (half-window 11 always, as OpenCV's stereo_calib; biased where "
+                  "corners are < 24 px apart: 1 % focal, 3 % baseline error on rendered 25 px squares)")
       ->capture_default_str();
-  cmd->add_option("--ekf-passes", args->ekf_passes, "EKF: maximum passes over all points")->capture_default_str();
+  cmd->add_option("--ekf-passes", args->ekf_passes,
+                  "EKF: maximum passes over all points (it stops earlier once the RMS settles)")
+      ->capture_default_str();
   cmd->add_flag("--ekf-tangential", args->ekf_tangential,
                 "EKF: also estimate p1, p2 (the paper's state holds k1 k2 k5 only)");
   cmd->add_option("--json", args->json, "Write the JSON summary to this file instead of stdout");
@@ -141,19 +150,43 @@ void add_calibrate_command(CLI::App& app) {
                   "issue 3's checks (ekf RMS within 2 %, intrinsics within 3 sigma), into the `calibration` "
                   "section of this markdown file (docs/results.md)");
   cmd->callback([args] {
+    // Every argument and output path is checked before the (slow) detection, so a typo fails in a
+    // second and never after the rig file was written.
     const auto method = calib::parse_calibration_method(args->method);
     const auto board = calib::parse_board(args->board, args->square_m);
-    const auto left = calib::expand_image_glob(args->left, "--left");
-    const auto right = calib::expand_image_glob(args->right, "--right");
-    std::cerr << "detecting " << board.cols << "x" << board.rows << " corners in " << left.size() << " pairs\n";
     const auto window = calib::parse_subpix_window(args->subpix_window);
-    const auto corners = calib::detect_stereo_corners(left, right, board, 3, window);
-    for (const auto& s : corners.skipped) std::cerr << "skipped " << s.left_name << " / " << s.right_name << ": " << s.reason << "\n";
     calib::EkfOptions ekf;
     ekf.passes = args->ekf_passes;
     ekf.estimate_tangential = args->ekf_tangential;
     if (ekf.passes < 1) throw Error("must be at least 1", "--ekf-passes");
+    require_output_path(args->out, "-o");
+    check_json_target(args->json);
+    if (!args->results_doc.empty()) require_output_path(args->results_doc, "--results-doc");
+    const auto left = calib::expand_image_glob(args->left, "--left");
+    const auto right = calib::expand_image_glob(args->right, "--right");
+    for (size_t i = 0; i < left.size() && i < right.size(); ++i)
+      if (std::error_code ec; std::filesystem::equivalent(left[i], right[i], ec))
+        throw Error("--left and --right name the same image " + left[i].string(), "--left/--right");
+    std::cerr << "detecting " << board.cols << "x" << board.rows << " corners in " << left.size() << " pairs\n";
+    const auto corners = calib::detect_stereo_corners(left, right, board, 3, window);
+    for (const auto& s : corners.skipped) std::cerr << "skipped " << s.left_name << " / " << s.right_name << ": " << s.reason << "\n";
     const auto cal = calib::calibrate_stereo(corners, board, method, ekf);
+    if (const auto why = calib::stereo_inconsistency(cal)) throw Error(*why, "--left/--right");
+    // The left camera is the reference and X_right = R X_left + T: a side-by-side rig has T_x < 0.
+    const Eigen::Vector3d T = cal.rig.T_right_left.translation();
+    if (T.x() > 0 && T.x() > std::abs(T.y()) && T.x() > std::abs(T.z()))
+      std::cerr << "warning: T_x = " << T.x() << " m > 0: the --left camera is to the right of the --right one; "
+                   "were --left and --right swapped?\n";
+    if (method == calib::CalibrationMethod::ekf && !cal.ekf_converged)
+      std::cerr << "warning: the EKF had not settled after --ekf-passes " << ekf.passes
+                << " (ekf_converged false in the JSON); raise --ekf-passes or use --method opencv\n";
+    // Flagged views (JSON `outlier`) are worth a warning only when they are bad in absolute terms
+    // too: on rendered sets a 0.11 px view among 0.05 px ones is flagged, and fine (OpenCV's sample
+    // set: 0.53 px among 0.3 px).
+    for (const auto& v : cal.views)
+      if (v.outlier && v.rms_px > 1.0)
+        std::cerr << "warning: " << v.left_name << " / " << v.right_name << " fits far worse than the other pairs (rms "
+                  << v.rms_px << " px): a mismatched pair, a moved board or a bad detection? If so, remove it and rerun\n";
     validate_rig(cal.rig, "calibration result");
     write_rig_file(args->out, cal.rig);
     if (!args->results_doc.empty()) {
@@ -172,7 +205,7 @@ void add_calibrate_command(CLI::App& app) {
       command += "' -o rig.yaml --method ";
       command += args->method;
       if (args->ekf_tangential) command += " --ekf-tangential";
-      if (window == calib::SubpixWindow::adaptive) command += " --subpix-window adaptive";
+      if (window == calib::SubpixWindow::fixed) command += " --subpix-window fixed";
       command += " --results-doc ";
       command += args->results_doc;
       update_results_section(args->results_doc, "calibration",

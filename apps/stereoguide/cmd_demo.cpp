@@ -1,13 +1,40 @@
 // `stereoguide demo`: the whole system on embedded default scenes, written as one HTML report
 // (report/demo_report.hpp does the work; this file parses and prints).
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <system_error>
 
 #include "commands.hpp"
+#include "stereoguide/core/error.hpp"
 #include "stereoguide/core/progress.hpp"
 #include "stereoguide/report/demo_report.hpp"
 
 namespace stereoguide::cli {
+
+namespace {
+// The report directory must be creatable and writable before minutes of stages run (std::filesystem's
+// own messages, e.g. "cannot create directories: Invalid argument []", name neither the option
+// nor the problem in words).
+void check_report_directory(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) throw Error("the report directory path is empty", "--out");
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw Error("report directory exists and is not a directory", dir.string());
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec)) {
+    std::string what = "cannot create the report directory";
+    if (ec) what += ": " + ec.message();
+    throw Error(what, dir.string());
+  }
+  const fs::path probe = dir / ".stereoguide_write_test";
+  const bool writable = static_cast<bool>(std::ofstream(probe) << "x");
+  fs::remove(probe, ec);
+  if (!writable) throw Error("the report directory is not writable", dir.string());
+}
+}  // namespace
 
 void add_demo_command(CLI::App& app) {
   auto options = std::make_shared<report::DemoOptions>();
@@ -27,6 +54,12 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Seed of every random draw (same seed, same report)")->capture_default_str();
   cmd->callback([options, out_dir] {
     options->out_dir = *out_dir;
+    check_report_directory(options->out_dir);
+    if (!options->show_progress) {
+      // No per-stage progress off a terminal: say once that the run takes a while.
+      std::cerr << "stereoguide demo: running every stage into " << options->out_dir.string()
+                << (options->quick ? " (about a minute)" : " (a few minutes)") << "\n";
+    }
     const auto result = report::run_demo(*options);
     std::cout << "stereoguide demo: " << result.stages.size() << " stages in " << format_duration(result.seconds)
               << "\n";

@@ -60,24 +60,43 @@ void add_ground_command(CLI::App& app) {
     const bool kin_mode = a->height_m.has_value() || a->pitch_deg.has_value();
     if (board_mode == kin_mode)
       throw Error("give either --board and --square, or --height and --pitch-deg", "--board/--height");
+    // Arguments and output paths first, so a typo fails before the images are read and fitted.
+    require_output_path(a->out, "-o");
+    check_json_target(a->json);
+    std::optional<calib::BoardSpec> board;
+    if (board_mode) {
+      if (!a->square_m) throw Error("--square is required with --board", "--square");
+      board = calib::parse_board(a->board, *a->square_m);
+    } else if (a->square_m) {
+      throw Error("--square belongs to board mode (--board); kinematic mode takes --height and --pitch-deg", "--square");
+    }
     StereoRig rig = read_rig_file(a->rig);
     nlohmann::json j;
     cv::Mat left, right;
     if (!a->left.empty()) left = read_image(a->left);
     if (!a->right.empty()) right = read_image(a->right);
+    if (!left.empty() && !right.empty() && left.size() != right.size())
+      throw Error("the left and right images differ in size", a->left + " / " + a->right);
+    // OpenCV stereo_calib's files carry no image size: take it from the images.
+    if (rig.left.width == 0 && rig.left.height == 0 && (!left.empty() || !right.empty())) {
+      const cv::Size size = left.empty() ? right.size() : left.size();
+      for (BrownCamera* c : {&rig.left, &rig.right}) {
+        c->width = size.width;
+        c->height = size.height;
+      }
+    }
+    auto size_text = [](cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); };
     if (!left.empty() && left.size() != rig.image_size())
-      throw Error("image size differs from the rig's image size", a->left);
+      throw Error("image size " + size_text(left.size()) + " differs from the rig's " + size_text(rig.image_size()), a->left);
     if (!right.empty() && right.size() != rig.image_size())
-      throw Error("image size differs from the rig's image size", a->right);
+      throw Error("image size " + size_text(right.size()) + " differs from the rig's " + size_text(rig.image_size()), a->right);
     if (board_mode) {
-      if (!a->square_m) throw Error("--square is required with --board", "--square");
       if (left.empty() || right.empty()) throw Error("--left and --right are required with --board", "--left/--right");
-      const auto board = calib::parse_board(a->board, *a->square_m);
       calib::BoardGroundOptions o;
       o.max_normal_angle_deg = a->max_angle_deg;
       o.max_offset_difference_m = a->max_offset_m;
       std::string failure;
-      const auto g = calib::ground_from_board(rig, left, right, board, o, &failure);
+      const auto g = calib::ground_from_board(rig, left, right, *board, o, &failure);
       if (!g) throw Error(failure, a->left + " / " + a->right);
       j = {{"mode", "board"},
            {"left_only", plane_json(g->plane_left_only)},
@@ -85,7 +104,8 @@ void add_ground_command(CLI::App& app) {
            {"normal_angle_deg", g->normal_angle_deg},
            {"offset_difference_m", g->offset_difference_m},
            {"pnp_rms_left_px", g->rms_left_px},
-           {"pnp_rms_right_px", g->rms_right_px}};
+           {"pnp_rms_right_px", g->rms_right_px},
+           {"stereo_square_m", g->stereo_square_m ? nlohmann::json(*g->stereo_square_m) : nlohmann::json(nullptr)}};
       if (!g->consistent) {
         throw Error("the board's plane seen by the left and right cameras disagrees (" +
                         std::to_string(g->normal_angle_deg) + " deg, " + std::to_string(g->offset_difference_m) +

@@ -1,4 +1,5 @@
 // `stereoguide obstacles`: off-floor regions from the floor homography (issue 4, METHODS A3).
+#include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/atomic_file.hpp"
@@ -19,10 +20,15 @@ void add_obstacles_command(CLI::App& app) {
   cmd->add_option("--right", args->right, "Right image")->required();
   cmd->add_option("--json", args->json, "Write the JSON here instead of stdout");
   cmd->add_option("--overlay", args->overlay, "Write an overlay PNG of the off-floor regions");
-  cmd->add_option("--min-area", args->min_area_px, "Smallest region kept (pixels)");
+  cmd->add_option("--min-area", args->min_area_px, "Smallest region kept (pixels)")->check(CLI::Range(1, 1 << 30));
   cmd->callback([args] {
+    // Outputs checked before any work, written to temporaries and renamed only when all are ready.
+    const auto overlay_file = pending_output(args->overlay, "--overlay", true);
+    const auto json_file = pending_output(args->json, "--json", false);
     const StereoRig rig = read_rig_file(args->rig);
-    const cv::Mat left = read_image(args->left), right = read_image(args->right);
+    // A monochrome camera's images are fine here (converted to BGR), unlike for `stairs`.
+    bool grey = false;
+    const cv::Mat left = read_bgr_image(args->left, grey), right = read_bgr_image(args->right, grey);
     if (!rig.ground)
       throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + args->rig +
                       " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " + args->rig + "`",
@@ -47,11 +53,12 @@ void add_obstacles_command(CLI::App& app) {
                          {"area_px", r.area_px},
                          {"footprint_m", fp},
                          {"nearest_m", {r.nearest_left_m.x(), r.nearest_left_m.y(), r.nearest_left_m.z()}},
-                         {"nearest_distance_m", r.nearest_distance_m}});
+                         {"nearest_distance_m", r.nearest_distance_m},
+                         {"cut_by_image_border", r.cut_by_image_border}});
     }
     nlohmann::json j{{"count", res.regions.size()}, {"threshold", res.threshold}, {"regions", regions}};
-    if (!args->overlay.empty()) write_image_atomically(args->overlay, obstacles::draw_off_plane_overlay(left, res));
-    emit_json(j, args->json);
+    if (overlay_file) write_pending_image(*overlay_file, obstacles::draw_off_plane_overlay(left, res));
+    commit_outputs(j, overlay_file.get(), json_file.get());
   });
 }
 

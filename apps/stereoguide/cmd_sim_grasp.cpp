@@ -31,9 +31,17 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
   experiments::GraspExperimentConfig cfg;
   if (o.trials < 1) throw Error("--trials must be at least 1", "--trials");
   if (o.speeds.empty()) throw Error("--speed-mps needs at least one speed", "--speed-mps");
-  for (double s : o.speeds)
-    if (!(s > 0 && s <= 5)) throw Error("speeds must lie in (0, 5] m/s", "--speed-mps");
-  if (!(o.max_time_s > 0)) throw Error("--max-time-s must be positive", "--max-time-s");
+  for (std::size_t i = 0; i < o.speeds.size(); ++i) {
+    if (!(o.speeds[i] > 0 && o.speeds[i] <= 5)) throw Error("speeds must lie in (0, 5] m/s", "--speed-mps");
+    // The same speed twice would run the same seeded trials twice and report two identical rows.
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.speeds[j] == o.speeds[i])
+        throw Error("the speed " + std::to_string(o.speeds[i]) + " m/s is listed twice", "--speed-mps");
+  }
+  // Finite: a trial that never grasps runs until max_time_s.
+  if (!(o.max_time_s > 0 && o.max_time_s <= 3600)) throw Error("--max-time-s must lie in (0, 3600] s", "--max-time-s");
+  if (o.threads < 0) throw Error("--threads must be 0 (all cores) or a positive count", "--threads");
+  check_json_target(o.json_path);  // now, not after the whole Monte-Carlo run
   cfg.trials = o.trials;
   cfg.seed = o.seed;
   cfg.speeds_mps = o.speeds;
@@ -101,7 +109,7 @@ void add_sim_grasp_command(CLI::App& sim) {
                   "rendered (ray-cast 640x480 stereo -> ball tracker) | synthetic (no images: true centre + pixel noise, "
                   "for big sweeps)")
       ->capture_default_str();
-  cmd->add_option("--max-time-s", o->max_time_s, "give up a trial after this long")->capture_default_str();
+  cmd->add_option("--max-time-s", o->max_time_s, "give up a trial after this long (s, at most 3600)")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
   add_results_doc_options(*cmd, o->results, "`sim grasp (<perception>)`");

@@ -40,10 +40,10 @@ void add_sim_handeye_command(CLI::App& sim) {
   cmd->add_option("--mode", o->mode, "static|fixating|both")
       ->capture_default_str()
       ->check(CLI::IsMember({"static", "fixating", "both"}));
-  cmd->add_option("--baseline-m", o->baseline_m, "stereo baseline (m)")
+  cmd->add_option("--baseline-m", o->baseline_m, "stereo baseline (m, 0.01–10)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--depth-m", o->depth_m, "farthest target depth from the baseline (m)")
+  cmd->add_option("--depth-m", o->depth_m, "farthest target depth from the baseline (m, 0.5–10)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--json", o->json, "write JSON here (default stdout)");
@@ -63,7 +63,9 @@ void add_sim_handeye_command(CLI::App& sim) {
                   "approach offset above the target (m)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   add_results_doc_options(*cmd, o->results, "`sim-handeye` (or `sim-handeye-robustness`)");
   cmd->add_option("--arm-repeatability-m", o->arm_repeatability_m,
                   "arm repeatability, 1σ per axis (m; default 2e-05)")
@@ -87,13 +89,19 @@ void add_sim_handeye_command(CLI::App& sim) {
     c.seed = o->seed;
     c.focal_mm = o->focal;
     for (double f : c.focal_mm)
-      if (!(f >= 5 && f <= 200)) throw Error("focal length out of range [5, 200] mm", "--focal-mm");
+      if (!(f >= 5 && f <= 200)) {
+        std::ostringstream what;
+        what << "focal length " << f << " mm out of range [5, 200] mm";
+        throw Error(what.str(), "--focal-mm");
+      }
     c.modes.clear();
     if (o->mode != "fixating") c.modes.push_back(experiments::HeadMode::static_cameras);
     if (o->mode != "static") c.modes.push_back(experiments::HeadMode::fixating);
     c.baseline_m = o->baseline_m;
     c.depth_m = o->depth_m;
     if (c.depth_m < 0.5 || c.depth_m > 10) throw Error("depth out of range [0.5, 10] m", "--depth-m");
+    // Below a centimetre the one-pixel depth bound runs into metres (and vanishes numerically).
+    if (c.baseline_m < 0.01 || c.baseline_m > 10) throw Error("baseline out of range [0.01, 10] m", "--baseline-m");
     c.corners = o->corners == "analytic" ? experiments::CornerMode::analytic : experiments::CornerMode::rendered;
     c.servo.rsd.ratio = *handeye::ratio_mode_from_string(o->ratio);
     c.servo.update = *handeye::map_update_from_string(o->update);
@@ -113,10 +121,21 @@ void add_sim_handeye_command(CLI::App& sim) {
     knob("--image-noise", o->image_noise_grey, c.image_noise_grey);
     knob("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad, c.pan_tilt_sigma_rad);
     knob("--analytic-noise-px", o->analytic_noise_px, c.analytic_noise_px);
+    // Output paths are checked now, not after a run of minutes.
+    check_json_target(o->json);
     const auto results_doc = results_doc_target(o->results);
+    // What both reproduce lines need beyond trials, seed, focal and corners.
+    std::ostringstream geometry;
+    geometry << " --baseline-m " << c.baseline_m << " --depth-m " << c.depth_m;
+    std::ostringstream servo;
+    servo << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k " << o->zoom_k;
+    if (cmd->count("--vertical-offset-m") > 0) servo << " --vertical-offset-m " << c.servo.vertical_offset_m;
     if (o->robustness) {
-      const experiments::RobustnessResult rr =
-          experiments::run_robustness_experiment(c, experiments::default_perturbations());
+      const auto perturbations = experiments::default_perturbations();
+      ProgressBar bar("sim handeye --robustness", c.trials * static_cast<int>(perturbations.size()));
+      c.progress = bar.callback();
+      const experiments::RobustnessResult rr = experiments::run_robustness_experiment(c, perturbations);
+      bar.finish();
       emit_json(experiments::to_json(rr), o->json);
       if (results_doc) {
         std::string cmdline = "stereoguide sim handeye --robustness --trials ";
@@ -129,6 +148,8 @@ void add_sim_handeye_command(CLI::App& sim) {
         cmdline += f.str();
         cmdline += " --corners ";
         cmdline += o->corners;
+        cmdline += geometry.str();
+        cmdline += servo.str();
         cmdline += knobs.str();
         update_results_section(*results_doc, "sim-handeye-robustness", experiments::to_markdown(rr, cmdline));
       }
@@ -143,9 +164,7 @@ void add_sim_handeye_command(CLI::App& sim) {
       std::ostringstream cmdline;
       cmdline << "stereoguide sim handeye --trials " << c.trials << " --seed " << c.seed << " --focal-mm ";
       for (std::size_t i = 0; i < c.focal_mm.size(); ++i) cmdline << (i ? "," : "") << c.focal_mm[i];
-      cmdline << " --mode " << o->mode << " --baseline-m " << c.baseline_m << " --depth-m " << c.depth_m
-              << " --corners " << o->corners << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k "
-              << o->zoom_k << knobs.str();
+      cmdline << " --mode " << o->mode << geometry.str() << " --corners " << o->corners << servo.str() << knobs.str();
       update_results_section(*results_doc, "sim-handeye", experiments::to_markdown(r, cmdline.str()));
     }
   });

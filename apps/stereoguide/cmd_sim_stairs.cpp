@@ -34,6 +34,7 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
   if (o.trials < 1) throw Error("--trials must be at least 1", "--trials");
   cfg.trials = o.trials;
   cfg.seed = o.seed;
+  if (o.threads < 0) throw Error("--threads must be 0 (all cores) or more", "--threads");
   cfg.threads = o.threads;
   if (o.stage_steps < 1) throw Error("--stage-steps must be at least 1", "--stage-steps");
   cfg.controller.stage_steps = o.stage_steps;
@@ -57,6 +58,7 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
   if (!src) throw Error("unknown source '" + o.source + "' (floor_constraint, triangulation, combined)", "--source");
   cfg.source = *src;
 
+  check_json_target(o.json_path);  // now, not after the run
   const auto results_doc = results_doc_target(o.results);
   ProgressBar bar("sim stairs", cfg.trials * static_cast<int>(cfg.strategies.size()));
   cfg.progress = bar.callback();

@@ -1,6 +1,7 @@
 // `stereoguide stairs`: detect a stair and measure it (issue 4; DESIGN.md "Command line").
 #include <sstream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/atomic_file.hpp"
@@ -27,8 +28,10 @@ cv::Scalar parse_hsv(const std::string& text, const std::string& option) {
   std::stringstream ss(text);
   double h = 0, s = 0, v = 0;
   char c1 = 0, c2 = 0;
-  if (!(ss >> h >> c1 >> s >> c2 >> v) || c1 != ',' || c2 != ',')
+  if (!(ss >> h >> c1 >> s >> c2 >> v) || c1 != ',' || c2 != ',' || !(ss >> std::ws).eof())
     throw Error("expected H,S,V (OpenCV ranges: H 0–180, S and V 0–255), got '" + text + "'", option);
+  if (!(h >= 0 && h <= 180 && s >= 0 && s <= 255 && v >= 0 && v <= 255))
+    throw Error("out of range: H must be in 0–180, S and V in 0–255 (OpenCV HSV), got '" + text + "'", option);
   return {h, s, v};
 }
 
@@ -46,15 +49,30 @@ void add_stairs_command(CLI::App& app) {
   cmd->add_option("--right", args->right, "Right image")->required();
   cmd->add_option("--json", args->json, "Write the JSON here instead of stdout");
   cmd->add_option("--overlay", args->overlay, "Write an overlay PNG of what was found");
-  cmd->add_option("--hsv-low", args->hsv_low, "Stair colour, lower HSV bound H,S,V (default 35,70,30: green)");
+  cmd->add_option("--hsv-low", args->hsv_low,
+                  "Stair colour, lower HSV bound H,S,V (default 35,70,30: green; a low H above the high H is a hue "
+                  "range through 0, e.g. 170 to 10 for red)");
   cmd->add_option("--hsv-high", args->hsv_high, "Stair colour, upper HSV bound H,S,V (default 90,255,255)");
   cmd->add_flag("--no-off-plane-check", args->no_off_plane, "Do not require the colour region to stand off the floor");
   cmd->callback([args] {
-    const StereoRig rig = read_rig_file(args->rig);
-    const cv::Mat left = read_image(args->left), right = read_image(args->right);
+    // Outputs checked before any work, written to temporaries and renamed only when all are ready.
+    const auto overlay_file = pending_output(args->overlay, "--overlay", true);
+    const auto json_file = pending_output(args->json, "--json", false);
     stairs::StairOptions options;
     if (!args->hsv_low.empty()) options.hsv_low = parse_hsv(args->hsv_low, "--hsv-low");
     if (!args->hsv_high.empty()) options.hsv_high = parse_hsv(args->hsv_high, "--hsv-high");
+    if (options.hsv_low[1] > options.hsv_high[1] || options.hsv_low[2] > options.hsv_high[2])
+      throw Error("the low S and V bounds must not exceed the high ones (only H may wrap through 0)",
+                  "--hsv-low/--hsv-high");
+    // A low H above the high one is a range through 0 (red: 170..10). A wide one is more likely
+    // swapped bounds (90..35 would be every hue but green's) than a colour: refuse it.
+    if (options.hsv_low[0] > options.hsv_high[0] && 180 - options.hsv_low[0] + options.hsv_high[0] > 90)
+      throw Error("the low H bound is above the high one and the range through 0 would span more than half the hue "
+                  "circle (OpenCV H 0–180): swapped bounds?",
+                  "--hsv-low/--hsv-high");
+    const StereoRig rig = read_rig_file(args->rig);
+    bool left_grey = false, right_grey = false;
+    const cv::Mat left = read_bgr_image(args->left, left_grey), right = read_bgr_image(args->right, right_grey);
     options.require_off_plane = !args->no_off_plane;
     if (!rig.ground)
       throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + args->rig +
@@ -68,6 +86,7 @@ void add_stairs_command(CLI::App& app) {
       throw Error("image size " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " differs from the rig's " +
                       std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
                   args->left);
+    if (left_grey || right_grey) throw greyscale_image_error(left_grey ? args->left : args->right);
     const auto obs = stairs::detect_stairs(rig, left, right, options);
     nlohmann::json j;
     j["found"] = obs.found;
@@ -100,8 +119,8 @@ void add_stairs_command(CLI::App& app) {
     j["timing_ms"] = {{"colour", t.colour_ms},   {"off_plane", t.off_plane_ms}, {"edges", t.edges_ms},
                       {"hough", t.hough_ms},     {"lines", t.lines_ms},         {"matching", t.matching_ms},
                       {"total", t.total_ms}};
-    if (!args->overlay.empty()) write_image_atomically(args->overlay, stairs::draw_stair_overlay(left, obs));
-    emit_json(j, args->json);
+    if (overlay_file) write_pending_image(*overlay_file, stairs::draw_stair_overlay(left, obs));
+    commit_outputs(j, overlay_file.get(), json_file.get());
   });
 }
 

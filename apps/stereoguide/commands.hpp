@@ -50,4 +50,10 @@ std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& 
 // JSON to stdout (json_path empty or "-") or atomically to a file; pretty-printed, newline-terminated.
 void emit_json(const nlohmann::json& value, const std::string& json_path = {});
 
+// Checks an output file before any work, so a bad path fails before a long run and leaves nothing:
+// not empty, not a directory, its directory exists. Throws Error naming `option`.
+void require_output_path(const std::string& path, const std::string& option);
+// The same for a --json target, where empty or "-" (stdout) pass.
+void check_json_target(const std::string& json_path, const std::string& option = "--json");
+
 }  // namespace stereoguide::cli

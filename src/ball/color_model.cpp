@@ -47,14 +47,54 @@ std::array<double, 3> contrast_for_colour(const cv::Vec3d& mean_bgr) {
   return w;
 }
 
+bool covers_all_hues(const HsvRange& r) { return r.hue_max_deg - r.hue_min_deg >= 360.0; }
+
+// The contrast direction of the fully saturated colour at the middle of the hue interval (through
+// 0 when it wraps): red's is R − (G + B)/2; a blue ball's must weigh B, or its edges have no
+// contrast and every silhouette is rejected. A wide interval has no colour to prefer (its middle
+// may be the ball's complement: 0..359 centres on cyan, which makes a red ball's edges negative),
+// so beyond a third of the hue circle the red default stays.
+std::array<double, 3> contrast_for_hue_range(const HsvRange& r) {
+  constexpr std::array<double, 3> kRed{-0.5, -0.5, 1.0};
+  if (covers_all_hues(r)) return kRed;
+  auto wrap = [](double h) {
+    h = std::fmod(h, 360.0);
+    return h < 0 ? h + 360.0 : h;
+  };
+  const double lo = wrap(r.hue_min_deg), hi = wrap(r.hue_max_deg);
+  const double span = lo <= hi ? hi - lo : hi - lo + 360.0;
+  if (span > 120.0) return kRed;
+  const double h = wrap(lo + 0.5 * span) / 60.0;  // hexcone sector coordinate
+  // RGB of hue h at S = V = 1: a channel is 1 within one sector of its primary (R 0, G 2, B 4),
+  // falls linearly to 0 over the next: clamp(2 − d), d the circular sector distance.
+  auto channel = [h](double primary) {
+    double d = std::fmod(std::abs(h - primary), 6.0);
+    d = std::min(d, 6.0 - d);
+    return std::clamp(2.0 - d, 0.0, 1.0);
+  };
+  const double b = channel(4.0), g = channel(2.0), red = channel(0.0);
+  // 3c − Σc, then scaled to a largest weight of 1: exact for the primaries (red: −0.5, −0.5, 1).
+  const double sum = b + g + red;
+  std::array<double, 3> w{3 * b - sum, 3 * g - sum, 3 * red - sum};
+  const double norm = std::max({std::abs(w[0]), std::abs(w[1]), std::abs(w[2])});
+  if (norm > 0) {
+    for (double& x : w) x /= norm;
+  }
+  return w;
+}
+
 }  // namespace
 
-ColorModel::ColorModel(const HsvRange& range, const std::array<double, 3>& contrast_bgr)
-    : kind_(ColorModelKind::hsv_range), range_(range), w_(contrast_bgr) {
+ColorModel::ColorModel(const HsvRange& range, const std::optional<std::array<double, 3>>& contrast_bgr)
+    : kind_(ColorModelKind::hsv_range), range_(range) {
   if (!(range.saturation_min >= 0 && range.saturation_min <= 1 && range.value_min >= 0 && range.value_min <= 1))
     throw Error("saturation_min and value_min must lie in [0, 1]", "ball colour model");
-  hue_lo_ = to_cv_hue(range.hue_min_deg);
-  hue_hi_ = to_cv_hue(range.hue_max_deg);
+  if (!std::isfinite(range.hue_min_deg) || !std::isfinite(range.hue_max_deg))
+    throw Error("hue bounds must be finite (degrees)", "ball colour model");
+  w_ = contrast_bgr ? *contrast_bgr : contrast_for_hue_range(range);
+  // 0..360 (or any interval of 360° or more) is every hue; wrapping its end to 0 would keep only red.
+  hue_lo_ = covers_all_hues(range) ? 0 : to_cv_hue(range.hue_min_deg);
+  hue_hi_ = covers_all_hues(range) ? 180 : to_cv_hue(range.hue_max_deg);
   // cv::inRange rounds scalar bounds to the nearest integer (ties to even), as lrint does.
   const int s_lo = static_cast<int>(std::lrint(range.saturation_min * 255.0));
   const int v_lo = static_cast<int>(std::lrint(range.value_min * 255.0));
@@ -127,6 +167,7 @@ bool ColorModel::hue_in_range(double hue_deg) const {
     h = std::fmod(h, 360.0);
     return h < 0 ? h + 360.0 : h;
   };
+  if (covers_all_hues(range_)) return true;
   const double h = wrap(hue_deg), lo = wrap(range_.hue_min_deg), hi = wrap(range_.hue_max_deg);
   return lo <= hi ? (h >= lo && h <= hi) : (h >= lo || h <= hi);
 }

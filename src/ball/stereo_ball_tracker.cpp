@@ -55,9 +55,9 @@ std::optional<Eigen::Vector3d> StereoBallTracker::predict(double horizon_s) cons
   return filter_.predict_position(horizon_s);
 }
 
-std::optional<BlobObservation> StereoBallTracker::match_right(const cv::Mat& right, const BlobObservation& l) const {
+std::vector<BlobCandidate> StereoBallTracker::match_right(const cv::Mat& right, const BlobObservation& l) const {
   const auto ray = rig_.left.unproject(l.center_px);
-  if (!ray) return std::nullopt;
+  if (!ray) return {};
   // Depth interval: the whole working range, or the track's ±(3σ + radius) when tracking.
   double z_lo = options_.min_depth_m, z_hi = options_.max_depth_m;
   std::optional<double> z_pred;
@@ -80,7 +80,7 @@ std::optional<BlobObservation> StereoBallTracker::match_right(const cv::Mat& rig
     const Eigen::Vector3d p_right = rig_.T_right_left * (*ray * (1.0 / inv));
     if (auto q = rig_.right.project_if_in_front(p_right)) curve.push_back(*q);
   }
-  if (curve.empty()) return std::nullopt;
+  if (curve.empty()) return {};
   const double band = options_.epipolar_band_px + 0.2 * l.radius_px;
   const double margin = 1.5 * l.radius_px + band + 4;
   double u0 = curve[0].x(), u1 = u0, v0 = curve[0].y(), v1 = v0;
@@ -108,24 +108,37 @@ std::optional<BlobObservation> StereoBallTracker::match_right(const cv::Mat& rig
     ok.push_back({c, score});
   }
   std::sort(ok.begin(), ok.end(), [](const Scored& a, const Scored& b) { return a.score < b.score; });
-  for (const auto& s : ok) {
-    auto obs = refine_blob(options_.color, right, s.c.center_px, s.c.radius_px, options_.edges);
-    if (obs && obs->coverage >= options_.min_coverage) return obs;
-  }
-  return std::nullopt;
+  std::vector<BlobCandidate> out;
+  out.reserve(ok.size());
+  for (const auto& s : ok) out.push_back(s.c);
+  return out;
 }
 
 StereoBallTracker::Attempt StereoBallTracker::evaluate(const cv::Mat& left, const cv::Mat& right,
                                                        const BlobCandidate& seed, double time_s) const {
   const auto l = refine_blob(options_.color, left, seed.center_px, seed.radius_px, options_.edges);
   if (!l || l->coverage < options_.min_coverage) return {BallStatus::rejected_shape, std::nullopt};
-  const auto r = match_right(right, *l);
-  if (!r) return {BallStatus::no_stereo_match, std::nullopt};
-  const auto sphere = fit_sphere_stereo(rig_, l->edge_px, r->edge_px, options_.sphere);
-  if (!sphere || sphere->rms_px > options_.max_fit_rms_px || sphere->radius_m < options_.min_radius_m ||
-      sphere->radius_m > options_.max_radius_m || sphere->center_left.z() < options_.min_depth_m ||
-      sphere->center_left.z() > options_.max_depth_m)
-    return {BallStatus::rejected_shape, std::nullopt};
+  // Right candidates best first. A second red ball at the same height lies on the same epipolar
+  // band and can come first: its sphere fit fails, so the next ones are tried (at most 3 fits).
+  std::optional<BlobObservation> r;
+  std::optional<SphereEstimate> sphere;
+  BallStatus failure = BallStatus::no_stereo_match;
+  int fits = 0;
+  for (const auto& c : match_right(right, *l)) {
+    auto obs = refine_blob(options_.color, right, c.center_px, c.radius_px, options_.edges);
+    if (!obs || obs->coverage < options_.min_coverage) continue;
+    auto s = fit_sphere_stereo(rig_, l->edge_px, obs->edge_px, options_.sphere);
+    if (s && s->rms_px <= options_.max_fit_rms_px && s->radius_m >= options_.min_radius_m &&
+        s->radius_m <= options_.max_radius_m && s->center_left.z() >= options_.min_depth_m &&
+        s->center_left.z() <= options_.max_depth_m) {
+      r = std::move(obs);
+      sphere = std::move(s);
+      break;
+    }
+    failure = BallStatus::rejected_shape;
+    if (++fits == 3) break;
+  }
+  if (!sphere) return {failure, std::nullopt};
   BallMeasurement m{*l, *r, *sphere, rig_.left.project(sphere->center_left)};
   double d2 = 0;
   if (filter_.initialised()) {
@@ -219,6 +232,7 @@ BallFrame StereoBallTracker::process_impl(const cv::Mat& left, const cv::Mat& ri
   if (!filter_.initialised()) {
     filter_.initialise(m.sphere.center_left, m.sphere.covariance_left);
     track_radius_m_ = m.sphere.radius_m;
+    out.track_started = true;
   } else {
     if (accepted->manoeuvre)
       filter_.gate_or_manoeuvre(m.sphere.center_left, m.sphere.covariance_left,

@@ -1,6 +1,7 @@
 #include "stereoguide/calib/arm_to_reference.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <Eigen/SVD>
@@ -127,6 +128,22 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
     ss += e * e;
   }
   sol.rms_m = std::sqrt(ss / static_cast<double>(moves.size()));
+  // The moves' own spread: RMS distance of the increments from their mean.
+  Eigen::Vector3d mean_d = Eigen::Vector3d::Zero();
+  for (const auto& m : moves) mean_d += m.d_arm_m;
+  mean_d /= static_cast<double>(moves.size());
+  double spread_ss = 0;
+  for (const auto& m : moves) spread_ss += (m.d_arm_m - mean_d).squaredNorm();
+  const double spread_m = std::sqrt(spread_ss / static_cast<double>(moves.size()));
+  if (!(sol.rms_m <= options.max_relative_rms * spread_m)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "the moves do not fit one rigid transform: residual RMS %.4g m for moves spread over %.4g m",
+                  sol.rms_m, spread_m);
+    result.failure_reason = buf;
+    result.failure_reason +=
+        " (p_ref_m and delta_m in different units, e.g. mm and m? a mirrored axis? moves and measurements out of order?)";
+    return result;
+  }
   result.solution = sol;
   return result;
 }
@@ -160,6 +177,16 @@ std::vector<ArmMove> read_moves_file(const std::string& path) {
     const std::string w = path + ":moves[" + std::to_string(i) + "]";
     if (!m.is_object() || !m.contains("delta_m") || !m.contains("p_ref_m"))
       throw Error("each move needs delta_m and p_ref_m", w);
+    // A misspelt key would be ignored, and a misspelt R_arm_tool turns a rotating move into a
+    // translation-only one: a wrong R with exit 0.
+    for (const auto& item : m.items()) {
+      const std::string& k = item.key();
+      if (k == "comment" || k.starts_with('_')) continue;  // annotations a person may add
+      if (k != "delta_m" && k != "p_ref_m" && k != "R_arm_tool")
+        throw Error("unknown key '" + k + "' (a move has delta_m, p_ref_m and optionally R_arm_tool; "
+                    "annotations: comment or a key starting with _)",
+                    w + "." + k);
+    }
     ArmMove move;
     move.d_arm_m = vec3_at(m["delta_m"], w + ".delta_m");
     move.p_ref_m = vec3_at(m["p_ref_m"], w + ".p_ref_m");

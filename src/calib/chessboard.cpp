@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/natural_order.hpp"
 
 namespace stereoguide::calib {
 
@@ -27,6 +28,8 @@ BoardSpec parse_board(const std::string& text, double square_m, const std::strin
   if (!std::regex_match(text, m, re)) {
     throw Error("board must be COLSxROWS inner corners (e.g. 9x6), got '" + text + "'", where);
   }
+  // std::stoi would throw a bare "stoi" on a count beyond int; no real board has 1000 corners a side.
+  if (m[1].length() > 3 || m[2].length() > 3) throw Error("board counts must be below 1000, got '" + text + "'", where);
   BoardSpec b;
   b.cols = std::stoi(m[1].str());
   b.rows = std::stoi(m[2].str());
@@ -50,7 +53,7 @@ std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,
     found.clear();
   }
   for (const auto& f : found) out.emplace_back(f);
-  std::sort(out.begin(), out.end());
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return natural_less(a.string(), b.string()); });
   if (out.empty()) throw Error("no files match '" + pattern + "'", where);
   return out;
 }
@@ -85,6 +88,69 @@ std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, c
 }
 
 namespace {
+
+// Spread of the disparity vectors q_right[map[i]] − q_left[i] about their mean (px²).
+double disparity_spread(const std::vector<cv::Point2f>& q_left, const std::vector<cv::Point2f>& q_right,
+                        const std::vector<int>& map) {
+  cv::Point2d mean(0, 0);
+  for (size_t i = 0; i < q_left.size(); ++i) mean += cv::Point2d(q_right[static_cast<size_t>(map[i])] - q_left[i]);
+  mean *= 1.0 / static_cast<double>(q_left.size());
+  double s = 0;
+  for (size_t i = 0; i < q_left.size(); ++i) {
+    const cv::Point2d d = cv::Point2d(q_right[static_cast<size_t>(map[i])] - q_left[i]) - mean;
+    s += d.dot(d);
+  }
+  return s;
+}
+
+}  // namespace
+
+void align_corner_order(const std::vector<cv::Point2f>& q_left, std::vector<cv::Point2f>& q_right,
+                        const BoardSpec& board) {
+  SG_EXPECTS(static_cast<int>(q_left.size()) == board.corner_count() && q_left.size() == q_right.size());
+  const int C = board.cols, R = board.rows, n = board.corner_count();
+  // Orderings of the same grid that findChessboardCorners may return: the board turned by 180°
+  // (corner k ↔ n − 1 − k) when the pattern looks the same turned (cols + rows even; an odd ×
+  // even board's squares change colour under the turn, and OpenCV orders it by colour — trying the
+  // turn there would mis-order a correct pair from a camera mounted upside down) and, for a square
+  // board, by ±90°. Index maps: map[k] = which right corner is the left's corner k.
+  std::vector<std::vector<int>> candidates;
+  std::vector<int> identity(static_cast<size_t>(n)), reversed(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    identity[static_cast<size_t>(k)] = k;
+    reversed[static_cast<size_t>(k)] = n - 1 - k;
+  }
+  candidates.push_back(identity);
+  if ((C + R) % 2 == 0) candidates.push_back(reversed);
+  if (C == R) {
+    std::vector<int> cw(static_cast<size_t>(n)), ccw(static_cast<size_t>(n));
+    for (int r = 0; r < R; ++r)
+      for (int c = 0; c < C; ++c) {
+        cw[static_cast<size_t>(r * C + c)] = c * C + (C - 1 - r);
+        ccw[static_cast<size_t>(r * C + c)] = (C - 1 - c) * C + r;
+      }
+    candidates.push_back(cw);
+    candidates.push_back(ccw);
+  }
+  // A stereo pair sees the board shifted by a disparity that varies only with depth (and with the
+  // cameras' relative roll, below 90° — 45° for a square board); a wrong ordering swaps corners across the board, so its
+  // spread is of the board's own size. Keep the ordering with the smallest spread.
+  size_t best = 0;
+  double best_spread = disparity_spread(q_left, q_right, identity);
+  for (size_t i = 1; i < candidates.size(); ++i) {
+    const double s = disparity_spread(q_left, q_right, candidates[i]);
+    if (s < best_spread) {
+      best_spread = s;
+      best = i;
+    }
+  }
+  if (best == 0) return;
+  std::vector<cv::Point2f> reordered(q_right.size());
+  for (int k = 0; k < n; ++k) reordered[static_cast<size_t>(k)] = q_right[static_cast<size_t>(candidates[best][static_cast<size_t>(k)])];
+  q_right = std::move(reordered);
+}
+
+namespace {
 cv::Mat read_gray(const std::filesystem::path& path) {
   cv::Mat img = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw Error("cannot read image (missing, unreadable or not an image)", path.string());
@@ -116,6 +182,7 @@ StereoCornerSet detect_stereo_corners(const std::vector<std::filesystem::path>& 
     auto ql = detect_chessboard(gl, board, window);
     auto qr = detect_chessboard(gr, board, window);
     if (ql && qr) {
+      align_corner_order(*ql, *qr, board);
       set.pairs.push_back({left[i].string(), right[i].string(), std::move(*ql), std::move(*qr)});
     } else {
       const std::string which = (!ql && !qr) ? "both views" : (!ql ? "left view" : "right view");

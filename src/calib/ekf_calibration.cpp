@@ -304,7 +304,8 @@ Eigen::MatrixXd data_covariance(const Eigen::MatrixXd& P, const Eigen::MatrixXd&
 // pass with the given pixel variance; `sum_sq(x)` is the squared residual sum at x.
 template <typename Observe, typename SumSq>
 int run_passes(detail::SequentialEkf& ekf, const Eigen::MatrixXd& P0, const EkfOptions& options, double points,
-               double residuals_per_point, Observe&& observe, SumSq&& sum_sq, Eigen::MatrixXd& P_out) {
+               double residuals_per_point, Observe&& observe, SumSq&& sum_sq, Eigen::MatrixXd& P_out,
+               bool& converged_out) {
   const double dof = std::max(1.0, residuals_per_point * points - static_cast<double>(ekf.x.size()));
   double sigma_px = options.pixel_sigma_px;
   double previous_rms = std::numeric_limits<double>::infinity();
@@ -324,6 +325,7 @@ int run_passes(detail::SequentialEkf& ekf, const Eigen::MatrixXd& P0, const EkfO
     const double sigma_hat = std::sqrt(ss / dof);
     const bool converged = std::abs(previous_rms - rms) < options.convergence_px;
     previous_rms = rms;
+    converged_out = converged;
     if (converged || pass + 1 == options.passes) {
       P_out = data_covariance(ekf.P, P_prior, options.pass_covariance == PassCovariance::reinflate,
                               (sigma_hat * sigma_hat) / (sigma_px * sigma_px));
@@ -393,7 +395,7 @@ EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views, c
   auto sum_sq = [&](const Eigen::VectorXd& s) { return residuals_of(views, s, base, false).sum_sq; };
   EkfCalibration out;
   out.passes_run = run_passes(ekf, P0, options, static_cast<double>(order.size()), 2.0, observe, sum_sq,
-                              out.covariance);
+                              out.covariance, out.converged);
   double max_qnorm_err = 0;
   for (Eigen::Index v = 0; v < V; ++v)
     max_qnorm_err = std::max(max_qnorm_err, std::abs(ekf.x.segment<4>(7 * v).squaredNorm() - 1));
@@ -541,10 +543,11 @@ EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, cons
     }
   };
   Eigen::MatrixXd P_final;
-  const int passes = run_passes(ekf, P0, options, static_cast<double>(total_points), 4.0, observe,
-                                [&](const Eigen::VectorXd& s) { return residuals(s, nullptr, nullptr); }, P_final);
-  ekf.P = P_final;
   EkfStereoExtrinsics out;
+  const int passes = run_passes(ekf, P0, options, static_cast<double>(total_points), 4.0, observe,
+                                [&](const Eigen::VectorXd& s) { return residuals(s, nullptr, nullptr); }, P_final,
+                                out.converged);
+  ekf.P = P_final;
   for (Eigen::Index v = 0; v <= V; ++v) ekf.x.segment<4>(7 * v).normalize();
   for (Eigen::Index v = 0; v < V; ++v)
     out.T_left_board.push_back(pose_of(ekf.x.segment<4>(7 * v), ekf.x.segment<3>(7 * v + 4)));

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include <Eigen/Geometry>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -9,6 +12,7 @@
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/poses.hpp"
+#include "stereoguide/geometry/triangulation.hpp"
 
 namespace stereoguide::calib {
 
@@ -28,13 +32,14 @@ GroundPlane plane_of_board(const Eigen::Isometry3d& T_cam_board) {
 }
 
 std::optional<Eigen::Isometry3d> board_pose(const cv::Mat& image, const BrownCamera& cam, const BoardSpec& board,
-                                            double* rms_px) {
+                                            double* rms_px, std::vector<cv::Point2f>* corners_out) {
   cv::Mat gray;
   if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   else gray = image;
   // A board on the floor is far and foreshortened: its corners are often < 24 px apart.
   const auto corners = detect_chessboard(gray, board, SubpixWindow::adaptive);
   if (!corners) return std::nullopt;
+  *corners_out = *corners;
   const auto obj = board.object_points();
   cv::Mat rvec, tvec;
   cv::solvePnP(obj, *corners, cam.camera_matrix(), cam.dist_coeffs(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
@@ -68,8 +73,9 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
                                              const BoardSpec& board, const BoardGroundOptions& options,
                                              std::string* failure) {
   BoardGround out;
-  const auto T_left_board = board_pose(left, rig.left, board, &out.rms_left_px);
-  const auto T_right_board = board_pose(right, rig.right, board, &out.rms_right_px);
+  std::vector<cv::Point2f> q_left, q_right;
+  const auto T_left_board = board_pose(left, rig.left, board, &out.rms_left_px, &q_left);
+  const auto T_right_board = board_pose(right, rig.right, board, &out.rms_right_px, &q_right);
   if (!T_left_board || !T_right_board) {
     if (failure) {
       *failure = std::string("board ") + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
@@ -77,6 +83,45 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
                  " image";
     }
     return std::nullopt;
+  }
+  // The square as the rig measures it: solvePnP takes --square on trust, so a wrong one scales the
+  // plane's distance (d halves for a square given half its size) while both cameras still agree
+  // (their baseline is nearly parallel to the floor). Triangulated corners carry the rig's scale.
+  align_corner_order(q_left, q_right, board);
+  std::vector<std::optional<Eigen::Vector3d>> p_left(q_left.size());
+  for (size_t k = 0; k < q_left.size(); ++k) {
+    const auto p = triangulate_linear(rig, Eigen::Vector2d(q_left[k].x, q_left[k].y), Eigen::Vector2d(q_right[k].x, q_right[k].y));
+    if (p) p_left[k] = p->p_left;
+  }
+  // The scale of one similarity fit of the board grid (in squares) to the triangulated corners:
+  // not the median of adjacent-corner distances, which depth noise at a grazing view biases up
+  // (+2 % at 2 m with the true rig, against −0.7 % for the fit).
+  std::vector<Eigen::Vector3d> grid_sq, measured;
+  for (int r = 0; r < board.rows; ++r)
+    for (int c = 0; c < board.cols; ++c)
+      if (const auto& p = p_left[static_cast<size_t>(r * board.cols + c)]) {
+        grid_sq.emplace_back(c, r, 0);
+        measured.push_back(*p);
+      }
+  if (grid_sq.size() >= 4) {
+    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(grid_sq.size())), dst(3, src.cols());
+    for (Eigen::Index i = 0; i < src.cols(); ++i) {
+      src.col(i) = grid_sq[static_cast<size_t>(i)];
+      dst.col(i) = measured[static_cast<size_t>(i)];
+    }
+    const Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
+    out.stereo_square_m = T.block<3, 1>(0, 0).norm();
+    if (!(std::abs(*out.stereo_square_m / board.square_m - 1) <= options.max_square_scale_error)) {
+      if (failure) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "the board's squares measure %.4f m by stereo triangulation with this rig, but the square size "
+                      "given is %.4f m: wrong --square (or --board), or the rig's baseline or extrinsics are wrong",
+                      *out.stereo_square_m, board.square_m);
+        *failure = buf;
+      }
+      return std::nullopt;
+    }
   }
   out.plane_left_only = plane_of_board(*T_left_board);
   out.plane_right_only = plane_of_board(rig.T_left_right() * *T_right_board);

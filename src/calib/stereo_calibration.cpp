@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -31,6 +32,39 @@ std::vector<bool> flag_outlier_views(const std::vector<double>& rms_px) {
   const double threshold = std::max(2.0 * med, med + 4.0 * 1.4826 * mad);
   for (size_t i = 0; i < rms_px.size(); ++i) flags[i] = rms_px[i] > threshold;
   return flags;
+}
+
+std::optional<std::string> stereo_inconsistency(const StereoCalibration& cal) {
+  const double mono_px = std::sqrt(0.5 * (cal.left.rms_px * cal.left.rms_px + cal.right.rms_px * cal.right.rms_px));
+  const double limit_px = std::max(1.0, 3.0 * mono_px);
+  if (!(cal.rms_stereo_px > limit_px)) return std::nullopt;
+  std::vector<const ViewReport*> worst;
+  for (const auto& v : cal.views) worst.push_back(&v);
+  std::sort(worst.begin(), worst.end(), [](const ViewReport* a, const ViewReport* b) { return a->rms_px > b->rms_px; });
+  // A mismatched pair stands out: its error is many times the others'. A board that moved a
+  // little between the two exposures (a hand-held board, loose sync, rolling shutter) raises every
+  // view alike: a poor but usable calibration, not refused unless it is far off (swapped pairs:
+  // 40 px).
+  if (!worst.empty()) {
+    const double median_view = worst[worst.size() / 2]->rms_px;
+    const bool concentrated = worst.front()->rms_px > 3.0 * median_view;
+    if (!concentrated && !(cal.rms_stereo_px > std::max(5.0, 10.0 * mono_px))) return std::nullopt;
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "the left and right views do not fit one rig: stereo RMS %.2f px, each camera alone %.2f / %.2f px",
+                cal.rms_stereo_px, cal.left.rms_px, cal.right.rms_px);
+  std::string why = buf;
+  why += " (mismatched pairs? they are paired in sorted file-name order; or a camera moved between shots). Worst pairs:";
+  for (size_t i = 0; i < worst.size() && i < 3; ++i) {
+    std::snprintf(buf, sizeof buf, " %.1f px", worst[i]->rms_px);
+    why += " ";
+    why += worst[i]->left_name;
+    why += " / ";
+    why += worst[i]->right_name;
+    why += buf;
+    why += i + 1 < worst.size() && i < 2 ? ";" : "";
+  }
+  return why;
 }
 
 namespace {
@@ -149,6 +183,7 @@ StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec&
     cc.rms_px = ekf[c].rms_px;
     cc.per_view_rms_px = ekf[c].per_view_rms_px;
     out.ekf_passes += ekf[c].passes_run;
+    out.ekf_converged = out.ekf_converged && ekf[c].converged;
     return cc;
   };
   out.left = calibrate_one(0);
@@ -156,6 +191,7 @@ StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec&
   const EkfStereoExtrinsics st = estimate_stereo_extrinsics_ekf(out.left.camera, out.right.camera, views_l, views_r,
                                                                 ekf[0].T_camera_board, ekf[1].T_camera_board, options);
   out.ekf_passes += st.passes_run;
+  out.ekf_converged = out.ekf_converged && st.converged;
   out.rms_stereo_px = st.rms_px;
   out.rig.left = out.left.camera;
   out.rig.right = out.right.camera;

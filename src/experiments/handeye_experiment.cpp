@@ -32,6 +32,10 @@ std::uint64_t splitmix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// The target depth the world's offsets and the servo's coarse probe are sized for (the paper's
+// setting, METHODS B3); nearer targets scale both down (make_world, run_trial).
+constexpr double kPaperDepthM = 2.05;
+
 // Corner ids: reference plate 0 BL (= F), 3 TL; target plate 12 TR (= T), 11 BR.
 constexpr int kF = 0, kRefTL = 3, kT = 12, kTgtBR = 11;
 
@@ -84,8 +88,13 @@ World make_world(const HandeyeExperimentConfig& cfg, std::mt19937_64& rng) {
   w.T_world_head.translation() = c_ws - D * dir + Eigen::Vector3d(0, 0, 0.25);
   w.fixation_world = c_ws;
   const Eigen::Matrix3d R = w.T_world_head.linear();
+  // The offsets below are the paper's, for targets up to 2.05 m; nearer targets get them scaled by
+  // depth, so the start stays in the view as it is in the paper's setting (unscaled at 0.8 m, a
+  // start up to 15 cm above the target left the 25 mm view in a third of the trials).
+  const double near = std::min(1.0, cfg.depth_m / kPaperDepthM);
   // Target corner within the static view at every focal length: depth ∈ [depth − 0.1, depth].
-  const Eigen::Vector3d t_off_head(0.05 * U(rng), 0.05 * U(rng), 0.04 * U(rng));
+  const Eigen::Vector3d t_off_paper(0.05 * U(rng), 0.05 * U(rng), 0.04 * U(rng));
+  const Eigen::Vector3d t_off_head = near * t_off_paper;
   w.T_world = c_ws + R * t_off_head;
   w.target.width_m = 0.090;
   w.target.height_m = 0.094;
@@ -100,7 +109,8 @@ World make_world(const HandeyeExperimentConfig& cfg, std::mt19937_64& rng) {
   w.target.T_world_plate.translation() = w.T_world - R_tgt * Eigen::Vector3d(w.target.width_m, w.target.height_m, 0);
   w.R_world_ref = plate_rotation(w.T_world_head, cfg.max_plate_yaw_deg * kDeg * U(rng));
   // Start: above the target (paper: the reference approaches with a vertical offset), anywhere around.
-  const Eigen::Vector3d f_off_head(0.12 * U(rng), 0.12 * U(rng), 0.10 + 0.05 * U(rng));
+  const Eigen::Vector3d f_off_paper(0.12 * U(rng), 0.12 * U(rng), 0.10 + 0.05 * U(rng));
+  const Eigen::Vector3d f_off_head = near * f_off_paper;
   w.F_start = w.T_world + R * f_off_head;
   w.base.floor.enabled = false;
   w.base.background_rgb = {0.72, 0.72, 0.70};
@@ -257,6 +267,11 @@ std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, dou
   const Eigen::Matrix3d Ji = J.inverse();
   std::array<double, 3> out{};
   for (int i = 0; i < 3; ++i) out[i] = 1e3 * Ji.row(i).cwiseAbs().sum();
+  if (!Ji.allFinite() || !Eigen::FullPivLU<Eigen::Matrix3d>(J).isInvertible()) {
+    throw Error("the one-pixel bound is undefined: the image coordinates do not determine depth at baseline " +
+                    std::to_string(baseline_m) + " m, depth " + std::to_string(depth_m) + " m",
+                "baseline_m");
+  }
   return out;
 }
 
@@ -434,6 +449,10 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
   std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
   const World world = make_world(cfg, rng);
   sim::ActiveHeadConfig hc = make_head_config(cfg, world, rng);
+  // The servo loop only zooms in (toward the final focal length): a final focal length below the
+  // start one is the start itself, so the trial would run at start_focal_mm while it is reported
+  // (and its one-pixel bound computed) at focal_mm. Such a setting starts at its final focal length.
+  hc.initial_focal_mm = std::min(cfg.start_focal_mm, focal_mm);
   hc.zoom.min_focal_mm = std::min(hc.zoom.min_focal_mm, std::min(focal_mm, cfg.start_focal_mm));
   hc.zoom.max_focal_mm = std::max(hc.zoom.max_focal_mm, focal_mm);
   const sim::ActiveHeadConfig hc_world = perturbation ? perturbed(hc, *perturbation) : hc;
@@ -463,6 +482,11 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
   handeye::ServoConfig sc = cfg.servo;
   sc.fixate = mode == HeadMode::fixating;
   sc.target_focal_mm = focal_mm;
+  // The coarse probe moves are made before any map exists, so the tracker cannot predict them:
+  // their image motion (∝ probe / depth) must stay inside its patch. The configured probe is sized
+  // for the paper's 2.05 m; nearer targets get a proportionally smaller one (at 0.8 m the 6 mm
+  // probe moved corners ~17 px at 25 mm and every trial lost them).
+  sc.coarse_probe_m = cfg.servo.coarse_probe_m * std::min(1.0, cfg.depth_m / kPaperDepthM);
 
   const double k_true_before = head.camera(HeadCamera::left).fx;
   std::mt19937_64 acquisition_rng(acquisition_seed);
@@ -551,8 +575,12 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
   result.config.progress = nullptr;  // the listener need not outlive the run
   const int threads = thread_count(cfg);
   const int total = cfg.trials * static_cast<int>(cfg.focal_mm.size() * cfg.modes.size());
+  // Before any trial runs: a geometry without a bound fails now, not after the Monte-Carlo run.
+  std::vector<std::array<double, 3>> bounds;
+  for (double f : cfg.focal_mm) bounds.push_back(one_pixel_bound_mm(f, cfg.baseline_m, cfg.depth_m));
   std::atomic<int> done{0};
-  for (double f : cfg.focal_mm) {
+  for (std::size_t fi = 0; fi < cfg.focal_mm.size(); ++fi) {
+    const double f = cfg.focal_mm[fi];
     for (HeadMode mode : cfg.modes) {
       SettingResult s;
       s.focal_mm = f;
@@ -565,7 +593,7 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
         if (cfg.progress) cfg.progress(++done, total);
       });
       s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::array<double, 3> bound = one_pixel_bound_mm(f, cfg.baseline_m, cfg.depth_m);
+      const std::array<double, 3>& bound = bounds[fi];
       std::array<std::vector<double>, 3> errs, raw, vis, sf, rest;
       double kl2 = 0, ki2 = 0, trk2 = 0;
       int nk = 0, nki = 0, ntrk = 0;
@@ -575,7 +603,10 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
           trk2 += o.tracking_rms_px * o.tracking_rms_px;
           ++ntrk;
         }
-        if (o.status != handeye::ServoStatus::converged) continue;
+        if (o.status != handeye::ServoStatus::converged) {
+          ++s.failure_reasons[o.reason.empty() ? handeye::to_string(o.status) : o.reason];
+          continue;
+        }
         ++s.converged;
         s.mean_iterations += o.iterations;
         s.mean_moves += o.moves;
@@ -655,6 +686,13 @@ std::vector<CalibrationPerturbation> default_perturbations() {
 }
 
 namespace {
+// Focal lengths as given (35, 12.5), not rounded to whole millimetres.
+std::string focal_text(double focal_mm) {
+  std::ostringstream o;
+  o << focal_mm;
+  return o.str();
+}
+
 ErrorSummary summarise(const std::vector<Eigen::Vector3d>& errors) {
   ErrorSummary s;
   s.count = static_cast<int>(errors.size());
@@ -681,11 +719,15 @@ RobustnessResult run_robustness_experiment(const HandeyeExperimentConfig& cfg,
   RobustnessResult result;
   result.config = cfg;
   result.focal_mm = cfg.focal_mm.back();
+  result.config.progress = nullptr;  // the listener need not outlive the run
   const auto t0 = std::chrono::steady_clock::now();
+  const int total = cfg.trials * static_cast<int>(perturbations.size());
+  std::atomic<int> done{0};
   for (const CalibrationPerturbation& p : perturbations) {
     std::vector<TrialOutcome> outcomes(static_cast<std::size_t>(cfg.trials));
     parallel_for(cfg.trials, thread_count(cfg), [&](int i) {
       outcomes[static_cast<std::size_t>(i)] = run_handeye_trial(cfg, result.focal_mm, HeadMode::static_cameras, i, p);
+      if (cfg.progress) cfg.progress(++done, total);
     });
     RobustnessRow row;
     row.perturbation = p;
@@ -737,7 +779,7 @@ std::string to_markdown(const RobustnessResult& r, const std::string& command) {
   md << std::fixed << std::setprecision(3);
   md << "### Robustness to calibration error: uncalibrated servoing vs calibrated triangulation\n\n";
   md << "Reproduce: `" << command << "`\n\n";
-  md << "Static cameras at " << std::setprecision(0) << r.focal_mm << std::setprecision(3) << " mm, corners "
+  md << "Static cameras at " << focal_text(r.focal_mm) << " mm, corners "
      << to_string(r.config.corners) << ", " << r.config.trials
      << " trials, the same worlds in every row. The head is calibrated exactly, then the world changes "
      << "as the row says. *Uncalibrated*: this module's servo loop on the changed head. *Calibrated "
@@ -762,9 +804,12 @@ nlohmann::json to_json(const HandeyeExperimentResult& r) {
   const char* names[3] = {"x", "y", "z"};
   for (const SettingResult& s : r.settings) {
     nlohmann::json axes;
+    // Error statistics exist only over converged trials: with none they are null, not zeros that
+    // read as a perfect result.
+    const auto stat = [&s](double v) { return s.converged > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
     for (int i = 0; i < 3; ++i) {
-      axes[names[i]] = {{"max_pos_mm", s.axes[i].max_pos_mm}, {"max_neg_mm", s.axes[i].max_neg_mm},
-                        {"mean_mm", s.axes[i].mean_mm},       {"std_mm", s.axes[i].std_mm},
+      axes[names[i]] = {{"max_pos_mm", stat(s.axes[i].max_pos_mm)}, {"max_neg_mm", stat(s.axes[i].max_neg_mm)},
+                        {"mean_mm", stat(s.axes[i].mean_mm)},       {"std_mm", stat(s.axes[i].std_mm)},
                         {"expected_max_mm", s.axes[i].expected_max_mm}};
     }
     settings.push_back({{"focal_mm", s.focal_mm},
@@ -772,10 +817,11 @@ nlohmann::json to_json(const HandeyeExperimentResult& r) {
                         {"trials", s.trials},
                         {"converged", s.converged},
                         {"status_counts", s.status_counts},
+                        {"failure_reasons", s.failure_reasons},
                         {"axes", axes},
-                        {"mean_iterations", s.mean_iterations},
-                        {"mean_moves", s.mean_moves},
-                        {"mean_measurements", s.mean_measurements},
+                        {"mean_iterations", stat(s.mean_iterations)},
+                        {"mean_moves", stat(s.mean_moves)},
+                        {"mean_measurements", stat(s.mean_measurements)},
                         {"zoom_k_lens_model_rel_error_rms", s.k_lens_error_rms},
                         {"zoom_k_image_size_rel_error_rms", s.k_image_error_rms},
                         {"tracking_rms_px", s.tracking_rms_px},
@@ -824,16 +870,26 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
   for (const SettingResult& s : r.settings) {
     for (int i = 0; i < 3; ++i) {
       const AxisStats& a = s.axes[i];
-      md << "| " << std::setprecision(0) << s.focal_mm << " mm | " << to_string(s.mode) << " | " << s.converged << "/"
-         << s.trials << std::setprecision(3) << " | " << names[i] << " | " << a.max_pos_mm << " | " << a.max_neg_mm
-         << " | " << a.mean_mm << " | " << a.std_mm << " | " << a.expected_max_mm << " |\n";
+      md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << " | " << s.converged << "/"
+         << s.trials << std::setprecision(3) << " | " << names[i] << " | ";
+      if (s.converged > 0) {
+        md << a.max_pos_mm << " | " << a.max_neg_mm << " | " << a.mean_mm << " | " << a.std_mm;
+      } else {
+        md << "— | — | — | —";  // no converged trial: no error to show
+      }
+      md << " | " << a.expected_max_mm << " |\n";
     }
   }
   md << "\n| focal | mode | moves | measurements | k lens-model err (rms) | k image-size err (rms) | tracking rms px | s |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const SettingResult& s : r.settings) {
-    md << "| " << std::setprecision(0) << s.focal_mm << " mm | " << to_string(s.mode) << std::setprecision(1) << " | "
-       << s.mean_moves << " | " << s.mean_measurements << std::setprecision(4) << " | " << s.k_lens_error_rms << " | "
+    md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << std::setprecision(1) << " | ";
+    if (s.converged > 0) {
+      md << s.mean_moves << " | " << s.mean_measurements;
+    } else {
+      md << "— | —";
+    }
+    md << std::setprecision(4) << " | " << s.k_lens_error_rms << " | "
        << s.k_image_error_rms << " | " << std::setprecision(3) << s.tracking_rms_px << " | " << std::setprecision(1)
        << s.seconds << " |\n";
   }
@@ -848,9 +904,14 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
     md << "| focal | mode | axis | error | vision only | side faces | rest |\n|---|---|---|---|---|---|---|\n";
     for (const SettingResult& s : r.settings) {
       for (int i = 0; i < 3; ++i) {
-        md << "| " << std::setprecision(0) << s.focal_mm << " mm | " << to_string(s.mode) << " | " << names[i]
-           << std::setprecision(3) << " | " << s.axes[i].std_mm << " | " << s.visual_std_mm[i] << " | "
-           << s.side_face_std_mm[i] << " | " << s.without_side_face_std_mm[i] << " |\n";
+        md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << " | " << names[i]
+           << std::setprecision(3) << " | ";
+        if (s.converged > 0) {
+          md << s.axes[i].std_mm << " | " << s.visual_std_mm[i] << " | " << s.side_face_std_mm[i] << " | "
+             << s.without_side_face_std_mm[i] << " |\n";
+        } else {
+          md << "— | — | — | — |\n";
+        }
       }
     }
   }
@@ -863,6 +924,11 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
   for (const SettingResult& s : r.settings) {
     for (int i = 0; i < 3; ++i) {
       const AxisStats& a = s.axes[i];
+      if (s.converged == 0) {
+        md << std::setw(2) << focal_text(s.focal_mm) << "mm " << std::setw(8) << to_string(s.mode) << " "
+           << names[i] << "  no converged trial\n";
+        continue;
+      }
       const double scale = a.expected_max_mm > 0 ? kHalf / a.expected_max_mm : 0;
       const int neg = std::min(kHalf + kOver, static_cast<int>(std::lround(-a.max_neg_mm * scale)));
       const int pos = std::min(kHalf + kOver, static_cast<int>(std::lround(a.max_pos_mm * scale)));
@@ -876,7 +942,7 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
         if (k == 0) c = "|";
         line.append(c);
       }
-      md << std::setprecision(0) << std::setw(2) << s.focal_mm << "mm " << std::setw(8) << to_string(s.mode) << " "
+      md << std::setw(2) << focal_text(s.focal_mm) << "mm " << std::setw(8) << to_string(s.mode) << " "
          << names[i] << " " << std::setprecision(2) << std::setw(6) << a.max_neg_mm << " " << line << " "
          << a.max_pos_mm << "  (bound " << a.expected_max_mm << ")\n";
     }

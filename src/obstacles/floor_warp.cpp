@@ -35,12 +35,22 @@ FloorWarpMaps floor_warp_maps_cropped(const StereoRig& rig, const cv::Rect& regi
   maps.map_u = cv::Mat(r.size(), CV_32F, cv::Scalar(-1));
   maps.map_v = cv::Mat(r.size(), CV_32F, cv::Scalar(-1));
   if (r.empty()) return maps;
-  const FloorHomographies fh = floor_homographies(rig);
-  // Normalised left → normalised right for floor points: K_r⁻¹ H_lr K_l with H_lr = H_rl⁻¹.
-  const Eigen::Matrix3d A = camera_matrix(rig.right).inverse() * fh.H_right_to_left.inverse() * camera_matrix(rig.left);
+  // Normalised left → normalised right for floor points, the plane-induced map of n·X + d = 0:
+  // X_r = (R − T nᵀ/d) X_l. Built directly, not as K_r⁻¹ H_rl⁻¹ K_l from the floor homographies:
+  // those are normalised by h33, which is 0 when the floor point under the camera lies on its
+  // principal plane (a level camera, pitch 0), and aborted there.
+  const GroundPlane& ground = *rig.ground;
+  // d > 0 (the camera above the floor; rig files and scenes require it) is what makes n·ray < 0
+  // mean "in front of the camera" below.
+  SG_EXPECTS(ground.d_m > 0);
+  const Eigen::Matrix3d A =
+      rig.T_right_left.linear() - rig.T_right_left.translation() * ground.normal_left.transpose() / ground.d_m;
   auto exact = [&](int u, int v, float& out_u, float& out_v) {
     const auto xy_u = rig.left.undistort(rig.left.pixel_to_normalized({u, v}));
     if (!xy_u) return false;
+    // Only rays that meet the floor in front of the camera (n·ray < 0; at or above the horizon
+    // there is no floor point to map: a level camera sees that in half its image).
+    if (!(ground.normal_left.dot(xy_u->homogeneous()) < 0)) return false;
     const Eigen::Vector3d x = A * xy_u->homogeneous();
     if (!(x.z() > 1e-12)) return false;
     const Eigen::Vector2d q = rig.right.normalized_to_pixel(rig.right.distort(x.hnormalized()));

@@ -184,6 +184,12 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
   const Eigen::Vector3d foot = -rig.ground->d_m * rig.ground->normal_left;
+  // Where the measurement stops short of the image border: the band the right camera does not
+  // see, the horizon, the crop. The valid mask is eroded twice by 3×3 and then closed, so a region
+  // cut there stops a few pixels before it.
+  constexpr int kBorder = 4;
+  cv::Mat near_invalid;
+  cv::dilate(valid == 0, near_invalid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * kBorder + 1, 2 * kBorder + 1)));
   for (int l = 1; l < n; ++l) {
     const int area = stats.at<int>(l, cv::CC_STAT_AREA);
     if (area < options.min_area_px) continue;
@@ -192,6 +198,17 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
                        stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
     reg.bbox_px = box + r.tl();
     reg.area_px = area;
+    {
+      const cv::Rect& b = reg.bbox_px;
+      bool cut = b.x <= r.x + kBorder || b.y <= r.y + kBorder || b.x + b.width >= r.x + r.width - kBorder ||
+                 b.y + b.height >= r.y + r.height - kBorder;  // the region (crop) or image border
+      for (int v = box.y; v < box.y + box.height && !cut; ++v) {
+        const int* lab = labels.ptr<int>(v);
+        const unsigned char* z = near_invalid.ptr<unsigned char>(v);
+        for (int u = box.x; u < box.x + box.width && !cut; ++u) cut = lab[u] == l && z[u];
+      }
+      reg.cut_by_image_border = cut;
+    }
     double best = 1e300;
     for (int u = box.x; u < box.x + box.width; ++u) {
       for (int v = box.y + box.height - 1; v >= box.y; --v) {

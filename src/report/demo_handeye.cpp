@@ -46,6 +46,12 @@ StageOutput run_handeye_stage(const StageContext& context) {
                                       std::to_string(s.converged) + "/" + std::to_string(s.trials)};
       for (int a = 0; a < 3; ++a) {
         const auto& ax = s.axes[static_cast<std::size_t>(a)];
+        if (s.converged == 0) {  // no error to show: not zeros, which would read as perfect
+          row.push_back("—");
+          row.push_back(fixed(ax.expected_max_mm, 3));
+          within_bound = false;
+          continue;
+        }
         const double max_abs = std::max(std::abs(ax.max_pos_mm), std::abs(ax.max_neg_mm));
         row.push_back(fixed(max_abs, 3));
         row.push_back(fixed(ax.expected_max_mm, 3));

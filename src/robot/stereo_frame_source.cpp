@@ -4,6 +4,7 @@
 
 #include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/natural_order.hpp"
 
 namespace stereoguide::robot {
 namespace {
@@ -44,7 +45,9 @@ std::vector<std::filesystem::path> glob_files(const std::string& pattern, const 
     if (entry.is_regular_file() && wildcard_match(name, entry.path().filename().string())) out.push_back(entry.path());
   }
   if (out.empty()) throw Error("no file matches " + pattern, where);
-  std::sort(out.begin(), out.end());
+  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) {
+    return natural_less(a.filename().string(), b.filename().string());
+  });
   return out;
 }
 

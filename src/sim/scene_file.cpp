@@ -37,11 +37,15 @@ class Reader {
 
   static bool present(const cv::FileNode& n) { return !n.empty() && !n.isNone(); }
 
-  // Refuses keys outside `allowed` (typos would otherwise be silently ignored).
+  // Refuses keys outside `allowed` (typos would otherwise be silently ignored) and repeated keys
+  // (FileStorage keeps both and reads the first, so the second would be silently ignored).
   void only_keys(const cv::FileNode& map, const std::string& path, const std::set<std::string>& allowed) const {
     if (!map.isMap()) fail("must be a map (key: value block)", path);
-    for (const std::string& key : map.keys())
+    std::set<std::string> seen;
+    for (const std::string& key : map.keys()) {
       if (!allowed.count(key)) fail("unknown key '" + key + "'", path.empty() ? key : path + "." + key);
+      if (!seen.insert(key).second) fail("key given twice", path.empty() ? key : path + "." + key);
+    }
   }
 
   double number(const cv::FileNode& n, const std::string& path) const {
@@ -271,23 +275,57 @@ RenderOptions read_render(const Reader& r, const cv::FileNode& n) {
   o.supersample = r.integer(n, "supersample", "render", o.supersample, 1, 16);
   o.noise_sigma = r.non_negative(n, "noise_sigma", "render", o.noise_sigma);
   o.blur_sigma_px = r.non_negative(n, "blur_sigma_px", "render", o.blur_sigma_px);
+  // The blur margin is an int of 4σ pixels (a σ of 1e9 overflowed it into an empty region and an
+  // OpenCV assertion); beyond 100 px an optical blur leaves nothing to render.
+  if (o.blur_sigma_px > 100) r.fail("must be at most 100 (pixels)", "render.blur_sigma_px");
   o.seed = static_cast<std::uint64_t>(r.integer(n, "seed", "render", 0, 0, 2147483647));
   if (Reader::present(n["roi"])) {
     const auto v = r.numbers(n["roi"], "render.roi", 4);
     for (double x : v)
-      if (x != std::floor(x) || x < 0) r.fail("must be 4 non-negative integers [x, y, width, height]", "render.roi");
+      if (x != std::floor(x) || x < 0 || x > 1e6)  // bounded before the int cast (and x + width)
+        r.fail("must be 4 non-negative integers [x, y, width, height], at most 1000000", "render.roi");
     o.roi = cv::Rect(static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3]));
   }
   return o;
 }
 
+// The renderer holds a ray table of width × height × supersample² directions (≈ 23 bytes a
+// sample with the images): refuse sizes that would exhaust memory instead of failing in the
+// middle (or swapping the machine to a halt). 2²⁶ samples ≈ 1.5 GB, ~10 s per view.
+constexpr double kMaxSamplesPerView = 67108864.0;
+
+void check_render_size(const Reader& r, const StereoRig& rig, const RenderOptions& o) {
+  const double pixels = static_cast<double>(rig.left.width) * static_cast<double>(rig.left.height);
+  const double samples = pixels * o.supersample * o.supersample;
+  if (samples > kMaxSamplesPerView) {
+    std::string what = "image " + std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height) +
+                       " with supersample " + std::to_string(o.supersample) + " needs ";
+    what += std::to_string(static_cast<long long>(samples / 1e6));
+    what += " M ray samples per view, more than the renderer's limit of 67 M (about 1.5 GB); lower "
+            "render.supersample or the image size";
+    r.fail(what, pixels > kMaxSamplesPerView ? "rig.image_width" : "render.supersample");
+  }
+  if (o.roi) {
+    const cv::Rect full(0, 0, rig.left.width, rig.left.height);
+    if (o.roi->width <= 0 || o.roi->height <= 0 || (*o.roi & full) != *o.roi)
+      r.fail("must be a non-empty region [x, y, width, height] inside the " + std::to_string(rig.left.width) + "x" +
+                 std::to_string(rig.left.height) + " image",
+             "render.roi");
+  }
+}
+
 Scene read_scene_body(const Reader& r, const cv::FileNode& root) {
   Scene s;
-  if (Reader::present(root["background_rgb"])) s.background_rgb = r.vec3(root, "background_rgb", "");
+  if (Reader::present(root["background_rgb"])) {
+    s.background_rgb = r.vec3(root, "background_rgb", "");
+    if (s.background_rgb.minCoeff() < 0 || s.background_rgb.maxCoeff() > 1)
+      r.fail("must be in [0, 1] (linear colour)", "background_rgb");
+  }
   if (const cv::FileNode n = root["lighting"]; Reader::present(n)) {
     r.only_keys(n, "lighting", {"direction_to_light", "ambient", "diffuse"});
     const Eigen::Vector3d l = r.vec3(n, "direction_to_light", "lighting", s.lighting.direction_to_light_world);
-    if (l.norm() < 1e-9) r.fail("must not be zero", "lighting.direction_to_light");
+    if (!(l.norm() >= 1e-9 && std::isfinite(l.norm())))  // an overflowing norm normalises to zero
+      r.fail("must not be zero (nor overflow its length)", "lighting.direction_to_light");
     s.lighting.direction_to_light_world = l.normalized();
     s.lighting.ambient = r.non_negative(n, "ambient", "lighting", s.lighting.ambient);
     s.lighting.diffuse = r.non_negative(n, "diffuse", "lighting", s.lighting.diffuse);
@@ -301,7 +339,8 @@ Scene read_scene_body(const Reader& r, const cv::FileNode& root) {
     r.only_keys(n, "wall", {"normal", "offset_m", "material"});
     Wall w;
     const Eigen::Vector3d normal = r.vec3(n, "normal", "wall", w.normal_world);
-    if (normal.norm() < 1e-9) r.fail("must not be zero", "wall.normal");
+    if (!(normal.norm() >= 1e-9 && std::isfinite(normal.norm())))
+      r.fail("must not be zero (nor overflow its length)", "wall.normal");
     w.normal_world = normal.normalized();
     w.offset_m = r.number(n, "offset_m", "wall", std::nullopt);
     w.material = read_material(r, n, "wall", w.material);
@@ -395,6 +434,8 @@ SceneFile read_scene_file(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error("scene file not found", file);
   if (!fs::is_regular_file(path, ec)) throw Error("not a regular file", file);
+  // FileStorage's own message for an empty file is "buf".
+  if (fs::file_size(path, ec) == 0) throw Error("empty scene file (see docs/scene-format.md)", file);
   cv::FileStorage storage;
   try {
     storage.open(file, cv::FileStorage::READ);
@@ -407,6 +448,7 @@ SceneFile read_scene_file(const fs::path& path) {
   if (!root.isMap()) throw Error("the top level must be a map", file);
   r.only_keys(root, "", {"rig", "rig_file", "camera", "render", "lighting", "background_rgb", "floor", "wall", "boxes",
                          "stairs", "spheres", "plates", "chessboards"});
+  if (root.keys().empty()) throw Error("empty scene file (no keys; see docs/scene-format.md)", file);
   SceneFile out;
   const bool has_rig = Reader::present(root["rig"]), has_rig_file = Reader::present(root["rig_file"]);
   if (has_rig == has_rig_file) r.fail("give exactly one of 'rig' (inline) or 'rig_file' (path)", "rig");
@@ -416,12 +458,19 @@ SceneFile read_scene_file(const fs::path& path) {
     if (!root["rig_file"].isString()) r.fail("must be a path", "rig_file");
     fs::path rig_path = static_cast<std::string>(root["rig_file"]);
     if (rig_path.is_relative()) rig_path = path.parent_path() / rig_path;
+    if (!fs::is_regular_file(rig_path, ec))
+      r.fail("rig file not found: " + rig_path.string() + " (a relative path is relative to the scene file)",
+             "rig_file");
     out.rig = read_rig_file(rig_path);
   }
   if (!Reader::present(root["camera"])) r.fail("missing key (the left camera's pose in the world)", "camera");
   out.T_world_left = read_camera_pose(r, root["camera"]);
   out.render = read_render(r, root["render"]);
+  check_render_size(r, out.rig, out.render);
   out.scene = read_scene_body(r, root);
+  // rig.yaml gets the floor's ground plane, whose d (the camera height) must be positive.
+  if (out.scene.floor.enabled && !(out.T_world_left.translation().z() > 0))
+    r.fail("the left camera must be above the floor (z > 0) when the floor is enabled", "camera.position_m");
   return out;
 }
 
@@ -545,6 +594,18 @@ RenderedScene render_scene_file(const SceneFile& sf) {
 
 std::vector<fs::path> write_rendered_scene(const fs::path& directory, const RenderedScene& rendered) {
   std::error_code ec;
+  if (directory.empty()) throw Error("the output directory path is empty", "--out");
+  if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
+    throw Error("output path exists and is not a directory", directory.string());
+  // Checked before anything is written, so that a rig the rig file cannot hold (validate_rig) is
+  // reported against rig.yaml, not against its temporary name.
+  validate_rig(rendered.rig, (directory / "rig.yaml").string());
+  // The first directory that does not exist yet: removed again if writing fails (nothing left).
+  fs::path created;
+  for (fs::path p = fs::absolute(directory, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    created = p;
+    if (p == p.parent_path()) break;
+  }
   fs::create_directories(directory, ec);
   if (ec || !fs::is_directory(directory)) throw Error("cannot create output directory: " + ec.message(), directory.string());
   std::string tag = ".staging";
@@ -563,6 +624,7 @@ std::vector<fs::path> write_rendered_scene(const fs::path& directory, const Rend
   }
   auto remove_staged = [&] {
     for (const auto& p : staged) fs::remove(p, ec);
+    if (!created.empty()) fs::remove_all(created, ec);
   };
   try {
     write_image_atomically(staged[0], rendered.images.left);
@@ -576,8 +638,9 @@ std::vector<fs::path> write_rendered_scene(const fs::path& directory, const Rend
   for (std::size_t i = 0; i < staged.size(); ++i) {
     fs::rename(staged[i], targets[i], ec);
     if (ec) {
+      const std::string reason = ec.message();
       remove_staged();
-      throw Error("cannot write file: " + ec.message(), targets[i].string());
+      throw Error("cannot write file: " + reason, targets[i].string());
     }
   }
   return targets;

@@ -31,9 +31,10 @@ struct StereoContext {
   Eigen::Isometry3d T_world_left, T_world_right;
 };
 
-json stereo_point_json(const StereoContext& s, const Eigen::Vector3d& p_world) {
-  const ProjectedPoint l = project_point(s.scene, s.rig.left, s.T_world_left, p_world);
-  const ProjectedPoint r = project_point(s.scene, s.rig.right, s.T_world_right, p_world);
+// `occlusion_tolerance_m`: what may lie in front of the point without hiding it (project_point).
+json stereo_point_json(const StereoContext& s, const Eigen::Vector3d& p_world, double occlusion_tolerance_m = 1e-6) {
+  const ProjectedPoint l = project_point(s.scene, s.rig.left, s.T_world_left, p_world, occlusion_tolerance_m);
+  const ProjectedPoint r = project_point(s.scene, s.rig.right, s.T_world_right, p_world, occlusion_tolerance_m);
   json j;
   j["p_world_m"] = vec_json(p_world);
   j["p_left_m"] = vec_json(l.p_camera);
@@ -49,7 +50,7 @@ json sphere_view_json(const SphereView& v) {
   j["center_px"] = v.center_px ? vec_json(*v.center_px) : json(nullptr);
   j["ellipse_center_px"] = v.ellipse_center_px ? vec_json(*v.ellipse_center_px) : json(nullptr);
   j["ellipse_semi_axes_px"] = v.ellipse_axes_px ? vec_json(*v.ellipse_axes_px) : json(nullptr);
-  j["ellipse_angle_rad"] = v.ellipse_angle_rad;
+  j["ellipse_angle_rad"] = v.ellipse_axes_px ? json(v.ellipse_angle_rad) : json(nullptr);  // no ellipse, no angle
   j["fully_in_front"] = v.fully_in_front;
   return j;
 }
@@ -166,6 +167,9 @@ SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera, const Ei
   const Eigen::Matrix3d Ap = K_inv.transpose() * A * K_inv;
   const Eigen::Matrix2d M = Ap.topLeftCorner<2, 2>();
   const Eigen::Vector2d center = -M.inverse() * Ap.topRightCorner<2, 1>();
+  // Far beyond any sensible scene (|C| ~ 1e150 m) the conic overflows: no ellipse then, rather
+  // than NaN pixels.
+  if (!Ap.allFinite() || !center.allFinite()) return v;
   const Eigen::Vector3d ch(center.x(), center.y(), 1);
   const double f_c = ch.dot(Ap * ch);  // conic value at the centre (< 0 inside)
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(M / -f_c);
@@ -223,15 +227,21 @@ nlohmann::json truth_json(const Scene& scene, const StereoRig& rig, const Eigen:
     js["riser_top_edges"] = json::array();
     for (const auto& [a, b] : k.riser_top_edges_world)
       js["riser_top_edges"].push_back({{"left_end", stereo_point_json(s, a)}, {"right_end", stereo_point_json(s, b)}});
+    // yaw is measured from the camera's forward direction on the floor, which does not exist for
+    // a camera looking straight down (or up): null then, not a number that looks like data.
+    const Eigen::Vector3d forward = T_world_left.linear().col(2);
+    const bool yaw_defined = forward.head<2>().norm() > 1e-9;
     js["measurement"] = {{"endpoints_m", json::array({vec_json(m.endpoint_a_left), vec_json(m.endpoint_b_left)})},
                          {"step_height_m", m.step_height_m},
                          {"distance_m", m.distance_m},
-                         {"yaw_deg", m.yaw_deg}};
+                         {"yaw_deg", yaw_defined ? json(m.yaw_deg) : json(nullptr)}};
     j["stairs"].push_back(js);
   }
   j["spheres"] = json::array();
   for (const Sphere& sp : scene.spheres) {
-    json js{{"radius_m", sp.radius_m}, {"center", stereo_point_json(s, sp.center_world)}};
+    // A centre is always behind its own sphere's surface: visible means in the image with nothing
+    // else in front of the sphere's near side (it was always false).
+    json js{{"radius_m", sp.radius_m}, {"center", stereo_point_json(s, sp.center_world, sp.radius_m + 1e-6)}};
     js["left_view"] = sphere_view_json(sphere_view(sp, rig.left, s.T_world_left));
     js["right_view"] = sphere_view_json(sphere_view(sp, rig.right, s.T_world_right));
     j["spheres"].push_back(js);

@@ -64,6 +64,30 @@ std::optional<double> height_on_riser(const StereoRig& rig, const Eigen::Vector3
   return sum / k;
 }
 
+// The fraction of a baseline's extent (ideal pixels; its ends' floor points a, b) that a line
+// above it covers, both measured along the stair's width: the line's ends cut the vertical riser
+// plane through a, b and are projected on a → b. nullopt if a ray misses the floor or the plane.
+std::optional<double> riser_top_coverage(const StereoRig& rig, const features::RefinedLine& base,
+                                         const features::RefinedLine& top) {
+  const auto a = floor_point_ideal(rig, base.start()), b = floor_point_ideal(rig, base.end());
+  if (!a || !b) return std::nullopt;
+  const Eigen::Vector3d ab = *b - *a;
+  const double len = ab.norm();
+  Eigen::Vector3d m = rig.ground->normal_left.cross(ab);
+  if (len < 1e-9 || m.norm() < 1e-9) return std::nullopt;
+  m.normalize();
+  const Eigen::Vector3d dir = ab / len;
+  double t[2];
+  for (int e = 0; e < 2; ++e) {
+    const auto p = intersect_ray_plane(Eigen::Vector3d::Zero(), ray_of_ideal(rig.left, e ? top.end() : top.start()), m,
+                                       -m.dot(*a));
+    if (!p) return std::nullopt;
+    t[e] = dir.dot(*p - *a);
+  }
+  const double overlap = std::min(std::max(t[0], t[1]), len) - std::max(std::min(t[0], t[1]), 0.0);
+  return std::max(0.0, overlap) / len;
+}
+
 // Fraction of samples along a line (ideal pixels), offset along its normal, that fall on the mask.
 // `mask` covers the image rectangle `mask_rect` (a region-sized mask); samples outside it count
 // as off the mask when inside the image, and are skipped outside the image.
@@ -197,6 +221,13 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
                     " differs from the rig's " + std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
                 "images");
   if (left_bgr.type() != CV_8UC3 || right_bgr.type() != CV_8UC3) throw Error("images must be 8-bit BGR", "images");
+  // Yaw is measured from the camera's forward direction on the floor (DESIGN.md `stairs`), which
+  // a camera looking straight down does not have (T_left_floor's precondition; it aborted).
+  const Eigen::Vector3d& n_floor = rig.ground->normal_left;
+  if ((Eigen::Vector3d::UnitZ() - n_floor * n_floor.z()).norm() <= 1e-9)
+    throw Error("the left camera looks straight down at the floor (optical axis along the ground plane's normal), so a "
+                "stair's yaw from the camera's forward direction is undefined",
+                "rig:ground_plane");
   const auto t_start = Clock::now();
   StairObservation obs;
   auto not_found = [&](const std::string& why) {
@@ -214,7 +245,14 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   auto colour_mask = [&](const cv::Mat& bgr) {
     cv::Mat hsv, m;
     cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
-    cv::inRange(hsv, options.hsv_low, options.hsv_high, m);
+    if (options.hsv_low[0] <= options.hsv_high[0]) {
+      cv::inRange(hsv, options.hsv_low, options.hsv_high, m);
+    } else {  // hue range through 0 (red): [low, 180) ∪ [0, high]
+      cv::Mat m2;
+      cv::inRange(hsv, options.hsv_low, cv::Scalar(180, options.hsv_high[1], options.hsv_high[2]), m);
+      cv::inRange(hsv, cv::Scalar(0, options.hsv_low[1], options.hsv_low[2]), options.hsv_high, m2);
+      m |= m2;
+    }
     return m;
   };
   // Blob choice: exactly the largest component of connectedComponentsWithStats, from row runs
@@ -279,7 +317,20 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const double frac =
         static_cast<double>(cv::countNonZero(off.mask & near_blob)) / std::max(1, cv::countNonZero(blob_sub));
     obs.timing.off_plane_ms = ms_since(t0);
-    if (frac < options.min_off_plane_fraction) return not_found("the colour region lies on the floor plane");
+    if (frac < options.min_off_plane_fraction) {
+      // A side-by-side rig's parallax runs along the image rows, so a band of uniform colour
+      // across the whole image (a wide stair whose ends are out of view) shows none: a riser and
+      // a stripe painted on the floor look alike there. Say so rather than call it flat.
+      if (blob.x <= 1 && blob.br().x >= left_bgr.cols - 1)
+        return not_found("the colour region spans the image width, so its ends, where a stair stands out of the "
+                         "floor plane, are out of view (--no-off-plane-check measures it as a stair anyway)");
+      // Most of it outside the right camera's view (a near stair seen with a wide baseline): its
+      // outline there cannot show parallax either.
+      if (2 * cv::countNonZero(off.valid & blob_sub) < cv::countNonZero(blob_sub))
+        return not_found("most of the colour region is out of the right camera's view, so the floor-plane check "
+                         "cannot see it stand off the floor (--no-off-plane-check measures it as a stair anyway)");
+      return not_found("the colour region lies on the floor plane");
+    }
   }
 
   // 3. Colour-contrast image: projection on the chroma of (stair colour − surroundings colour).
@@ -401,7 +452,7 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     int line = -1;
     double length = 0;
   };
-  std::optional<Candidate> base;
+  std::vector<Candidate> candidates;
   for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
     // The refit moves a line by a fraction of a degree, so a Hough line steeper than ~66° cannot
     // pass the 60° test below: skip its refit.
@@ -414,37 +465,101 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const double above = mask_fraction_along(blob_mask, roi, rig.left, Lo, -options.side_probe_px);
     const double below = mask_fraction_along(blob_mask, roi, rig.left, Lo, options.side_probe_px);
     if (above < 0.7 || below > 0.3) continue;
-    if (!base || Lo.length_px() > base->length) base = Candidate{k, Lo.length_px()};
+    candidates.push_back(Candidate{k, Lo.length_px()});
   }
-  if (!base) return not_found("no stair-coloured region with a straight lower edge on the floor");
-  features::RefinedLine B = *refined[base->line];
-  if (B.direction.x() < 0) B = reversed(B);  // direction toward increasing u
-  // The riser top: the nearest line above the baseline, near-parallel to it, with the colour on
-  // both sides.
-  std::optional<features::RefinedLine> top;
-  double top_gap_px = 1e300;
-  const Eigen::Vector2d down = B.normal.y() > 0 ? B.normal : Eigen::Vector2d(-B.normal);
-  // Candidates: every Hough line near-parallel to the baseline itself, not the baseline's greedy
-  // family: families are seeded by their strongest line, so the edges of a stair seen at 30° yaw,
-  // which converge by 4–5° in the image, can be split and leave the baseline alone in its own.
-  const double base_theta_rad = lines[base->line].theta_rad;
+  if (candidates.empty()) return not_found("no stair-coloured region with a straight lower edge on the floor");
+  // Longest first; equal lengths keep the Hough order.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.length > b.length; });
+  // The riser top of a candidate baseline: the nearest line above it, near-parallel to it, with
+  // the colour on both sides. Candidates: every Hough line near-parallel to the baseline itself,
+  // not the baseline's greedy family: families are seeded by their strongest line, so the edges of
+  // a stair seen at 30° yaw, which converge by 4–5° in the image, can be split and leave the
+  // baseline alone in its own.
   const double family_tol_rad = options.family_angle_tol_deg / kRadToDeg;
-  for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
-    if (k == base->line || features::line_angle_difference_rad(lines[k].theta_rad, base_theta_rad) > family_tol_rad)
-      continue;
-    if (!refined_line(k)) continue;
-    const auto& L = *refined[k];
-    obs.family_lines_px.push_back(segment_px(rig.left, L));
-    const double gap = -down.dot(L.centroid - B.centroid);  // > 0: above the baseline
-    if (gap < 2.0) continue;
-    const double a = mask_fraction_along(blob_mask, roi, rig.left, L, options.side_probe_px);
-    const double b = mask_fraction_along(blob_mask, roi, rig.left, L, -options.side_probe_px);
-    if (a < 0.7 || b < 0.7) continue;
-    if (gap < top_gap_px) {
-      top_gap_px = gap;
-      top = L;
+  struct Choice {
+    int line = -1;
+    features::RefinedLine B;
+    std::optional<features::RefinedLine> top;
+    double top_coverage = 0;
+    std::vector<LineSegmentPx> family;
+  };
+  auto evaluate = [&](const Candidate& c) {
+    Choice ch;
+    ch.line = c.line;
+    ch.B = *refined[c.line];
+    if (ch.B.direction.x() < 0) ch.B = reversed(ch.B);  // direction toward increasing u
+    const features::RefinedLine& B = ch.B;
+    double top_gap_px = 1e300;
+    const Eigen::Vector2d down = B.normal.y() > 0 ? B.normal : Eigen::Vector2d(-B.normal);
+    const double base_theta_rad = lines[c.line].theta_rad;
+    auto consider = [&](const features::RefinedLine& L) {
+      const double gap = -down.dot(L.centroid - B.centroid);  // > 0: above the baseline
+      if (gap < 2.0) return;
+      const double a = mask_fraction_along(blob_mask, roi, rig.left, L, options.side_probe_px);
+      const double b = mask_fraction_along(blob_mask, roi, rig.left, L, -options.side_probe_px);
+      if (a < 0.7 || b < 0.7) return;
+      // A riser top lies over its baseline; an edge of the colour beside it (another object's)
+      // is none.
+      const auto coverage = riser_top_coverage(rig, B, L);
+      if (coverage && *coverage < options.min_riser_top_overlap) return;
+      if (gap < top_gap_px) {
+        top_gap_px = gap;
+        ch.top = L;
+        ch.top_coverage = coverage.value_or(0.0);  // unknown: not evidence of a riser top over it
+      }
+    };
+    for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
+      if (k == c.line || features::line_angle_difference_rad(lines[k].theta_rad, base_theta_rad) > family_tol_rad)
+        continue;
+      if (!refined_line(k)) continue;
+      ch.family.push_back(segment_px(rig.left, *refined[k]));
+      consider(*refined[k]);
     }
+    // None within the angle tolerance: a near stair's edges converge faster than that toward the
+    // vanishing point of the baseline's direction (1 m away, 15 cm up, 50° of yaw: ~5°). Lines
+    // up to perspective_angle_tol_deg off the baseline's angle that pass through that point
+    // (within vanishing_point_tol_deg, seen from their centroid) are parallel to it in 3D.
+    const auto fa = floor_point_ideal(rig, B.start()), fb = floor_point_ideal(rig, B.end());
+    if (!ch.top && fa && fb) {
+      const Eigen::Vector3d D = *fb - *fa;
+      const BrownCamera& cam = rig.left;
+      const Eigen::Vector3d vp(cam.fx * D.x() + cam.cx * D.z(), cam.fy * D.y() + cam.cy * D.z(), D.z());
+      const double wide_tol_rad = options.perspective_angle_tol_deg / kRadToDeg;
+      const double sin_vp_tol = std::sin(options.vanishing_point_tol_deg / kRadToDeg);
+      for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
+        const double diff = features::line_angle_difference_rad(lines[k].theta_rad, base_theta_rad);
+        if (k == c.line || diff <= family_tol_rad || diff > wide_tol_rad) continue;
+        if (!refined_line(k)) continue;
+        const auto& L = *refined[k];
+        // sin of the angle between the line and the direction from its centroid to the
+        // vanishing point v (homogeneous): |n·v_xy − c·v_z| / |v_xy − q·v_z|.
+        const Eigen::Vector2d w = vp.head<2>() - L.centroid * vp.z();
+        if (w.norm() < 1e-12) continue;
+        if (std::abs(L.normal.dot(vp.head<2>()) - L.offset_px * vp.z()) / w.norm() > sin_vp_tol) continue;
+        consider(L);
+      }
+    }
+    return ch;
+  };
+  // A stair's first riser top runs along its whole baseline. The bottom edge of a stair's side
+  // face (seen more squarely than its front beyond ~45° of yaw) also has the colour above and the
+  // floor below, but the edge above it, the first tread's side, covers one tread of it only:
+  // prefer the longest candidate whose riser top covers its baseline; if none does (a riser top
+  // broken by an occluder), the longest.
+  std::optional<Choice> chosen, longest;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    Choice ch = evaluate(candidates[i]);
+    if (ch.top && ch.top_coverage >= options.min_riser_top_coverage) {
+      chosen = std::move(ch);
+      break;
+    }
+    if (i == 0) longest = std::move(ch);
   }
+  if (!chosen) chosen = std::move(longest);
+  obs.family_lines_px = std::move(chosen->family);
+  const features::RefinedLine B = chosen->B;
+  const std::optional<features::RefinedLine> top = chosen->top;
   obs.baseline_px = segment_px(rig.left, B);
   if (top) obs.riser_top_px = segment_px(rig.left, *top);
   obs.timing.lines_ms = ms_since(t0);
@@ -596,6 +711,35 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   }
   grey.clear_used();
   obs.timing.matching_ms = ms_since(t0);
+  // Both ends matched but triangulated well off the floor, beyond what a matching error explains
+  // (5σ of the height for a match off by matching_sigma_px): the edge is not where a stair meets
+  // the floor — something of the colour standing on the floor with an edge above, seen from a rig
+  // whose ground plane is wrong, or no stair. The floor constraint alone would report it with the
+  // floor's precision. (A real image pair, Middlebury Aloe with an orange hue range: its flower
+  // pot, 0.30 m "step", 1.7 mm σ.)
+  // Not for a partial view: an end at the image border is no corner, and a match along a straight
+  // edge there can put it anywhere.
+  if (tri[0] && tri[1] && !obs.partial) {
+    double off_mm[2];
+    bool off_floor = true;
+    for (int e = 0; e < 2; ++e) {
+      const double h = rig.ground->signed_distance_m(tri[e]->p_left);
+      auto qr = q_right[e];
+      qr.x() += options.matching_sigma_px;
+      const auto t2 = triangulate_linear(rig, ends_px[e], qr);
+      const double sigma_h = t2 ? std::abs(rig.ground->signed_distance_m(t2->p_left) - h) : 1e300;
+      off_floor = off_floor && std::abs(h) > std::max(options.max_baseline_height_m, 5 * sigma_h);
+      off_mm[e] = h * 1000;
+    }
+    if (off_floor) {
+      std::string why = "the baseline's end points triangulate ";
+      why += std::to_string(std::lround(off_mm[0]));
+      why += " mm and ";
+      why += std::to_string(std::lround(off_mm[1]));
+      why += " mm from the floor plane: not where a stair meets the floor (or the rig's ground_plane is wrong)";
+      return not_found(why);
+    }
+  }
   if (tri[0] && tri[1] && std::abs(rig.ground->signed_distance_m(tri[0]->p_left)) < options.max_baseline_height_m &&
       std::abs(rig.ground->signed_distance_m(tri[1]->p_left)) < options.max_baseline_height_m) {
     StairEstimate te;

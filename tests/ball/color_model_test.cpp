@@ -6,6 +6,7 @@
 
 #include "ball_scene.hpp"
 #include "stereoguide/ball/color_model.hpp"
+#include "stereoguide/core/error.hpp"
 
 namespace stereoguide::ball::testing {
 namespace {
@@ -101,6 +102,44 @@ TEST(ColorModel, HueHistogramLearntOnARenderedBallSeparatesBallFromFloor) {
   EXPECT_LT(cv::countNonZero(mask & outside), 10);
   // Contrast direction learnt from the ball's colour: red dominant.
   EXPECT_GT(model->contrast_weights_bgr()[2], 0.9);
+}
+
+// Black-box finding: a blue ball with --hue-min-deg 200 --hue-max-deg 260 was never found — the
+// contrast for its edges stayed red's R − (G + B)/2, so a blue silhouette had none.
+TEST(ColorModel, ContrastFollowsTheHueRangeSoOtherColoursHaveEdges) {
+  const auto red = ColorModel(HsvRange{}).contrast_weights_bgr();
+  EXPECT_EQ(red[0], -0.5);  // exactly: the default red path must stay bit-identical
+  EXPECT_EQ(red[1], -0.5);
+  EXPECT_EQ(red[2], 1.0);
+  // A wide range has no colour to prefer; its middle (0..359: cyan) would make a red ball's edges
+  // negative, so it keeps red's direction.
+  for (const HsvRange wide : {HsvRange{0, 359, 0.45, 0.12}, HsvRange{0, 180, 0.45, 0.12}}) {
+    const auto w = ColorModel(wide).contrast_weights_bgr();
+    EXPECT_EQ(w[2], 1.0) << wide.hue_min_deg << ".." << wide.hue_max_deg;
+    EXPECT_EQ(w[0], -0.5);
+  }
+  const ColorModel blue(HsvRange{200, 260, 0.45, 0.12});  // centre 230°
+  const cv::Vec3b blue_ball(200, 30, 15), grey(120, 125, 130);
+  EXPECT_GT(blue.contrast(blue_ball) - blue.contrast(grey), 80.0);
+  EXPECT_NEAR(blue.contrast_weights_bgr()[0], 1.0, 1e-9);
+  const ColorModel green(HsvRange{100, 140, 0.4, 0.2});
+  EXPECT_GT(green.contrast(cv::Vec3b(10, 200, 10)) - green.contrast(grey), 80.0);
+  // An explicit direction is kept.
+  const ColorModel given(HsvRange{200, 260}, std::array<double, 3>{0.1, 0.2, -0.3});
+  EXPECT_DOUBLE_EQ(given.contrast_weights_bgr()[2], -0.3);
+}
+
+// 0..360 is every hue; wrapping 360 to 0 made it the single hue 0 (red only).
+TEST(ColorModel, FullHueCircleAdmitsEveryHueAndNonFiniteBoundsAreErrors) {
+  const ColorModel all(HsvRange{0, 360, 0.45, 0.12});
+  const cv::Rect r(0, 0, 4, 4);
+  for (const cv::Scalar& c : {cv::Scalar(20, 10, 200), cv::Scalar(10, 200, 10), cv::Scalar(200, 30, 15),
+                              cv::Scalar(10, 200, 200)})
+    EXPECT_EQ(cv::countNonZero(all.mask(patch(c), r)), 16) << c;
+  EXPECT_EQ(cv::countNonZero(all.mask(patch({120, 120, 130}), r)), 0);  // still the saturation floor
+  EXPECT_TRUE(all.hue_in_range(123));
+  EXPECT_THROW(ColorModel(HsvRange{std::nan(""), 20}), Error);
+  EXPECT_THROW(ColorModel(HsvRange{0, INFINITY}), Error);
 }
 
 }  // namespace

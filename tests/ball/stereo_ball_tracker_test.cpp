@@ -185,5 +185,29 @@ TEST(StereoBallTracker, BallPartlyOutOfView) {
   std::printf("[ball] partly out of view: %s\n", to_string(f.status));
 }
 
+// Black-box finding: two red balls on the same image row (same height) — the farther, larger-
+// looking one's epipolar band holds the nearer one's right image, which came first; its sphere
+// fit failed and the ball was never found (rejected_shape) while either ball alone was.
+TEST(StereoBallTracker, ASecondBallOnTheSameEpipolarBandDoesNotHideTheFirst) {
+  const StereoRig rig = ball_test_rig();
+  const Eigen::Isometry3d T = ball_test_pose();
+  int found = 0;
+  for (const double el : {0.0, 0.05, 0.1}) {
+    const Eigen::Vector3d big = ball_in_view(2.0, 0.17, el), near = ball_in_view(1.5, 0.02, el);
+    sim::Scene scene = ball_scene(big, 0.08);  // 24 px, the largest blob: tried first
+    sim::Sphere other;
+    other.center_world = near;
+    other.radius_m = 0.05;  // 20 px, inside the big one's band in the right image
+    scene.spheres.push_back(other);
+    const auto img = render_around_spheres(scene, rig, T, ball_render_options(400));
+    StereoBallTracker tracker(rig);
+    const BallFrame f = tracker.process(img.left, img.right, 0);
+    ASSERT_TRUE(f.found()) << el << " " << to_string(f.status);
+    if ((f.measurement->sphere.center_left - T.inverse() * big).norm() < 0.005) ++found;
+    EXPECT_NEAR(f.measurement->sphere.radius_m, 0.08, 0.003) << "the largest ball, el = " << el;
+  }
+  EXPECT_EQ(found, 3);
+}
+
 }  // namespace
 }  // namespace stereoguide::ball::testing

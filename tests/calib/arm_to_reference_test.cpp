@@ -71,6 +71,17 @@ TEST(ArmToReference, TooFewMovesOrNaNThrow) {
   EXPECT_THROW(calibrate_arm_to_reference(moves), Error);
 }
 
+// Measurements no rigid motion explains are an expected failure, not a solution with a large rms:
+// one axis of p_ref mirrored (was: exit 0, R wrong, rms 0.13 m for moves spread over 0.2 m).
+TEST(ArmToReference, MirroredMeasurementsDoNotFit) {
+  auto moves = make_moves(Truth{}, 8, false, 0.0005, 6);
+  EXPECT_TRUE(calibrate_arm_to_reference(moves).solution.has_value());
+  for (auto& m : moves) m.p_ref_m.x() = -m.p_ref_m.x();
+  const auto r = calibrate_arm_to_reference(moves);
+  EXPECT_FALSE(r.solution.has_value());
+  EXPECT_NE(r.failure_reason.find("do not fit one rigid transform"), std::string::npos) << r.failure_reason;
+}
+
 TEST(MovesFile, ReadsAndRejectsNaN) {
   stereoguide::testing::ScratchDir dir;
   const auto ok = dir / "moves.json";

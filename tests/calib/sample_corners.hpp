@@ -18,7 +18,8 @@ inline const calib::StereoCornerSet& sample_corners() {
     const auto dir = data_path("opencv-samples");
     const auto left = calib::expand_image_glob((dir / "left*.jpg").string(), "left");
     const auto right = calib::expand_image_glob((dir / "right*.jpg").string(), "right");
-    return calib::detect_stereo_corners(left, right, sample_board());
+    // OpenCV's stereo_calib refinement window, so the numbers are comparable with OpenCV's own.
+    return calib::detect_stereo_corners(left, right, sample_board(), 3, calib::SubpixWindow::fixed);
   }();
   return set;
 }

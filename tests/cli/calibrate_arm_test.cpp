@@ -40,7 +40,19 @@ TEST(CalibrateArmCli, BadMovesAreClearErrors) {
       {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0.5, 0.2, 1.0]}, {"delta_m": [0.1, 0, 0], "p_ref_m": [0.5, 0.3, 1.0]}]})", "at least 4"},
       {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0, 0, 1]}, {"delta_m": [0.1, 0, 0], "p_ref_m": [0.1, 0, 1]},
                      {"delta_m": [0, 0.1, 0], "p_ref_m": [0, 0.1, 1]}, {"delta_m": [0.1, 0.1, 0], "p_ref_m": [0.1, 0.1, 1]}]})", "degenerate"},
-      {"{not json", "JSON"}};
+      {"{not json", "JSON"},
+      // Black-box findings of session 4 (both were exit 0 with a wrong R): a misspelt R_arm_tool
+      // (ignored, so the rotating moves were fitted as translations: residual 6.5 cm), and p_ref_m
+      // in millimetres against delta_m in metres ("rms_m" 220).
+      {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0.5, 0.2, 1.0], "R_arm_tol": [[1,0,0],[0,1,0],[0,0,1]]}]})",
+       "unknown key 'R_arm_tol'"},
+      {R"({"moves": [
+    {"delta_m": [0, 0, 0], "p_ref_m": [500, 200, 1000]},
+    {"delta_m": [0.1, 0, 0], "p_ref_m": [500, 300, 1000]},
+    {"delta_m": [0, 0.1, 0], "p_ref_m": [400, 200, 1000]},
+    {"delta_m": [0, 0, 0.1], "p_ref_m": [500, 200, 1100]},
+    {"delta_m": [0.1, 0.1, 0.1], "p_ref_m": [400, 300, 1100]}]})",
+       "do not fit one rigid transform"}};
   for (const auto& [text, expected] : cases) {
     std::ofstream(dir / "m.json") << text;
     const auto out = dir / "result.json";

@@ -29,8 +29,9 @@ void copy_pairs(const ScratchDir& dir, int n) {
 TEST(CalibrateCli, OpenCvMethodOnSampleSet) {
   ScratchDir dir;
   const auto rig = dir / "rig.yaml";
+  // --subpix-window fixed: OpenCV stereo_calib's refinement, so the numbers are OpenCV's own.
   const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
-                          samples("right*.jpg"), "-o", rig.string()});
+                          samples("right*.jpg"), "-o", rig.string(), "--subpix-window", "fixed"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["pairs_used"], 13);
@@ -55,7 +56,7 @@ TEST(CalibrateCli, EkfMethodOnSampleSet) {
   const auto rig = dir / "rig.yaml";
   const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
                           samples("right*.jpg"), "-o", rig.string(), "--method", "ekf", "--results-doc",
-                          (dir / "results.md").string()});
+                          (dir / "results.md").string(), "--subpix-window", "fixed"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // --results-doc: both methods side by side in the `calibration` section, with issue 3's checks.
   std::ifstream doc(dir / "results.md");
@@ -68,6 +69,8 @@ TEST(CalibrateCli, EkfMethodOnSampleSet) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "ekf");
   EXPECT_LT(j["rms_stereo_px"].get<double>(), 1.02 * 0.447);
+  EXPECT_TRUE(j["ekf_converged"].get<bool>());
+  EXPECT_GT(j["ekf_passes"].get<int>(), 3);
   EXPECT_TRUE(j["left"]["parameters"]["p1"]["sigma"].is_null());  // not in the paper's state
   EXPECT_FALSE(j["left"]["parameters"]["p1"]["estimated"].get<bool>());
   EXPECT_TRUE(fs::exists(rig));
@@ -140,6 +143,81 @@ INSTANTIATE_TEST_SUITE_P(Cases, CalibrateBadInput,
                                            BadCase{"counts", prepare_counts, "counts differ"},
                                            BadCase{"too_few", prepare_too_few, "at least 3"}),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// The default refinement window is adaptive (it was OpenCV's fixed 11 px: on rendered boards like
+// the sample set's that left fx 1 % and the baseline 3 % off, at 320x240 the baseline 15 % off).
+// On the sample set itself the stereo RMS drops from 0.447 to 0.318 px.
+TEST(CalibrateCli, DefaultWindowIsAdaptive) {
+  ScratchDir dir;
+  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
+                          samples("right*.jpg"), "-o", (dir / "rig.yaml").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["rms_stereo_px"].get<double>(), 0.318, 0.005);
+  EXPECT_NEAR(j["baseline_m"].get<double>(), 0.0834, 0.0005);
+}
+
+// Output paths are checked before any work, and a bad --json no longer leaves a rig file behind
+// (it was written, then the JSON failed: exit 1 with a new rig.yaml).
+TEST(CalibrateCli, BadOutputPathsFailBeforeDetectionAndWriteNothing) {
+  ScratchDir dir;
+  const auto rig = dir / "rig.yaml";
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"-o", (dir / "missing" / "rig.yaml").string()},
+        std::vector<std::string>{"-o", rig.string(), "--json", (dir / "missing" / "s.json").string()},
+        std::vector<std::string>{"-o", dir.path().string()},
+        std::vector<std::string>{"-o", rig.string(), "--results-doc", (dir / "missing" / "r.md").string()}}) {
+    std::vector<std::string> args = {"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"),
+                                     "--right", samples("right*.jpg")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("detecting"), std::string::npos) << "checked only after the work: " << r.err;
+    EXPECT_FALSE(fs::exists(rig)) << extra.back();
+  }
+}
+
+// Two right images swapped: the pairs cannot fit one rig (stereo RMS 40 px, "baseline" 0.34 m for
+// 0.084 m). That was exit 0 with that rig; now an error naming the worst pairs, and no rig file.
+TEST(CalibrateCli, MismatchedPairsAreAnError) {
+  ScratchDir dir;
+  copy_pairs(dir, 6);
+  fs::rename(dir / "right03.jpg", dir / "tmp.jpg");
+  fs::rename(dir / "right06.jpg", dir / "right03.jpg");
+  fs::rename(dir / "tmp.jpg", dir / "right06.jpg");
+  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "left*.jpg").string(),
+                          "--right", (dir / "right*.jpg").string(), "-o", (dir / "rig.yaml").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error: the left and right views do not fit one rig"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("right03.jpg"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "rig.yaml"));
+}
+
+// --right given the left images: was "error: zero baseline ... (calibration result:T)" after the
+// whole calibration; now named up front. Left and right swapped: a warning (T_x > 0).
+TEST(CalibrateCli, SameOrSwappedImageSetsAreNamed) {
+  ScratchDir dir;
+  copy_pairs(dir, 4);
+  auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "left*.jpg").string(), "--right",
+                    (dir / "left*.jpg").string(), "-o", (dir / "rig.yaml").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("error: --left and --right name the same image"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("detecting"), std::string::npos) << r.err;
+  r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "right*.jpg").string(), "--right",
+               (dir / "left*.jpg").string(), "-o", (dir / "rig.yaml").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: T_x = "), std::string::npos) << r.err;
+}
+
+TEST(CalibrateCli, HugeBoardCountIsAClearError) {
+  ScratchDir dir;
+  const auto r = run_cli({"calibrate", "--board", "99999999999x6", "--square", "0.025", "--left", samples("left*.jpg"),
+                          "--right", samples("right*.jpg"), "-o", (dir / "rig.yaml").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("below 1000"), std::string::npos) << r.err;  // was "error: stoi"
+  EXPECT_NE(r.err.find("(--board)"), std::string::npos) << r.err;
+}
 
 TEST(CalibrateCli, BadBoardIsAnError) {
   ScratchDir dir;

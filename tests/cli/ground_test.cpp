@@ -69,7 +69,7 @@ TEST(GroundCli, BadInputIsAnErrorAndWritesNothing) {
 // A scene for `stereoguide sim render`: the humanoid-like head (f 600 px, baseline 0.09 m, mild
 // distortion) `height_m` above a textured floor, pitched down by `pitch_deg`; optionally a 9x6 board
 // with 50 mm squares lying face up on the floor 1 mm above it (the board's thickness).
-void write_floor_scene(const fs::path& p, double height_m, double pitch_deg, bool board) {
+void write_floor_scene(const fs::path& p, double height_m, double pitch_deg, bool board, double board_x_m = 1.0) {
   std::ofstream f(p);
   f << "%YAML:1.0\n---\n"
        "rig:\n  image_width: 640\n  image_height: 480\n"
@@ -80,14 +80,14 @@ void write_floor_scene(const fs::path& p, double height_m, double pitch_deg, boo
     << "render: { supersample: 2, noise_sigma: 1.0, blur_sigma_px: 0.5, seed: 0 }\n";
   if (board) {
     // Board frame = OpenCV object points, z into the board: face up means board z = −world z.
-    f << "chessboards:\n  - { position_m: [1.0, 0.2, 0.001], rpy_deg: [180.0, 0.0, 0.0], cols: 9, rows: 6, "
+    f << "chessboards:\n  - { position_m: [" << board_x_m << ", 0.2, 0.001], rpy_deg: [180.0, 0.0, 0.0], cols: 9, rows: 6, "
          "square_m: 0.05 }\n";
   }
 }
 
 // Renders the scene into `dir` with the CLI (left.png, right.png, rig.yaml with the exact plane).
-void render_scene(const ScratchDir& dir, double height_m, double pitch_deg, bool board) {
-  write_floor_scene(dir / "scene.yaml", height_m, pitch_deg, board);
+void render_scene(const ScratchDir& dir, double height_m, double pitch_deg, bool board, double board_x_m = 1.0) {
+  write_floor_scene(dir / "scene.yaml", height_m, pitch_deg, board, board_x_m);
   const auto r = run_cli({"sim", "render", "--scene", (dir / "scene.yaml").string(), "--out", (dir / "sim").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
 }
@@ -125,6 +125,74 @@ TEST(GroundCli, BoardOnTheRenderedFloorGivesTheTruePlane) {
   EXPECT_LT(angle_deg, 0.3);
   EXPECT_LT(std::abs(height_error_m), 0.005);
   EXPECT_LT(j["normal_angle_deg"].get<double>(), 0.5);
+}
+
+// Black-box findings of session 4, on one rendered board-on-the-floor pair:
+//  - a wrong --square (0.025 for 0.05) wrote d = 0.60 m for 1.20 m with exit 0 (both cameras'
+//    PnP agree, their baseline being parallel to the floor); the stereo-triangulated square now
+//    refuses it;
+//  - OpenCV stereo_calib's intrinsics.yml / extrinsics.yml (no image size) were refused with
+//    "image size differs from the rig's image size"; the size now comes from the images;
+//  - a bad -o / --json failed only after the fit (and a bad --json after the rig was written).
+TEST(GroundCli, WrongSquareStereoCalibFilesAndOutputPaths) {
+  ScratchDir dir;
+  render_scene(dir, 1.2, 40.0, true);
+  const auto sim = dir / "sim";
+  const auto out = dir / "out.yaml";
+  auto ground = [&](const fs::path& rig, std::vector<std::string> extra) {
+    std::vector<std::string> args{"ground", "--rig", rig.string(), "--left", (sim / "left.png").string(), "--right",
+                                  (sim / "right.png").string(), "--board", "9x6"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cli(args);
+  };
+  auto r = ground(sim / "rig.yaml", {"--square", "0.025", "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("error: the board's squares measure 0.05"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  r = ground(sim / "rig.yaml", {"--square", "0.05", "-o", (dir / "missing" / "out.yaml").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("output directory does not exist"), std::string::npos) << r.err;
+  r = ground(sim / "rig.yaml", {"--square", "0.05", "-o", out.string(), "--json", (dir / "missing" / "g.json").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("(--json)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "rig written although the command failed";
+
+  // The rendered rig as OpenCV's stereo_calib writes it: intrinsics.yml + extrinsics.yml.
+  {
+    cv::FileStorage in((sim / "rig.yaml").string(), cv::FileStorage::READ);
+    cv::FileStorage intr((dir / "intrinsics.yml").string(), cv::FileStorage::WRITE);
+    cv::FileStorage extr((dir / "extrinsics.yml").string(), cv::FileStorage::WRITE);
+    cv::Mat m;
+    for (const char* k : {"M1", "D1", "M2", "D2"}) {
+      in[k] >> m;
+      intr << k << m;
+    }
+    for (const char* k : {"R", "T"}) {
+      in[k] >> m;
+      extr << k << m;
+    }
+  }
+  r = ground(dir / "intrinsics.yml", {"--square", "0.05", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["stereo_square_m"].get<double>(), 0.05, 0.001);
+  EXPECT_NEAR(j["camera_height_m"].get<double>(), 1.199, 0.005);
+  cv::FileStorage written(out.string(), cv::FileStorage::READ);
+  EXPECT_EQ(static_cast<int>(written["image_width"]), 640);
+}
+
+// Review finding: the stereo square check took the median adjacent-corner distance, which depth
+// noise at a grazing view biases up — the exact rig with the board 1.5 m ahead measured +2.0 % and
+// was refused as "wrong --square". A similarity fit of the grid is unbiased there.
+TEST(GroundCli, TheTrueRigPassesTheSquareCheckWithAFartherBoard) {
+  ScratchDir dir;
+  render_scene(dir, 1.2, 40.0, true, 1.5);
+  const auto r = run_cli({"ground", "--rig", (dir / "sim" / "rig.yaml").string(), "--left", (dir / "sim" / "left.png").string(),
+                          "--right", (dir / "sim" / "right.png").string(), "--board", "9x6", "--square", "0.05", "-o",
+                          (dir / "out.yaml").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["stereo_square_m"].get<double>(), 0.05, 0.0005);
 }
 
 // The stereo-only floor fit (RANSAC on SAD-matched floor points) against the plane the user gives:

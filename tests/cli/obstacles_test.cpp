@@ -45,5 +45,34 @@ TEST(ObstaclesCli, FindsOffFloorRegionsWithFootprints) {
   EXPECT_TRUE(fs::is_regular_file(dir / "ov.png"));
 }
 
+// Black-box findings (session 4): a --json into a missing directory used to leave the overlay
+// written; --min-area took negative values; regions now say when the image border cuts them.
+TEST(ObstaclesCli, BadOutputsFailBeforeAnyOutput) {
+  ScratchDir dir;
+  ASSERT_EQ(run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(), "--out",
+                     (dir / "scene").string(), "--seed", "2"})
+                .exit_code,
+            0);
+  const auto s = dir / "scene";
+  const std::vector<std::string> in{"obstacles", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
+                                    "--right", (s / "right.png").string()};
+  auto with = [&](std::vector<std::string> extra) {
+    auto a = in;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return run_cli(a);
+  };
+  auto r = with({"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--json"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "ov.png"));
+  r = with({"--min-area", "-5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--min-area"), std::string::npos) << r.err;
+  r = with({});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const auto& reg : j["regions"]) EXPECT_TRUE(reg.contains("cut_by_image_border"));
+}
+
 }  // namespace
 }  // namespace stereoguide::testing

@@ -54,5 +54,30 @@ TEST(CliSimGrasp, BadOptionsAreErrorsAndWriteNothing) {
   }
 }
 
+// Black-box findings: `--json` into a missing directory failed only after the whole Monte-Carlo
+// run (minutes with the defaults); negative --threads and an infinite --max-time-s (a trial that
+// never grasps would never end) were accepted, and a speed listed twice gave two identical rows.
+TEST(CliSimGrasp, UnwritableJsonAndUnboundedOptionsFailBeforeTheRun) {
+  ScratchDir dir;
+  const std::vector<std::string> base{"sim", "grasp", "--trials", "1", "--speed-mps", "0.2", "--perception",
+                                      "synthetic", "--prediction", "on", "--no-results"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cli(args);
+  };
+  const auto r = with({"--json", (dir / "missing" / "g.json").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.find("runs in"), std::string::npos) << "the experiment ran first: " << r.err;
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--threads", "-2"}, {"--max-time-s", "inf"},
+                                                {"--max-time-s", "1e9"}, {"--speed-mps", "0.2,0.3,0.2"}}) {
+    const auto e = with(extra);
+    EXPECT_EQ(e.exit_code, 1) << extra[0] << " " << extra[1] << ": " << e.err;
+    EXPECT_EQ(e.err.rfind("error: ", 0), 0u) << e.err;
+    EXPECT_TRUE(e.out.empty()) << extra[0];
+  }
+}
+
 }  // namespace
 }  // namespace stereoguide::testing

@@ -69,3 +69,32 @@ TEST(SimHandeyeCli, RobustnessWritesItsTableAndJson) {
   EXPECT_NE(text.find("BEGIN sim-handeye-robustness"), std::string::npos);
   EXPECT_NE(text.find("vergence +0.5 deg"), std::string::npos);
 }
+
+// Refused before any trial runs: a baseline whose one-pixel bound is NaN (it reached the JSON as
+// null), negative threads (silently all cores), a JSON path in a missing directory (failed only
+// after the whole run).
+TEST(SimHandeyeCli, BadGeometryThreadsAndJsonPathAreRefusedUpFront) {
+  ScratchDir dir;
+  const auto json_path = dir / "he.json";
+  const auto base = std::vector<std::string>{"sim", "handeye", "--trials", "1", "--focal-mm", "35", "--mode", "static",
+                                             "--corners", "analytic", "--no-results"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cli(args);
+  };
+  const auto tiny = with({"--baseline-m", "1e-12", "--json", json_path.string()});
+  EXPECT_NE(tiny.exit_code, 0);
+  EXPECT_NE(tiny.err.find("--baseline-m"), std::string::npos) << tiny.err;
+  const auto threads = with({"--threads", "-1", "--json", json_path.string()});
+  EXPECT_NE(threads.exit_code, 0);
+  EXPECT_NE(threads.err.find("--threads"), std::string::npos) << threads.err;
+  EXPECT_FALSE(std::filesystem::exists(json_path));
+  const auto missing = with({"--json", (dir / "no" / "such" / "he.json").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err.rfind("error: ", 0), 0u) << missing.err;
+  EXPECT_NE(missing.err.find("--json"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "no"));
+  const auto robust = with({"--robustness", "--json", (dir / "no" / "rob.json").string()});
+  EXPECT_NE(robust.err.find("--json"), std::string::npos) << robust.err;
+}

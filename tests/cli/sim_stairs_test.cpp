@@ -66,5 +66,21 @@ TEST(SimStairsCli, UnknownStrategyIsAnErrorWithoutOutputFile) {
   EXPECT_FALSE(std::filesystem::exists(json));
 }
 
+// Negative threads were silently all cores; a JSON path in a missing directory failed only after
+// the whole run (its "N runs in" line came first).
+TEST(SimStairsCli, BadThreadsAndJsonPathAreRefusedBeforeTheRun) {
+  ScratchDir dir;
+  const auto threads = run_cli({"sim", "stairs", "--trials", "1", "--perception", "synthetic", "--threads", "-2",
+                                "--no-results"});
+  EXPECT_EQ(threads.exit_code, 1);
+  EXPECT_NE(threads.err.find("--threads"), std::string::npos) << threads.err;
+  EXPECT_TRUE(threads.out.empty());
+  const auto missing = run_cli({"sim", "stairs", "--trials", "1", "--perception", "synthetic", "--json",
+                                (dir / "missing" / "x.json").string(), "--no-results"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("--json"), std::string::npos) << missing.err;
+  EXPECT_EQ(missing.err.find("runs in"), std::string::npos) << missing.err;
+}
+
 }  // namespace
 }  // namespace stereoguide::testing

@@ -108,5 +108,54 @@ TEST(StairsCli, BadImagesExitOneWithoutOutput) {
   EXPECT_FALSE(fs::exists(dir / "out.json"));
 }
 
+// Black-box findings (session 4). Outputs are checked before any work and written together: a
+// --json into a missing directory used to leave the overlay written; an overlay extension OpenCV
+// cannot encode failed only after the run. A greyscale image used to be converted and give "no
+// region of the stair colour"; trailing text and out-of-range HSV bounds were accepted.
+TEST(StairsCli, BadOutputsAndOptionsFailBeforeAnyOutput) {
+  ScratchDir dir;
+  ASSERT_TRUE(render_default(dir));
+  const auto s = dir / "scene";
+  const std::vector<std::string> in{"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
+                                    "--right", (s / "right.png").string()};
+  auto with = [&](std::vector<std::string> extra) {
+    auto a = in;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return run_cli(a);
+  };
+  auto r = with({"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--json"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "ov.png"));
+  r = with({"--json", (dir / "out.json").string(), "--overlay", (dir / "ov.txt").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--overlay"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+  for (const char* hsv : {"35,70,30,99", "300,70,30", "35,70"}) {
+    r = with({"--hsv-low", hsv, "--json", (dir / "out.json").string()});
+    EXPECT_EQ(r.exit_code, 1) << hsv;
+    EXPECT_NE(r.err.find("--hsv-low"), std::string::npos) << r.err;
+  }
+  // Swapped H bounds (90..35) read as a range through 0 would be nearly every hue: refused.
+  r = with({"--hsv-low", "90,70,30", "--hsv-high", "35,255,255", "--json", (dir / "out.json").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("swapped"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+  // A greyscale left image (the sample chessboard views are 8-bit grey JPEGs of the rig's
+  // 640×480, so the size check, which comes first, passes).
+  r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", data_path("opencv-samples/left01.jpg").string(),
+               "--right", (s / "right.png").string(), "--json", (dir / "out.json").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("greyscale"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+  // Both outputs, and no temporary left behind.
+  r = with({"--json", (dir / "out.json").string(), "--overlay", (dir / "ov.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "ov.png"));
+  EXPECT_TRUE(nlohmann::json::parse(read_all(dir / "out.json"))["found"].get<bool>());
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
 }  // namespace
 }  // namespace stereoguide::testing

@@ -1,8 +1,10 @@
 // Paper B's experiment against simulator truth (issue 7 targets, modest trial counts).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
+#include "stereoguide/core/error.hpp"
 #include "stereoguide/experiments/handeye_experiment.hpp"
 
 using namespace stereoguide;
@@ -117,5 +119,90 @@ TEST(HandeyeExperiment, UncalibratedErrorIsUnchangedWhileCalibratedGrowsUnderCal
     // Calibrated absolute positioning: at least 0.5 mm and 4× worse than with its exact calibration.
     EXPECT_GT(row.calibrated_absolute.rms_mm, std::max(0.5, 4 * none.calibrated_absolute.rms_mm)) << row.perturbation.name;
     EXPECT_GT(row.calibrated_absolute.rms_mm, 2 * row.uncalibrated.rms_mm) << row.perturbation.name;
+  }
+}
+
+// The servo loop only zooms in, so a final focal length below the start focal (25 mm) used to run
+// at 25 mm while being reported, and bounded, at the shorter one (12 and 25 mm gave the same
+// errors). Such a setting now starts at its own focal length.
+TEST(HandeyeExperiment, FocalBelowTheStartFocalIsTheFocalUsed) {
+  const auto c = small(CornerMode::analytic, 12, HeadMode::static_cameras, 1);
+  for (int trial = 0; trial < 2; ++trial) {
+    const TrialOutcome at12 = run_handeye_trial(c, 12, HeadMode::static_cameras, trial);
+    const TrialOutcome at25 = run_handeye_trial(c, 25, HeadMode::static_cameras, trial);
+    ASSERT_EQ(at12.status, handeye::ServoStatus::converged) << at12.reason;
+    ASSERT_EQ(at25.status, handeye::ServoStatus::converged) << at25.reason;
+    EXPECT_GT((at12.error_mm - at25.error_mm).norm(), 1e-6) << "trial " << trial << " ran at the start focal";
+    const auto bound = one_pixel_bound_mm(12, c.baseline_m, c.depth_m);
+    for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(at12.error_mm[i]), bound[static_cast<std::size_t>(i)]) << "axis " << i;
+  }
+}
+
+// A setting where no trial converged has no error statistics: null in the JSON and a dash in the
+// tables, not zeros that read as a perfect result. The one-pixel bound is still given.
+TEST(HandeyeExperiment, NoConvergedTrialGivesNullStatisticsNotZeros) {
+  HandeyeExperimentResult r;
+  r.config.corners = CornerMode::analytic;
+  SettingResult s;
+  s.focal_mm = 200;
+  s.trials = 2;
+  s.converged = 0;
+  s.status_counts["corner_lost"] = 2;
+  for (int i = 0; i < 3; ++i) s.axes[i].expected_max_mm = 0.5;
+  r.settings.push_back(s);
+  const nlohmann::json j = to_json(r);
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto& a = j["settings"][0]["axes"][axis];
+    for (const char* k : {"max_pos_mm", "max_neg_mm", "mean_mm", "std_mm"}) EXPECT_TRUE(a[k].is_null()) << axis << k;
+    EXPECT_DOUBLE_EQ(a["expected_max_mm"].get<double>(), 0.5);
+  }
+  EXPECT_TRUE(j["settings"][0]["mean_moves"].is_null());
+  EXPECT_EQ(j["settings"][0]["status_counts"]["corner_lost"], 2);
+  const std::string md = to_markdown(r, "cmd");
+  EXPECT_NE(md.find("| 200 mm | static | 0/2 | X | — | — | — | — | 0.500 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("no converged trial"), std::string::npos) << md;
+}
+
+// Z bound ≈ Z² / (f_px B) per pixel of disparity: far from the head (small vergence) doubling the
+// baseline halves it and doubling the depth quadruples it; lateral bounds ∝ depth / f. A baseline
+// at which the image does not determine depth has no bound (an Error, not NaN in the JSON).
+TEST(HandeyeExperiment, OnePixelBoundScalesWithDepthSquaredOverBaselineFocal) {
+  const auto a = one_pixel_bound_mm(35, 0.3, 4.0);
+  const auto b = one_pixel_bound_mm(35, 0.6, 4.0);
+  const auto d = one_pixel_bound_mm(35, 0.3, 8.0);
+  const auto f = one_pixel_bound_mm(70, 0.3, 4.0);
+  EXPECT_NEAR(a[2] / b[2], 2.0, 0.03);
+  EXPECT_NEAR(d[2] / a[2], 4.0, 0.03);
+  EXPECT_NEAR(a[2] / f[2], 2.0, 0.01);
+  EXPECT_NEAR(d[1] / a[1], 2.0, 0.01);
+  EXPECT_THROW(one_pixel_bound_mm(35, 1e-12, 2.0), Error);
+}
+
+// The robustness run reports progress (trials × perturbations), as the main run does.
+TEST(HandeyeExperiment, RobustnessRunReportsProgress) {
+  auto c = small(CornerMode::analytic, 45, HeadMode::static_cameras, 2);
+  std::atomic<int> calls{0}, last_total{0};
+  c.progress = [&](int, int total) {
+    ++calls;
+    last_total = total;
+  };
+  const auto p = default_perturbations();
+  const auto r = run_robustness_experiment(c, {p[0], p[1]});
+  EXPECT_EQ(calls.load(), 4);
+  EXPECT_EQ(last_total.load(), 4);
+  EXPECT_FALSE(r.config.progress);
+}
+
+// Near targets: the coarse probe moves (unpredicted by the tracker) used to be 6 mm at any depth,
+// which at 0.8 m moved the corners out of the tracker's patches in every trial (corner_lost). The
+// probe now shrinks with depth, and near trials converge like far ones.
+TEST(HandeyeExperiment, NearTargetsConvergeWithRenderedCorners) {
+  auto c = small(CornerMode::rendered, 25, HeadMode::static_cameras, 2);
+  c.depth_m = 0.8;
+  const auto bound = one_pixel_bound_mm(25, c.baseline_m, c.depth_m);
+  for (int trial = 0; trial < 2; ++trial) {
+    const TrialOutcome o = run_handeye_trial(c, 25, HeadMode::static_cameras, trial);
+    ASSERT_EQ(o.status, handeye::ServoStatus::converged) << "trial " << trial << ": " << o.reason;
+    for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(o.error_mm[i]), 2 * bound[i]) << "trial " << trial << " axis " << i;
   }
 }

@@ -2,11 +2,13 @@
 #include "stereoguide/sim/scene_file.hpp"
 
 #include <fstream>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/poses.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
 #include "support/test_support.hpp"
 
@@ -147,6 +149,78 @@ TEST(SceneFile, MalformedScenesNameFileAndKey) {
   expect_error(head + kRig + "camera:\n  position_m: [0, 0, 1.6]\n  look_at_m: [0, 0, 1.6]\n", "camera.look_at_m");
   expect_error(head + kRig + kCamera + "rig_file: other.yaml\n", "rig");                // both rig forms
   expect_error("{ \"camera\": 3 ", "bad.json", ".json");                                // unparsable JSON
+}
+
+// Inputs the reader once let through: a repeated key (FileStorage reads the first, the second was
+// silently ignored), a background colour outside [0, 1], a blur of 1e9 px (an OpenCV assertion),
+// an ROI that is empty or off the image (a background-only render), a camera under an enabled
+// floor (failed late, naming a temporary file), an image too large to render (exhausted memory),
+// an empty file ("buf"), a missing rig file (named without the scene file's key).
+TEST(SceneFile, RefusesInputsThatWereSilentlyMisreadOrFailedLate) {
+  const std::string head = "%YAML:1.0\n---\n";
+  expect_error(head + kRig + kCamera + "camera:\n  position_m: [0, 0, 5]\n", "camera");
+  expect_error(head + kRig + kCamera + "stairs:\n  - { position_m: [2, 0, 0], steps: 2, steps: 3 }\n",
+               "stairs[0].steps");
+  expect_error(head + kRig + kCamera + "background_rgb: [2, -1, 0.5]\n", "background_rgb");
+  expect_error(head + kRig + kCamera + "render: { blur_sigma_px: 1e9 }\n", "render.blur_sigma_px");
+  expect_error(head + kRig + kCamera + "wall: { normal: [1e308, 1e308, 0], offset_m: -5 }\n", "wall.normal");
+  expect_error(head + kRig + kCamera + "render: { roi: [1000, 1000, 10, 10] }\n", "render.roi");
+  expect_error(head + kRig + kCamera + "render: { roi: [10, 10, 0, 10] }\n", "render.roi");
+  expect_error(head + kRig + kCamera + "render: { roi: [600, 10, 100, 10] }\n", "render.roi");  // past the edge
+  expect_error(head + kRig + "camera:\n  position_m: [0, 0, -1]\n  pitch_down_deg: 28\n", "camera.position_m");
+  std::string huge = kRig;
+  huge.replace(huge.find("image_width: 640"), 16, "image_width: 20000");
+  huge.replace(huge.find("image_height: 480"), 17, "image_height: 20000");
+  expect_error(head + huge + kCamera + "render: { supersample: 1 }\n", "rig.image_width");
+  expect_error(head + kRig + kCamera + "render: { supersample: 16 }\n", "render.supersample");  // 640x480x256
+  ScratchDir empty_dir;
+  std::ofstream(empty_dir / "empty.yaml").flush();
+  try {
+    read_scene_file(empty_dir / "empty.yaml");
+    ADD_FAILURE() << "no error for an empty file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("empty scene file"), std::string::npos) << e.what();
+  }
+  expect_error(head + "rig_file: no_such_rig.yaml\n" + kCamera, "rig_file");
+  // Still accepted: an ROI on the image edge, a camera under the floor when the floor is off.
+  ScratchDir dir;
+  std::ofstream(dir / "ok.yaml") << head << kRig << kCamera << "render: { roi: [540, 380, 100, 100] }\n";
+  EXPECT_EQ(read_scene_file(dir / "ok.yaml").render.roi->width, 100);
+  std::ofstream(dir / "under.yaml") << head << kRig << "camera:\n  position_m: [0, 0, -1]\nfloor: { enabled: 0 }\n";
+  EXPECT_NO_THROW(read_scene_file(dir / "under.yaml"));
+}
+
+// A rig the rig file cannot hold is reported against DIR/rig.yaml, before anything is written,
+// and the output directory the call would have created is not left behind.
+TEST(SceneFile, WriteFailureNamesTheTargetAndLeavesNothing) {
+  ScratchDir dir;
+  SceneFile sf = default_scene_file();
+  sf.render.supersample = 1;
+  RenderedScene rendered = render_scene_file(sf);
+  rendered.rig.ground->d_m = -1;  // what a camera under the floor gave
+  try {
+    write_rendered_scene(dir / "new" / "out", rendered);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(e.where().find((dir / "new" / "out" / "rig.yaml").string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "new"));
+  EXPECT_THROW(write_rendered_scene("", rendered), Error);
+}
+
+// truth.json's stair yaw is measured from the camera's forward direction on the floor; a camera
+// looking straight down has none, so the yaw is null (it was a silent 0).
+TEST(SceneFile, StairYawIsNullForACameraLookingStraightDown) {
+  SceneFile sf = default_scene_file();
+  sf.render.supersample = 1;
+  sf.render.roi = cv::Rect(0, 0, 1, 1);
+  sf.T_world_left = T_world_camera_from_angles(Eigen::Vector3d(2, 0, 2), 0.0, std::numbers::pi / 2, 0.0);
+  const auto down = render_scene_file(sf).truth["stairs"][0]["measurement"];
+  EXPECT_TRUE(down["yaw_deg"].is_null()) << down.dump();
+  EXPECT_TRUE(down["distance_m"].is_number());
+  sf.T_world_left = T_world_camera_from_angles(Eigen::Vector3d(0, 0, 1.6), 0.1, 0.5, 0.0);
+  const auto ahead = render_scene_file(sf).truth["stairs"][0]["measurement"];
+  EXPECT_NEAR(ahead["yaw_deg"].get<double>(), -0.1 * 180 / std::numbers::pi, 1e-9);
 }
 
 TEST(SceneFile, RigFileIsResolvedRelativeToTheSceneFile) {

@@ -113,5 +113,50 @@ TEST(Truth, JsonHasTheDocumentedKeys) {
   EXPECT_EQ(j["T_world_left"].size(), 4u);
 }
 
+// A sphere's centre lies behind the sphere's own surface, which made center.left_visible false
+// for every sphere; visible now means: in the image with nothing else in front of the sphere.
+TEST(Truth, SphereCentreIsVisibleUnlessSomethingElseHidesTheSphere) {
+  const StereoRig rig = humanoid_head_rig();
+  const Eigen::Isometry3d T_world_left = humanoid_head_pose();
+  Scene scene = default_stair_scene();
+  scene.stairs.clear();
+  Sphere ball;
+  ball.center_world = Eigen::Vector3d(1.5, 0.045, 0.1);
+  ball.radius_m = 0.1;
+  scene.spheres = {ball};
+  const auto seen = truth_json(scene, rig, T_world_left)["spheres"][0]["center"];
+  EXPECT_TRUE(seen["left_visible"].get<bool>()) << seen.dump();
+  EXPECT_TRUE(seen["right_visible"].get<bool>()) << seen.dump();
+  // A box between the left camera and the ball hides it.
+  Box wall;
+  const Eigen::Vector3d camera = T_world_left.translation();
+  wall.T_world_box.translation() = camera + 0.5 * (ball.center_world - camera);
+  wall.size_m = Eigen::Vector3d(0.05, 0.3, 0.3);
+  scene.boxes = {wall};
+  const auto hidden = truth_json(scene, rig, T_world_left)["spheres"][0]["center"];
+  EXPECT_FALSE(hidden["left_visible"].get<bool>()) << hidden.dump();
+}
+
+// Without an ellipse (sphere behind the camera, or a conic that overflows) there is no angle
+// either: null, where it was a 0 that read as data, and never half-NaN pixel pairs.
+TEST(Truth, SphereWithoutAnEllipseHasNoAngleAndNoNaN) {
+  const StereoRig rig = humanoid_head_rig();
+  Scene scene;
+  Sphere behind;
+  behind.center_world = Eigen::Vector3d(-3, 0, 1.6);
+  behind.radius_m = 0.1;
+  Sphere far;
+  far.center_world = Eigen::Vector3d(1e300, 0, 0);
+  far.radius_m = 1e299;
+  scene.spheres = {behind, far};
+  const auto j = truth_json(scene, rig, humanoid_head_pose());
+  for (int k = 0; k < 2; ++k) {
+    const auto& v = j["spheres"][k]["left_view"];
+    EXPECT_TRUE(v["ellipse_semi_axes_px"].is_null()) << k << v.dump();
+    EXPECT_TRUE(v["ellipse_angle_rad"].is_null()) << k << v.dump();
+    EXPECT_TRUE(v["ellipse_center_px"].is_null()) << k << v.dump();
+  }
+}
+
 }  // namespace
 }  // namespace stereoguide::sim

@@ -35,7 +35,11 @@ class ColorModel {
  public:
   // Red ball defaults: the HSV box above, contrast w = R − (G + B)/2.
   ColorModel() : ColorModel(HsvRange{}) {}
-  explicit ColorModel(const HsvRange& range, const std::array<double, 3>& contrast_bgr = {-0.5, -0.5, 1.0});
+  // Without `contrast_bgr`, w is that of the saturated colour at the middle of the hue interval
+  // (red: R − (G + B)/2; blue: B − (G + R)/2), so a ball of any hue has silhouette edges. A hue
+  // interval of 360° or more (0..360) admits every hue. Throws Error on non-finite bounds or a
+  // saturation/value floor outside [0, 1].
+  explicit ColorModel(const HsvRange& range, const std::optional<std::array<double, 3>>& contrast_bgr = std::nullopt);
 
   // Hue histogram (`bins` over 0..360°) of the pixels of `bgr` under `mask` (CV_8U, non-zero =
   // ball) that pass the saturation/value floor of `floor`; the contrast direction is taken from

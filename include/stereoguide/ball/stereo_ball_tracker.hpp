@@ -17,6 +17,7 @@
 //      max_coast_frames and the frame reports found = false — never an invented position.
 // Frames: left camera (docs/conventions.md); pixels are the real (distorted) image's.
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -81,6 +82,9 @@ struct BallFrame {
   std::optional<Eigen::Vector3d> velocity_left_mps;       // idem
   std::optional<Eigen::Vector3d> predicted_position_left; // the filter's coasting prediction when not found
   bool redetected = false;  // the whole-image search was used
+  // This frame's measurement began a new track: the velocity is the filter's prior (zero), not an
+  // estimate — the CLI reports it as null.
+  bool track_started = false;
   bool found() const { return status == BallStatus::found; }
 };
 
@@ -120,7 +124,8 @@ class StereoBallTracker {
   BallFrame process_impl(const cv::Mat& left, const cv::Mat& right, double time_s,
                          const Eigen::Isometry3d* T_current_previous);
   Attempt evaluate(const cv::Mat& left, const cv::Mat& right, const BlobCandidate& seed, double time_s) const;
-  std::optional<BlobObservation> match_right(const cv::Mat& right, const BlobObservation& left_obs) const;
+  // Colour blobs of the right image in the left blob's epipolar band, best first.
+  std::vector<BlobCandidate> match_right(const cv::Mat& right, const BlobObservation& left_obs) const;
 
   StereoRig rig_;
   BallTrackerOptions options_;

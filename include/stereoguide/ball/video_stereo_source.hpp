@@ -33,8 +33,9 @@ class VideoStereoSource final : public robot::StereoFrameSource {
 };
 
 // What a `--left`/`--right` argument names: all digits → camera index; a wildcard or an image
-// extension → image sequence (glob); anything else → video file. Throws Error when the two kinds
-// differ.
+// extension → image sequence (glob, natural order: l_2 before l_10); anything else → video file.
+// Throws Error (naming the option) when an argument is empty or a directory, when the two name
+// the same source, or when their kinds differ.
 std::unique_ptr<robot::StereoFrameSource> open_stereo_source(const std::string& left, const std::string& right,
                                                              double fps);
 

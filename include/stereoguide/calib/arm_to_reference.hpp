@@ -34,6 +34,10 @@ struct ArmToReferenceOptions {
   double max_condition_number = 1e3;  // of the centred moves (σ1/σ3); above: degenerate
   double max_separation_condition = 1e6;  // of the (p_tool, t) normal matrix
   int max_iterations = 200;
+  // Residual RMS above this fraction of the moves' RMS spread: the data are not one rigid motion
+  // (p_ref in mm against moves in m gave "rms 220" with exit 0; a mirrored axis 0.13 m for moves
+  // spread over 0.2 m). Stereo noise of a few mm against moves of 10 cm is a few %.
+  double max_relative_rms = 0.25;
 };
 
 struct ArmToReference {
@@ -49,7 +53,8 @@ struct ArmToReference {
   int iterations = 0;
 };
 
-// Expected failure: a degenerate move set (the reason says which and the condition number).
+// Expected failure: a degenerate move set (the reason says which and the condition number), or
+// measurements that no rigid transform explains (max_relative_rms).
 struct ArmToReferenceResult {
   std::optional<ArmToReference> solution;
   std::string failure_reason;  // empty when solution is set
@@ -63,7 +68,8 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
 
 // moves.json (docs/calibration.md): {"moves": [{"delta_m": [x,y,z], "p_ref_m": [x,y,z],
 // "R_arm_tool": [[r00,r01,r02],[r10,r11,r12],[r20,r21,r22]] (optional)}, ...]}.
-// Throws Error naming file and key on malformed input (including NaN, written as null or "nan").
+// Throws Error naming file and key on malformed input (including NaN, written as null or "nan", and
+// unknown keys in a move: a misspelt R_arm_tool would silently drop the rotation).
 std::vector<ArmMove> read_moves_file(const std::string& path);
 
 }  // namespace stereoguide::calib

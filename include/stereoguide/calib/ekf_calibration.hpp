@@ -45,7 +45,10 @@ namespace stereoguide::calib {
 enum class PassCovariance { reinflate, reset, carry };
 
 struct EkfOptions {
-  int passes = 12;                  // n of paper Fig. 2 (upper bound; stops early on convergence)
+  // n of paper Fig. 2: an upper bound, the filter stops when the RMS settles (9–10 passes per filter
+  // on OpenCV's sample set; a strongly distorted start needs 20–30, and stopping at 12 left cx
+  // 2.8 px off on rendered boards). `converged` in the results says whether it settled.
+  int passes = 100;
   double pixel_sigma_px = 0.5;      // R for the first pass; later passes use the measured σ̂
   double quaternion_sigma = 1e-4;   // R of the |q|² − 1 pseudo-observation
   double process_noise = 0.0;       // Q = process_noise² I per point (static model)
@@ -98,6 +101,7 @@ struct EkfCalibration {
   Eigen::Vector2d mean_signed_error_px = Eigen::Vector2d::Zero();  // the paper's x / y numbers
   double residual_sigma_px = 0;                    // σ̂
   int passes_run = 0;
+  bool converged = false;                          // the RMS settled before options.passes ran out
   double max_quaternion_norm_error = 0;            // max | |q|² − 1 | before normalisation
 };
 
@@ -114,6 +118,7 @@ struct EkfStereoExtrinsics {
   double rms_px = 0;  // sqrt(Σ over both cameras ‖e‖² / (2N)), as stereoCalibrate
   std::vector<double> per_view_rms_left_px, per_view_rms_right_px;
   int passes_run = 0;
+  bool converged = false;
 };
 EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, const BrownCamera& right,
                                                    const std::vector<CalibrationView>& views_left,

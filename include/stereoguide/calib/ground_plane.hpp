@@ -15,6 +15,10 @@ namespace stereoguide::calib {
 struct BoardGroundOptions {
   double max_normal_angle_deg = 2.0;  // left vs right plane: beyond this the rig and board disagree
   double max_offset_difference_m = 0.02;
+  // |stereo-triangulated square / given square − 1| above this: the square size (or the rig) is
+  // wrong, an expected failure (rendered boards at 0.5–1.2 m, 0.09 m baseline: within 0.6 %; a
+  // square given 4 % too small put the plane 5 cm too near).
+  double max_square_scale_error = 0.05;
 };
 
 struct BoardGround {
@@ -24,12 +28,14 @@ struct BoardGround {
   double normal_angle_deg = 0;   // between the two
   double offset_difference_m = 0;
   double rms_left_px = 0, rms_right_px = 0;  // PnP reprojection RMS
+  std::optional<double> stereo_square_m;     // median adjacent-corner distance, triangulated
   bool consistent = false;       // within BoardGroundOptions
 };
 
 // Board printed face up on the floor (its corners on the floor plane; board thickness ignored).
 // solvePnP (iterative) in each camera with the rig's intrinsics. Expected failures (board not found
-// in a view) come back as nullopt with the reason in *failure.
+// in a view; the square size disagreeing with the stereo-triangulated corners) come back as nullopt
+// with the reason in *failure.
 std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left, const cv::Mat& right,
                                              const BoardSpec& board, const BoardGroundOptions& options = {},
                                              std::string* failure = nullptr);

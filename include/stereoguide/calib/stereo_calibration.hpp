@@ -46,6 +46,7 @@ struct StereoCalibration {
   std::vector<ViewReport> views;
   std::vector<SkippedPair> skipped;
   int ekf_passes = 0;  // EKF only
+  bool ekf_converged = true;  // EKF only: every filter settled within EkfOptions::passes
 };
 
 // `--method opencv`: cv::calibrateCamera per camera (5 coefficients, default flags and criteria;
@@ -55,6 +56,15 @@ struct StereoCalibration {
 // per camera, then the EKF for the stereo extrinsics (see ekf_calibration.hpp).
 StereoCalibration calibrate_stereo(const StereoCornerSet& corners, const BoardSpec& board,
                                    CalibrationMethod method, const EkfOptions& ekf_options = {});
+
+// Whether the pairs fit one rig at all: nullopt when they do; else the reason, naming the worst
+// pairs. The stereo step holds the intrinsics fixed, so its RMS is normally close to the cameras'
+// own (0.447 px vs 0.408 / 0.458 on OpenCV's sample set); mismatched pairs (two right images
+// swapped gave 40 px and a 0.34 m "baseline" for 0.084 m) or a camera that moved between shots
+// give an RMS many times larger. Refused when rms_stereo > max(1 px, 3 × the cameras' RMS) and
+// the worst pair's RMS is over 3 × the median pair's (one pair stands out), or when rms_stereo >
+// max(5 px, 10 × the cameras' RMS) (every pair far off).
+std::optional<std::string> stereo_inconsistency(const StereoCalibration& cal);
 
 // Views "far above the rest": rms > max(2 × median, median + 4 × 1.4826 × MAD) over all views.
 // (interpretation: a robust z-score of 4, with a floor of twice the median so a uniformly good set

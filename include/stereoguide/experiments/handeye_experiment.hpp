@@ -39,10 +39,12 @@ struct HandeyeExperimentConfig {
   std::vector<double> focal_mm{25, 35, 45};
   std::vector<HeadMode> modes{HeadMode::static_cameras, HeadMode::fixating};
   double baseline_m = 0.94;
-  double depth_m = 2.05;  // the farthest target depth from the baseline (paper: up to 2050 mm)
+  // The farthest target depth from the baseline (paper: up to 2050 mm). The world's start and target
+  // offsets are the paper's up to 2.05 m and shrink in proportion below it (the start stays in view).
+  double depth_m = 2.05;
   CornerMode corners = CornerMode::rendered;
   double analytic_noise_px = 0.05;
-  double start_focal_mm = 25;
+  double start_focal_mm = 25;  // the servo zooms in from here; a shorter final focal starts at itself
   double arm_repeatability_m = 20e-6;
   double plate_thickness_m = 0.001;
   double plate_corner_radius_m = 0.002;
@@ -52,7 +54,9 @@ struct HandeyeExperimentConfig {
   // repeatability per command (1σ, rad).
   double image_noise_grey = 1.5;
   double pan_tilt_sigma_rad = 2e-5;
-  handeye::ServoConfig servo{};  // target_focal_mm and fixate are set per setting
+  // target_focal_mm and fixate are set per setting; coarse_probe_m is scaled by
+  // min(1, depth_m / 2.05) so the unpredicted probe moves stay inside the tracker's patches.
+  handeye::ServoConfig servo{};
   int threads = 0;               // 0: hardware_concurrency
   ProgressCallback progress;     // (trials done, total over all settings), from worker threads
 };
@@ -117,6 +121,7 @@ struct SettingResult {
   // std of the side-face part and of the error without it (error_mm − side_face_error_mm).
   Eigen::Vector3d side_face_std_mm = Eigen::Vector3d::Zero(), without_side_face_std_mm = Eigen::Vector3d::Zero();
   std::map<std::string, int> status_counts;
+  std::map<std::string, int> failure_reasons;  // why the trials that did not converge stopped
   double mean_iterations = 0, mean_moves = 0, mean_measurements = 0;
   double k_lens_error_rms = 0, k_image_error_rms = 0;  // relative, vs the true focal ratio
   double tracking_rms_px = 0;
@@ -164,12 +169,14 @@ struct RobustnessResult {
 };
 
 // Static cameras at config.focal_mm.back(); trial i is the same world under every perturbation.
+// config.progress hears (done, trials × perturbations).
 RobustnessResult run_robustness_experiment(const HandeyeExperimentConfig& config,
                                            const std::vector<CalibrationPerturbation>& perturbations);
 nlohmann::json to_json(const RobustnessResult& result);
 std::string to_markdown(const RobustnessResult& result, const std::string& command);
 
-// Paper's one-pixel bound per axis (X, Y, Z; mm), see the header comment.
+// Paper's one-pixel bound per axis (X, Y, Z; mm), see the header comment. Requires a baseline
+// and depth at which the three image coordinates determine the point (the Jacobian is invertible).
 std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, double depth_m);
 
 // JSON (the CLI contract: settings[{focal_mm, mode, trials, axes{x,y,z{max_pos_mm, max_neg_mm,

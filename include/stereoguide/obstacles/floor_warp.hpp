@@ -11,7 +11,9 @@
 namespace stereoguide::obstacles {
 
 // remap() maps (CV_32FC1 each, left image size, inside `region` only; −1 elsewhere) taking each
-// left pixel to the right pixel of the same floor point. Precondition: rig.ground has a value.
+// left pixel to the right pixel of the same floor point; −1 also where the left pixel's ray does
+// not meet the floor in front of the camera (at and above the horizon). Precondition: rig.ground
+// has a value. Any camera pitch, level (pitch 0) included.
 //
 // grid_step_px = 1 computes every pixel exactly (Newton undistortion per pixel: ~0.5 µs each).
 // grid_step_px = s > 1 computes the exact map on a grid of nodes s pixels apart (plus the

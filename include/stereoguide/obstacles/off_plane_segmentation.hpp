@@ -6,6 +6,11 @@
 // the valid area) is smoothed, thresholded at a multiple of its median (the noise level), cleaned by morphology
 // and split into connected regions. Each region's floor footprint: its lowest pixel in every
 // column is taken as where it stands on the floor and intersected with the ground plane.
+// Limits (measured, session 4): the parallax against the floor warp runs along the epipolar lines
+// (the image rows of a side-by-side rig), so uniform paint shows only its non-horizontal outline
+// (a solid box: its vertical edges), and it grows from 0 at the foot, so a region's lowest pixel is
+// some centimetres up and its footprint lies beyond the foot: +8–13 cm for a 0.3 m box at 1.8 m,
+// +18 cm for a tall one at 2.4 m (camera 1.6 m up, f 600 px, 9 cm baseline).
 // Pixels: docs/conventions.md; metres, left camera frame.
 #include <vector>
 
@@ -46,6 +51,11 @@ struct OffPlaneRegion {
   std::vector<Eigen::Vector3d> footprint_left_m;  // floor points under the region, by column (left → right)
   Eigen::Vector3d nearest_left_m = Eigen::Vector3d::Zero();  // footprint point nearest the camera foot
   double nearest_distance_m = 0;   // along the floor from the point under the left camera
+  // The region reaches the edge of what was measured — the image or crop border, the band the
+  // right camera does not see, the horizon (within the warp's invalid margin): the object goes on
+  // out of view, so its footprint is incomplete — at the bottom border its foot is out of view
+  // and may be nearer than nearest_distance_m.
+  bool cut_by_image_border = false;
 };
 
 struct OffPlaneResult {

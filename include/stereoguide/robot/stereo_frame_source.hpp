@@ -28,17 +28,21 @@ class StereoFrameSource {
   virtual std::optional<int> size() const = 0;
 };
 
-// Files matching a glob pattern (`*`, `?` in the file-name part only), sorted by name.
+// Files matching a glob pattern (`*`, `?` in the file-name part only), in natural order (digit
+// runs compare as numbers: l_2.png before l_10.png).
 // Throws Error naming `where` if the directory does not exist or nothing matches.
 std::vector<std::filesystem::path> glob_files(const std::string& pattern, const std::string& where);
 
-// Left/right image sequences from two glob patterns, paired in sorted order, time = index / fps.
+// Left/right image sequences from two glob patterns, paired in that order, time = index / fps.
 // Throws Error at construction when either pattern matches nothing or the counts differ.
 class ImageSequenceStereoSource final : public StereoFrameSource {
  public:
   ImageSequenceStereoSource(const std::string& left_pattern, const std::string& right_pattern, double fps = 30.0);
   std::optional<StereoFrame> next() override;
   std::optional<int> size() const override { return static_cast<int>(left_.size()); }
+  // The matched files, in the order they are read (never empty).
+  const std::vector<std::filesystem::path>& left_files() const { return left_; }
+  const std::vector<std::filesystem::path>& right_files() const { return right_; }
 
  private:
   std::vector<std::filesystem::path> left_, right_;

@@ -38,7 +38,8 @@ enum class PeakDetector { enhanced, nms };
 
 struct StairOptions {
   PeakDetector peak_detector = PeakDetector::enhanced;
-  // OpenCV HSV: H in [0, 180), S and V in [0, 255]. Default: green.
+  // OpenCV HSV: H in [0, 180), S and V in [0, 255]. Default: green. A low hue above the high one
+  // is a range through 0 (red: low 170, high 10 is H ≥ 170 or H ≤ 10).
   cv::Scalar hsv_low{35, 70, 30};
   cv::Scalar hsv_high{90, 255, 255};
   int min_blob_area_px = 300;
@@ -56,6 +57,18 @@ struct StairOptions {
   // floor, needs none: distance error/σ RMS 1.1).
   double riser_top_systematic_px = 0.02;
   double family_angle_tol_deg = 4.0;
+  // When no riser top is within family_angle_tol_deg of the baseline (a near stair in strong
+  // perspective): lines up to this far off its angle that point at the vanishing point of the
+  // baseline's 3D direction within vanishing_point_tol_deg.
+  double perspective_angle_tol_deg = 15.0;
+  double vanishing_point_tol_deg = 1.5;
+  // The baseline is the longest candidate whose riser top spans at least this fraction of it along
+  // the stair's width (a stair's side face, seen beyond ~45° of yaw, has a longer bottom edge but
+  // only one tread's length of edge above it); the longest candidate if none does.
+  double min_riser_top_coverage = 0.7;
+  // A riser-top candidate must span at least this fraction of its baseline (else it is an edge of
+  // the colour beside it, not above it).
+  double min_riser_top_overlap = 0.3;
   double side_probe_px = 4.0;        // colour probed this far on either side of a candidate line
   features::SadOptions sad{7, 0.3, 30.0, 1.0, 0.98};
   double matching_sigma_px = 0.25;   // assumed 1σ of a SAD match (triangulation uncertainty)

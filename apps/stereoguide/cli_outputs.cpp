@@ -1,0 +1,61 @@
+#include "cli_outputs.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "commands.hpp"
+#include "stereoguide/core/error.hpp"
+
+namespace stereoguide::cli {
+
+std::unique_ptr<AtomicFile> pending_output(const std::string& path, const std::string& option, bool image) {
+  if (path.empty() || (!image && path == "-")) return nullptr;
+  require_output_path(path, option);
+  if (image && !cv::haveImageWriter(path))
+    throw Error("cannot write an image with this extension (use .png or .jpg): " + path, option);
+  return std::make_unique<AtomicFile>(path);
+}
+
+void write_pending_image(const AtomicFile& file, const cv::Mat& image) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(file.temp_path().string(), image);
+  } catch (const cv::Exception& e) {
+    throw Error(std::string("cannot encode image: ") + e.what(), file.target().string());
+  }
+  if (!ok) throw Error("cannot write image", file.target().string());
+}
+
+void commit_outputs(const nlohmann::json& value, AtomicFile* overlay, AtomicFile* json) {
+  const std::string text = value.dump(2) + "\n";
+  if (json) {
+    std::ofstream out(json->temp_path(), std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw Error("cannot write file", json->target().string());
+  }
+  if (overlay) overlay->commit();
+  if (json)
+    json->commit();
+  else
+    std::cout << text << std::flush;
+}
+
+cv::Mat read_bgr_image(const std::string& path, bool& greyscale) {
+  cv::Mat image = read_image(path, cv::IMREAD_ANYCOLOR);  // 8-bit, 1 or 3 channels
+  greyscale = image.channels() == 1;
+  if (image.channels() == 3) return image;
+  cv::Mat bgr;
+  cv::cvtColor(image, bgr, image.channels() == 4 ? cv::COLOR_BGRA2BGR : cv::COLOR_GRAY2BGR);
+  return bgr;
+}
+
+Error greyscale_image_error(const std::string& path) {
+  return Error("a greyscale image: the stair is found by its colour, so colour (BGR) images are needed", path);
+}
+
+}  // namespace stereoguide::cli
