@@ -1,3 +1,4 @@
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
@@ -39,6 +40,27 @@ std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& 
   std::cerr << "note: no " << path.string()
             << " here, so no results section is written (--results-doc FILE to choose one)\n";
   return std::nullopt;
+}
+
+namespace {
+// CLI11's PositiveNumber / NonNegativeNumber print their range with DBL_MAX's 309 digits.
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        double x = 0;
+        if (!CLI::detail::lexical_cast(text, x) || !std::isfinite(x)) return "not a finite number: " + text;
+        if (allow_zero ? x >= 0 : x > 0) return {};
+        return std::string(allow_zero ? "must be zero or positive" : "must be positive") + ", got " + text;
+      },
+      allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+}  // namespace
+
+CLI::Validator positive_number() { return number_check(false); }
+CLI::Validator non_negative_number() { return number_check(true); }
+
+void add_threads_option(CLI::App& cmd, int& threads) {
+  cmd.add_option("--threads", threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 4096));
 }
 
 void require_output_path(const std::string& path, const std::string& option) {

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
+#include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide::cli {
@@ -52,6 +53,28 @@ cv::Mat read_bgr_image(const std::string& path, bool& greyscale) {
   cv::Mat bgr;
   cv::cvtColor(image, bgr, image.channels() == 4 ? cv::COLOR_BGRA2BGR : cv::COLOR_GRAY2BGR);
   return bgr;
+}
+
+FloorStereoInput read_floor_stereo_input(const std::string& rig_path, const std::string& left_path,
+                                         const std::string& right_path) {
+  FloorStereoInput in{read_rig_file(rig_path), {}, {}, {}};
+  bool left_grey = false, right_grey = false;
+  in.left = read_bgr_image(left_path, left_grey);
+  in.right = read_bgr_image(right_path, right_grey);
+  if (!in.rig.ground)
+    throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + rig_path +
+                    " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " + rig_path + "`",
+                rig_path + ":ground_plane");
+  const auto size_text = [](const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); };
+  if (in.left.size() != in.right.size())
+    throw Error("left and right images differ in size (" + size_text(in.left) + " vs " + size_text(in.right) + ")",
+                right_path);
+  if (in.left.size() != in.rig.image_size())
+    throw Error("image size " + size_text(in.left) + " differs from the rig's " + std::to_string(in.rig.left.width) +
+                    "x" + std::to_string(in.rig.left.height),
+                left_path);
+  if (left_grey || right_grey) in.greyscale_path = left_grey ? left_path : right_path;
+  return in;
 }
 
 Error greyscale_image_error(const std::string& path) {

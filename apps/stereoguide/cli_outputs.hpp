@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "stereoguide/camera/stereo_rig.hpp"
 #include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
 
@@ -23,6 +24,17 @@ void commit_outputs(const nlohmann::json& value, AtomicFile* overlay, AtomicFile
 // An image file as 8-bit BGR (any bit depth; alpha dropped; a greyscale file converted, and
 // `greyscale` set, so a command that needs colour can refuse it after its other checks).
 cv::Mat read_bgr_image(const std::string& path, bool& greyscale);
+// The rig (it must have a ground plane) and a stereo pair for the commands that measure against
+// the floor (`stairs`, `obstacles`), as 8-bit BGR; the sizes checked against each other and the
+// rig. `greyscale_path` names a greyscale input (empty when both are colour).
+struct FloorStereoInput {
+  StereoRig rig;
+  cv::Mat left, right;
+  std::string greyscale_path;
+};
+FloorStereoInput read_floor_stereo_input(const std::string& rig_path, const std::string& left_path,
+                                         const std::string& right_path);
+
 // The Error for a greyscale image given to a command that finds things by colour.
 Error greyscale_image_error(const std::string& path);
 

@@ -25,19 +25,10 @@ void add_obstacles_command(CLI::App& app) {
     // Outputs checked before any work, written to temporaries and renamed only when all are ready.
     const auto overlay_file = pending_output(args->overlay, "--overlay", true);
     const auto json_file = pending_output(args->json, "--json", false);
-    const StereoRig rig = read_rig_file(args->rig);
     // A monochrome camera's images are fine here (converted to BGR), unlike for `stairs`.
-    bool grey = false;
-    const cv::Mat left = read_bgr_image(args->left, grey), right = read_bgr_image(args->right, grey);
-    if (!rig.ground)
-      throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + args->rig +
-                      " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " + args->rig + "`",
-                  args->rig + ":ground_plane");
-    if (left.size() != right.size() || left.size() != rig.image_size())
-      throw Error("image sizes (" + std::to_string(left.cols) + "x" + std::to_string(left.rows) + ", " +
-                      std::to_string(right.cols) + "x" + std::to_string(right.rows) + ") must both equal the rig's " +
-                      std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
-                  args->right);
+    const FloorStereoInput in = read_floor_stereo_input(args->rig, args->left, args->right);
+    const StereoRig& rig = in.rig;
+    const cv::Mat &left = in.left, &right = in.right;
     obstacles::OffPlaneOptions o;
     o.min_area_px = args->min_area_px;
     const auto res = obstacles::segment_off_plane(rig, left, right, o);

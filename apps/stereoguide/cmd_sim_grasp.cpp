@@ -40,7 +40,6 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
   }
   // Finite: a trial that never grasps runs until max_time_s.
   if (!(o.max_time_s > 0 && o.max_time_s <= 3600)) throw Error("--max-time-s must lie in (0, 3600] s", "--max-time-s");
-  if (o.threads < 0) throw Error("--threads must be 0 (all cores) or a positive count", "--threads");
   check_json_target(o.json_path);  // now, not after the whole Monte-Carlo run
   cfg.trials = o.trials;
   cfg.seed = o.seed;
@@ -110,7 +109,7 @@ void add_sim_grasp_command(CLI::App& sim) {
                   "for big sweeps)")
       ->capture_default_str();
   cmd->add_option("--max-time-s", o->max_time_s, "give up a trial after this long (s, at most 3600)")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
+  add_threads_option(*cmd, o->threads);
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
   add_results_doc_options(*cmd, o->results, "`sim grasp (<perception>)`");
   cmd->callback([o] {

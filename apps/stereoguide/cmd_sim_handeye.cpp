@@ -42,10 +42,10 @@ void add_sim_handeye_command(CLI::App& sim) {
       ->check(CLI::IsMember({"static", "fixating", "both"}));
   cmd->add_option("--baseline-m", o->baseline_m, "stereo baseline (m, 0.01–10)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--depth-m", o->depth_m, "farthest target depth from the baseline (m, 0.5–10)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--json", o->json, "write JSON here (default stdout)");
   cmd->add_option("--corners", o->corners, "rendered|analytic")
       ->capture_default_str()
@@ -62,24 +62,22 @@ void add_sim_handeye_command(CLI::App& sim) {
   cmd->add_option("--vertical-offset-m", o->vertical_offset_m,
                   "approach offset above the target (m)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(positive_number());
+  add_threads_option(*cmd, o->threads);
   add_results_doc_options(*cmd, o->results, "`sim-handeye` (or `sim-handeye-robustness`)");
   cmd->add_option("--arm-repeatability-m", o->arm_repeatability_m,
                   "arm repeatability, 1σ per axis (m; default 2e-05)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--plate-thickness-m", o->plate_thickness_m, "plate thickness (m; default 0.001)")
       ->check(CLI::Range(1e-5, 0.01));
   cmd->add_option("--image-noise", o->image_noise_grey, "rendered image noise σ, grey levels (default 1.5)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad,
                   "pan/tilt repeatability per command, 1σ (rad; default 2e-05)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--analytic-noise-px", o->analytic_noise_px,
                   "corner noise σ with --corners analytic (px; default 0.05)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_flag("--robustness", o->robustness,
                 "instead: uncalibrated servoing vs calibrated triangulation under calibration errors (static "
                 "cameras at the last --focal-mm)");

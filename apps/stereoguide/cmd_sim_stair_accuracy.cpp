@@ -30,7 +30,6 @@ struct SimStairAccuracyOptions {
 void run(const SimStairAccuracyOptions& o, const std::string& command_line) {
   if (o.detections < 1) throw Error("--detections must be at least 1", "--detections");
   if (o.distances.empty()) throw Error("--distances needs at least one value", "--distances");
-  if (o.threads < 0) throw Error("--threads must be 0 (all cores) or more", "--threads");
   for (double d : o.distances)
     if (!(d > 0.3 && d < 20)) throw Error("distances must lie in (0.3, 20) m", "--distances");
   experiments::StairAccuracyConfig cfg;
@@ -69,7 +68,7 @@ void add_sim_stair_accuracy_command(CLI::App& sim) {
   cmd->add_option("--distances", o->distances, "stair distances (m)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed; trial i is seeded from (seed, i)")
       ->capture_default_str();
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
+  add_threads_option(*cmd, o->threads);
   cmd->add_flag("--no-sgbm", o->no_sgbm, "skip the dense StereoSGBM + plane-fit baseline");
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
   add_results_doc_options(*cmd, o->results, "`sim stair-accuracy`");

@@ -34,7 +34,6 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
   if (o.trials < 1) throw Error("--trials must be at least 1", "--trials");
   cfg.trials = o.trials;
   cfg.seed = o.seed;
-  if (o.threads < 0) throw Error("--threads must be 0 (all cores) or more", "--threads");
   cfg.threads = o.threads;
   if (o.stage_steps < 1) throw Error("--stage-steps must be at least 1", "--stage-steps");
   cfg.controller.stage_steps = o.stage_steps;
@@ -127,7 +126,7 @@ void add_sim_stairs_command(CLI::App& sim) {
                   "pipeline is not built in)");
   cmd->add_option("--source", o->source, "floor_constraint | triangulation | combined")->capture_default_str();
   cmd->add_option("--stage-steps", o->stage_steps, "K of the staged strategy")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
+  add_threads_option(*cmd, o->threads);
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
   add_results_doc_options(*cmd, o->results, "`sim stairs (<perception>)`");
   cmd->callback([o] {

@@ -70,23 +70,11 @@ void add_stairs_command(CLI::App& app) {
       throw Error("the low H bound is above the high one and the range through 0 would span more than half the hue "
                   "circle (OpenCV H 0–180): swapped bounds?",
                   "--hsv-low/--hsv-high");
-    const StereoRig rig = read_rig_file(args->rig);
-    bool left_grey = false, right_grey = false;
-    const cv::Mat left = read_bgr_image(args->left, left_grey), right = read_bgr_image(args->right, right_grey);
     options.require_off_plane = !args->no_off_plane;
-    if (!rig.ground)
-      throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + args->rig +
-                      " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " + args->rig + "`",
-                  args->rig + ":ground_plane");
-    if (left.size() != right.size())
-      throw Error("left and right images differ in size (" + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
-                      " vs " + std::to_string(right.cols) + "x" + std::to_string(right.rows) + ")",
-                  args->right);
-    if (left.size() != rig.image_size())
-      throw Error("image size " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " differs from the rig's " +
-                      std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
-                  args->left);
-    if (left_grey || right_grey) throw greyscale_image_error(left_grey ? args->left : args->right);
+    const FloorStereoInput in = read_floor_stereo_input(args->rig, args->left, args->right);
+    if (!in.greyscale_path.empty()) throw greyscale_image_error(in.greyscale_path);
+    const StereoRig& rig = in.rig;
+    const cv::Mat &left = in.left, &right = in.right;
     const auto obs = stairs::detect_stairs(rig, left, right, options);
     nlohmann::json j;
     j["found"] = obs.found;

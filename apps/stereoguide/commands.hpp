@@ -50,6 +50,12 @@ std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& 
 // JSON to stdout (json_path empty or "-") or atomically to a file; pretty-printed, newline-terminated.
 void emit_json(const nlohmann::json& value, const std::string& json_path = {});
 
+// Option checks with a plain message ("must be positive, got -1"); CLI11's own print DBL_MAX.
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+// --threads for the Monte-Carlo commands: 0 = all cores; a negative count is a usage error.
+void add_threads_option(CLI::App& cmd, int& threads);
+
 // Checks an output file before any work, so a bad path fails before a long run and leaves nothing:
 // not empty, not a directory, its directory exists. Throws Error naming `option`.
 void require_output_path(const std::string& path, const std::string& option);

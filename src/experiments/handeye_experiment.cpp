@@ -685,13 +685,13 @@ std::vector<CalibrationPerturbation> default_perturbations() {
   return p;
 }
 
-namespace {
-// Focal lengths as given (35, 12.5), not rounded to whole millimetres.
 std::string focal_text(double focal_mm) {
   std::ostringstream o;
   o << focal_mm;
   return o.str();
 }
+
+namespace {
 
 ErrorSummary summarise(const std::vector<Eigen::Vector3d>& errors) {
   ErrorSummary s;

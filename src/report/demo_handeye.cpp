@@ -13,11 +13,7 @@ namespace stereoguide::report {
 namespace {
 const char* const kAxisNames[3] = {"X (along the baseline)", "Y (vertical)", "Z (depth)"};
 
-std::string focal_label(double focal_mm) {
-  std::string s = fixed(focal_mm, 0);
-  s += " mm";
-  return s;
-}
+std::string focal_label(double focal_mm) { return experiments::focal_text(focal_mm) + " mm"; }
 }  // namespace
 
 StageOutput run_handeye_stage(const StageContext& context) {

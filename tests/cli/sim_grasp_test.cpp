@@ -73,7 +73,7 @@ TEST(CliSimGrasp, UnwritableJsonAndUnboundedOptionsFailBeforeTheRun) {
   for (const std::vector<std::string>& extra : {std::vector<std::string>{"--threads", "-2"}, {"--max-time-s", "inf"},
                                                 {"--max-time-s", "1e9"}, {"--speed-mps", "0.2,0.3,0.2"}}) {
     const auto e = with(extra);
-    EXPECT_EQ(e.exit_code, 1) << extra[0] << " " << extra[1] << ": " << e.err;
+    EXPECT_EQ(e.exit_code, extra[0] == "--threads" ? 2 : 1) << extra[0] << " " << extra[1] << ": " << e.err;
     EXPECT_EQ(e.err.rfind("error: ", 0), 0u) << e.err;
     EXPECT_TRUE(e.out.empty()) << extra[0];
   }

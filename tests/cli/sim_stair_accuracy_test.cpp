@@ -76,7 +76,7 @@ TEST(SimStairAccuracyCli, RefusesBadOptionsWithoutOutput) {
       {{"--detections", "0"}, 1},
       {{"--distances", "0.1"}, 1},
       {{"--distances", "2", "25"}, 1},
-      {{"--threads", "-1"}, 1},
+      {{"--threads", "-1"}, 2},
       {{"--detections", "many"}, 2},
       {{"--no-such-option"}, 2},
   };

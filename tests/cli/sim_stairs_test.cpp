@@ -72,7 +72,7 @@ TEST(SimStairsCli, BadThreadsAndJsonPathAreRefusedBeforeTheRun) {
   ScratchDir dir;
   const auto threads = run_cli({"sim", "stairs", "--trials", "1", "--perception", "synthetic", "--threads", "-2",
                                 "--no-results"});
-  EXPECT_EQ(threads.exit_code, 1);
+  EXPECT_EQ(threads.exit_code, 2);  // a usage error, as in every Monte-Carlo command
   EXPECT_NE(threads.err.find("--threads"), std::string::npos) << threads.err;
   EXPECT_TRUE(threads.out.empty());
   const auto missing = run_cli({"sim", "stairs", "--trials", "1", "--perception", "synthetic", "--json",

@@ -64,6 +64,25 @@ TEST(HandeyeExperiment, RenderedCornersConvergeWithinTheOnePixelBound) {
   EXPECT_LT(rest2, 0.5 * z2);
 }
 
+// Paper B: "as long as the corner can be consistently localized" the accuracy improves with focal
+// length. Analytic corners are such corners (the true front-face corners plus 0.05 px noise): the
+// depth and lateral spread shrink from 25 to 45 mm (100 trials, seeds 1–5 and 7: Z ratio
+// 0.48–0.72, X 0.73–0.80). Y is left out: its spread is held up by the final move's removal of the
+// 20 mm vertical offset, a floor fixed in millimetres (docs/results/handeye.md). With rendered 1 mm
+// plates Z is floored by the side faces instead — the part this test cannot see.
+TEST(HandeyeExperiment, ConsistentlyLocalisedCornersGetMoreAccurateWithFocalLength) {
+  auto c = small(CornerMode::analytic, 25, HeadMode::static_cameras, 100);
+  c.focal_mm = {25, 45};
+  const auto r = run_handeye_experiment(c);
+  ASSERT_EQ(r.settings.size(), 2u);
+  const SettingResult& s25 = r.settings[0];
+  const SettingResult& s45 = r.settings[1];
+  ASSERT_EQ(s25.converged, 100);
+  ASSERT_EQ(s45.converged, 100);
+  EXPECT_LT(s45.axes[2].std_mm, 0.85 * s25.axes[2].std_mm);
+  EXPECT_LT(s45.axes[0].std_mm, 0.9 * s25.axes[0].std_mm);
+}
+
 TEST(HandeyeExperiment, VisualErrorIsTheErrorWithoutTheArmsExecution) {
   auto c = small(CornerMode::analytic, 35, HeadMode::static_cameras, 4);
   c.arm_repeatability_m = 0;

@@ -20,21 +20,13 @@ sg::sim::Box solid_box(double x, double y, Eigen::Vector3d size_m) {
   return b;
 }
 
-sg::testing::HeadSample default_head(double height_m, double pitch_down_deg) {
-  sg::testing::HeadSample h;
-  h.rig = sg::sim::humanoid_head_rig();
-  h.T_world_left = sg::sim::humanoid_head_pose(height_m, pitch_down_deg);
-  h.rig.ground = sg::sim::ground_plane_in_camera(h.T_world_left);
-  return h;
-}
-
 }  // namespace
 
 // Pitch 0: the floor point under the camera lies on its principal plane, where the floor
 // homography normalised by h33 is undefined; the warp aborted on that precondition. A box 2 m
 // ahead is found, its nearest footprint between its front face and 0.3 m beyond it.
 TEST(OffPlaneEdgeCases, LevelCamera) {
-  const auto head = default_head(0.5, 0.0);
+  const auto head = sg::testing::default_head(0.5, 0.0);
   auto scene = sg::sim::default_stair_scene(2.0, 0.0, 3);
   scene.stairs.clear();
   scene.spheres.clear();
@@ -50,7 +42,7 @@ TEST(OffPlaneEdgeCases, LevelCamera) {
 // footprint is farther than it is (1.39 m for a front face at 1.2 m). The region says it is cut
 // by the image border; a box wholly in view is not.
 TEST(OffPlaneEdgeCases, RegionCutByTheImageBorderIsFlagged) {
-  const auto head = default_head(1.6, 28.0);
+  const auto head = sg::testing::default_head(1.6, 28.0);
   for (const bool cut : {true, false}) {
     auto scene = sg::sim::default_stair_scene(2.0, 0.0, 3);
     scene.stairs.clear();

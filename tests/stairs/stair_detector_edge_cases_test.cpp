@@ -16,14 +16,6 @@ namespace sg = stereoguide;
 
 namespace {
 
-sg::testing::HeadSample default_head(double height_m = 1.6, double pitch_down_deg = 28.0) {
-  sg::testing::HeadSample h;
-  h.rig = sg::sim::humanoid_head_rig();
-  h.T_world_left = sg::sim::humanoid_head_pose(height_m, pitch_down_deg);
-  h.rig.ground = sg::sim::ground_plane_in_camera(h.T_world_left);
-  return h;
-}
-
 }  // namespace
 
 // Beyond ~45° of yaw the stair's side face is seen more squarely than its front: its bottom edge
@@ -32,7 +24,7 @@ sg::testing::HeadSample default_head(double height_m = 1.6, double pitch_down_de
 // reported at 1.13 m and −40° (truth 1.29 m, 50°). The front's riser top spans its whole baseline,
 // the side's only one tread of it.
 TEST(StairDetectorEdgeCases, StairTurnedBeyond45DegreesIsMeasuredOnItsFront) {
-  const auto head = default_head();
+  const auto head = sg::testing::default_head();
   for (const double yaw : {50.0, -60.0}) {
     auto scene = sg::sim::default_stair_scene(2.0, yaw, 3);
     scene.spheres.clear();
@@ -50,7 +42,7 @@ TEST(StairDetectorEdgeCases, StairTurnedBeyond45DegreesIsMeasuredOnItsFront) {
 // Red is at both ends of OpenCV's hue axis: a low hue above the high one is the range through 0.
 // It used to be an empty range: "no region of the stair colour".
 TEST(StairDetectorEdgeCases, RedStairWithAHueRangeThroughZero) {
-  const auto head = default_head();
+  const auto head = sg::testing::default_head();
   auto scene = sg::sim::default_stair_scene(2.0, 10.0, 3);
   scene.spheres.clear();
   scene.stairs[0].material.albedo_rgb = {0.7, 0.08, 0.1};  // hue ≈ 178 (OpenCV), just below 180
@@ -70,7 +62,7 @@ TEST(StairDetectorEdgeCases, RedStairWithAHueRangeThroughZero) {
 // off-plane check cannot tell the stair from paint. The reason said "lies on the floor plane";
 // it now says why it cannot tell, and without the check the stair is measured (partial).
 TEST(StairDetectorEdgeCases, StairWiderThanTheViewSaysWhyItIsNotConfirmed) {
-  const auto head = default_head();
+  const auto head = sg::testing::default_head();
   auto scene = sg::sim::default_stair_scene(2.0, 0.0, 3);
   scene.spheres.clear();
   scene.stairs[0].width_m = 4.0;
@@ -92,7 +84,7 @@ TEST(StairDetectorEdgeCases, StairWiderThanTheViewSaysWhyItIsNotConfirmed) {
 // A level camera (pitch 0) has the floor point under it on its principal plane: the floor
 // homography's h33 is 0, and the floor warp of the off-plane check aborted on its precondition.
 TEST(StairDetectorEdgeCases, LevelCamera) {
-  const auto head = default_head(0.5, 0.0);
+  const auto head = sg::testing::default_head(0.5, 0.0);
   auto scene = sg::sim::default_stair_scene(2.0, 0.0, 3);
   scene.spheres.clear();
   const auto img = sg::testing::render(scene, head, 6);
@@ -127,7 +119,7 @@ TEST(StairDetectorEdgeCases, NearStairInStrongPerspective) {
 // A camera looking straight down has no forward direction on the floor to measure yaw from: the
 // floor frame's precondition aborted the process; now an Error that says why.
 TEST(StairDetectorEdgeCases, CameraLookingStraightDownIsAnError) {
-  auto head = default_head(1.5, 90.0);
+  auto head = sg::testing::default_head(1.5, 90.0);
   head.rig.ground->normal_left = Eigen::Vector3d(0, 0, -1);  // exactly along the optical axis
   const cv::Mat img(head.rig.left.height, head.rig.left.width, CV_8UC3, cv::Scalar(40, 160, 40));
   try {

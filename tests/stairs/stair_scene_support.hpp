@@ -30,6 +30,15 @@ inline HeadSample random_head(std::uint64_t seed) {
   return h;
 }
 
+// The default humanoid head (the demo's rig) at a given height and pitch, with its exact floor.
+inline HeadSample default_head(double height_m = 1.6, double pitch_down_deg = 28.0) {
+  HeadSample h;
+  h.rig = sim::humanoid_head_rig();
+  h.T_world_left = sim::humanoid_head_pose(height_m, pitch_down_deg);
+  h.rig.ground = sim::ground_plane_in_camera(h.T_world_left);
+  return h;
+}
+
 // The same ranges, but with one of `kLenses` fixed lens sets (focal 500, 583, 667, 750 px, each
 // with its own distortion scale per camera) and random height, pitch and baseline: scenes that
 // share a lens share the renderer's cached ray table, so many scenes render in little time while

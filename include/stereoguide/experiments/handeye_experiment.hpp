@@ -186,6 +186,8 @@ nlohmann::json to_json(const HandeyeExperimentResult& result);
 std::string to_markdown(const HandeyeExperimentResult& result, const std::string& command);
 
 const char* to_string(HeadMode mode);
+// A focal length as given (35, 12.5), not rounded to whole millimetres; without the unit.
+std::string focal_text(double focal_mm);
 const char* to_string(CornerMode mode);
 
 }  // namespace stereoguide::experiments
