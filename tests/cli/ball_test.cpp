@@ -221,11 +221,7 @@ TEST(CliBall, ANearBallIsFoundAndTheDepthRangeIsAnOption) {
   ASSERT_TRUE(line["found"].get<bool>()) << line.dump();
   const auto p_true = truth["spheres"][0]["center"]["p_left_m"];
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(line["position_m"][i].get<double>(), p_true[i].get<double>(), 0.002);
-  auto with = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = base;
-    args.insert(args.end(), extra.begin(), extra.end());
-    return run_cli(args);
-  };
+  auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(base, extra); };
   const auto far_only = with({"--min-depth-m", "0.3"});
   ASSERT_EQ(far_only.exit_code, 0) << far_only.err;
   EXPECT_FALSE(parse_lines(far_only.out).at(0)["found"].get<bool>());

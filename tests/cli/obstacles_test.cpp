@@ -14,12 +14,15 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kScenes = fs::path(SG_TEST_DATA_DIR).parent_path().parent_path() / "scenes";
 
+bool render_default_scene(const ScratchDir& dir) {
+  return run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(), "--out",
+                  (dir / "scene").string(), "--seed", "2"})
+             .exit_code == 0;
+}
+
 TEST(ObstaclesCli, FindsOffFloorRegionsWithFootprints) {
   ScratchDir dir;
-  ASSERT_EQ(run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(), "--out",
-                     (dir / "scene").string(), "--seed", "2"})
-                .exit_code,
-            0);
+  ASSERT_TRUE(render_default_scene(dir));
   const auto s = dir / "scene";
   const auto r = run_cli({"obstacles", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
                           "--right", (s / "right.png").string(), "--overlay", (dir / "ov.png").string()});
@@ -49,18 +52,11 @@ TEST(ObstaclesCli, FindsOffFloorRegionsWithFootprints) {
 // written; --min-area took negative values; regions now say when the image border cuts them.
 TEST(ObstaclesCli, BadOutputsFailBeforeAnyOutput) {
   ScratchDir dir;
-  ASSERT_EQ(run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(), "--out",
-                     (dir / "scene").string(), "--seed", "2"})
-                .exit_code,
-            0);
+  ASSERT_TRUE(render_default_scene(dir));
   const auto s = dir / "scene";
   const std::vector<std::string> in{"obstacles", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
                                     "--right", (s / "right.png").string()};
-  auto with = [&](std::vector<std::string> extra) {
-    auto a = in;
-    a.insert(a.end(), extra.begin(), extra.end());
-    return run_cli(a);
-  };
+  auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(in, extra); };
   auto r = with({"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--json"), std::string::npos) << r.err;

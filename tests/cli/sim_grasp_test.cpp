@@ -61,11 +61,7 @@ TEST(CliSimGrasp, UnwritableJsonAndUnboundedOptionsFailBeforeTheRun) {
   ScratchDir dir;
   const std::vector<std::string> base{"sim", "grasp", "--trials", "1", "--speed-mps", "0.2", "--perception",
                                       "synthetic", "--prediction", "on", "--no-results"};
-  auto with = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = base;
-    args.insert(args.end(), extra.begin(), extra.end());
-    return run_cli(args);
-  };
+  auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(base, extra); };
   const auto r = with({"--json", (dir / "missing" / "g.json").string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;

@@ -7,6 +7,7 @@
 #include "support/test_support.hpp"
 
 using stereoguide::testing::run_cli;
+using stereoguide::testing::run_cli_with;
 using stereoguide::testing::ScratchDir;
 
 TEST(SimHandeyeCli, WritesTheSettingsJsonWithTheContractKeys) {
@@ -78,11 +79,7 @@ TEST(SimHandeyeCli, BadGeometryThreadsAndJsonPathAreRefusedUpFront) {
   const auto json_path = dir / "he.json";
   const auto base = std::vector<std::string>{"sim", "handeye", "--trials", "1", "--focal-mm", "35", "--mode", "static",
                                              "--corners", "analytic", "--no-results"};
-  auto with = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = base;
-    args.insert(args.end(), extra.begin(), extra.end());
-    return run_cli(args);
-  };
+  auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(base, extra); };
   const auto tiny = with({"--baseline-m", "1e-12", "--json", json_path.string()});
   EXPECT_NE(tiny.exit_code, 0);
   EXPECT_NE(tiny.err.find("--baseline-m"), std::string::npos) << tiny.err;

@@ -118,11 +118,7 @@ TEST(StairsCli, BadOutputsAndOptionsFailBeforeAnyOutput) {
   const auto s = dir / "scene";
   const std::vector<std::string> in{"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
                                     "--right", (s / "right.png").string()};
-  auto with = [&](std::vector<std::string> extra) {
-    auto a = in;
-    a.insert(a.end(), extra.begin(), extra.end());
-    return run_cli(a);
-  };
+  auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(in, extra); };
   auto r = with({"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--json"), std::string::npos) << r.err;
