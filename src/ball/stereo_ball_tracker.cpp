@@ -119,7 +119,7 @@ StereoBallTracker::Attempt StereoBallTracker::evaluate(const cv::Mat& left, cons
   const auto l = refine_blob(options_.color, left, seed.center_px, seed.radius_px, options_.edges);
   if (!l || l->coverage < options_.min_coverage) return {BallStatus::rejected_shape, std::nullopt};
   // Right candidates best first. A second red ball at the same height lies on the same epipolar
-  // band and can come first: its sphere fit fails, so the next ones are tried (at most 3 fits).
+  // band and can come first: its sphere fit fails, so the next ones are tried.
   std::optional<BlobObservation> r;
   std::optional<SphereEstimate> sphere;
   BallStatus failure = BallStatus::no_stereo_match;
@@ -136,7 +136,7 @@ StereoBallTracker::Attempt StereoBallTracker::evaluate(const cv::Mat& left, cons
       break;
     }
     failure = BallStatus::rejected_shape;
-    if (++fits == 3) break;
+    if (++fits >= options_.max_right_fits) break;
   }
   if (!sphere) return {failure, std::nullopt};
   BallMeasurement m{*l, *r, *sphere, rig_.left.project(sphere->center_left)};

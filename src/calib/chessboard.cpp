@@ -133,8 +133,8 @@ void align_corner_order(const std::vector<cv::Point2f>& q_left, std::vector<cv::
     candidates.push_back(ccw);
   }
   // A stereo pair sees the board shifted by a disparity that varies only with depth (and with the
-  // cameras' relative roll, below 90° — 45° for a square board); a wrong ordering swaps corners across the board, so its
-  // spread is of the board's own size. Keep the ordering with the smallest spread.
+  // cameras' relative roll, below 90° — 45° for a square board); a wrong ordering swaps corners
+  // across the board, so its spread is of the board's own size. Keep the smallest spread.
   size_t best = 0;
   double best_spread = disparity_spread(q_left, q_right, identity);
   for (size_t i = 1; i < candidates.size(); ++i) {

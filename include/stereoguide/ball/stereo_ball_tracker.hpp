@@ -48,6 +48,9 @@ struct BallTrackerOptions {
   double min_radius_m = 0.01, max_radius_m = 0.4;
   double max_fit_rms_px = 0.6;
   double min_coverage = 0.35;        // fraction of silhouette rays with an edge, each image
+  // Right-image candidates given a sphere fit, best first: a second ball at the same height shares
+  // the epipolar band and can rank first. Each fit costs about a tracking step's edge work.
+  int max_right_fits = 3;
   double epipolar_band_px = 3.0;     // half-width of the band, plus 0.2 × radius
   double radius_gate_ratio = 0.25;   // |R − R_track| / R_track
   int max_coast_frames = 10;
