@@ -31,11 +31,17 @@ void add_calibrate_arm_command(CLI::App& app) {
     double rot_noise_deg = 0.1, trans_noise_m = 0.001;
     std::uint64_t seed = 1;
     double max_condition = 1e3;
+    double max_relative_rms = calib::ArmToReferenceOptions{}.max_relative_rms;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--moves", a->moves, "moves.json (format in docs/calibration.md)");
   cmd->add_option("--max-condition", a->max_condition, "Condition number of the moves above which they are degenerate")
       ->capture_default_str();
+  cmd->add_option("--max-relative-rms", a->max_relative_rms,
+                  "Residual RMS, as a fraction of the moves' spread, above which no rigid transform explains the "
+                  "measurements (raise it for noisy far measurements of small moves)")
+      ->capture_default_str()
+      ->check(positive_number());
   cmd->add_option("--json", a->json, "Write the JSON result to this file instead of stdout");
   cmd->add_flag("--hand-eye-study", a->study, "Run the cv::calibrateHandEye Monte-Carlo study instead");
   cmd->add_option("--trials", a->trials, "Study: trials")->capture_default_str();
@@ -82,6 +88,7 @@ void add_calibrate_arm_command(CLI::App& app) {
     const auto moves = calib::read_moves_file(a->moves);
     calib::ArmToReferenceOptions o;
     o.max_condition_number = a->max_condition;
+    o.max_relative_rms = a->max_relative_rms;
     const auto r = calib::calibrate_arm_to_reference(moves, o, a->moves);
     if (!r.solution) throw Error(r.failure_reason, a->moves);
     const auto& s = *r.solution;

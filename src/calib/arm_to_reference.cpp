@@ -141,7 +141,8 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
                   sol.rms_m, spread_m);
     result.failure_reason = buf;
     result.failure_reason +=
-        " (p_ref_m and delta_m in different units, e.g. mm and m? a mirrored axis? moves and measurements out of order?)";
+        " (p_ref_m and delta_m in different units, e.g. mm and m? a mirrored axis? moves and measurements out of order? "
+        "or measurements too noisy for moves this small: --max-relative-rms)";
     return result;
   }
   result.solution = sol;

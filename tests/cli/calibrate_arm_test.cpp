@@ -64,6 +64,24 @@ TEST(CalibrateArmCli, BadMovesAreClearErrors) {
   }
 }
 
+// Noisy but consistent measurements (residual 0.028 m for moves spread over 0.085 m, 33 %) fail
+// the default 25 % rigid-fit check with a hint at the option, and pass when it is raised.
+TEST(CalibrateArmCli, NoisyMeasurementsPassWithARaisedResidualLimit) {
+  ScratchDir dir;
+  std::ofstream(dir / "m.json") << R"({"moves": [
+    {"delta_m": [0, 0, 0], "p_ref_m": [0.53, 0.2, 1.0]},
+    {"delta_m": [0.1, 0, 0], "p_ref_m": [0.6, 0.23, 1.0]},
+    {"delta_m": [0, 0.1, 0], "p_ref_m": [0.5, 0.3, 0.97]},
+    {"delta_m": [0, 0, 0.1], "p_ref_m": [0.47, 0.2, 1.1]},
+    {"delta_m": [0.1, 0.1, 0.1], "p_ref_m": [0.6, 0.27, 1.13]}]})";
+  const auto strict = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string()});
+  EXPECT_EQ(strict.exit_code, 1);
+  EXPECT_NE(strict.err.find("--max-relative-rms"), std::string::npos) << strict.err;
+  const auto loose = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string(), "--max-relative-rms", "0.6"});
+  ASSERT_EQ(loose.exit_code, 0) << loose.err;
+  EXPECT_NEAR(nlohmann::json::parse(loose.out)["rms_m"].get<double>(), 0.0276, 0.001);
+}
+
 TEST(CalibrateArmCli, HandEyeStudyPrintsAllMethods) {
   ScratchDir dir;
   const auto r = run_cli({"calibrate-arm", "--hand-eye-study", "--trials", "10", "--results", (dir / "results.md").string()});
