@@ -7,7 +7,6 @@
 // predicted_position_m when the filter coasts. Without a ball every measured field is null (never
 // an invented position).
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -179,15 +178,7 @@ void add_ball_command(CLI::App& app) {
   cmd->add_option("--json", args->json, "write the JSON Lines to FILE (atomically) instead of stdout");
   cmd->add_option("--overlay-dir", args->overlay_dir, "write annotated left frames ball_NNNNNN.png here");
   cmd->add_option("--fps", args->fps, "frame rate of image sequences (timestamps; videos use their own)")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            char* end = nullptr;
-            const double v = std::strtod(text.c_str(), &end);
-            if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0))
-              return "must be a positive frame rate in Hz, not '" + text + "'";
-            return {};
-          },
-          "HZ > 0"))
+      ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--min-depth-m", args->min_depth_m,
                   "nearest ball centre searched (left camera z); a closer ball is reported as not found")

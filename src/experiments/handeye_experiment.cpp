@@ -35,6 +35,7 @@ std::uint64_t splitmix(std::uint64_t x) {
 // The target depth the world's offsets and the servo's coarse probe are sized for (the paper's
 // setting, METHODS B3); nearer targets scale both down (make_world, run_trial).
 constexpr double kPaperDepthM = 2.05;
+double near_target_scale(const HandeyeExperimentConfig& cfg) { return std::min(1.0, cfg.depth_m / kPaperDepthM); }
 
 // Corner ids: reference plate 0 BL (= F), 3 TL; target plate 12 TR (= T), 11 BR.
 constexpr int kF = 0, kRefTL = 3, kT = 12, kTgtBR = 11;
@@ -91,7 +92,7 @@ World make_world(const HandeyeExperimentConfig& cfg, std::mt19937_64& rng) {
   // The offsets below are the paper's, for targets up to 2.05 m; nearer targets get them scaled by
   // depth, so the start stays in the view as it is in the paper's setting (unscaled at 0.8 m, a
   // start up to 15 cm above the target left the 25 mm view in a third of the trials).
-  const double near = std::min(1.0, cfg.depth_m / kPaperDepthM);
+  const double near = near_target_scale(cfg);
   // Target corner within the static view at every focal length: depth ∈ [depth − 0.1, depth].
   const Eigen::Vector3d t_off_paper(0.05 * U(rng), 0.05 * U(rng), 0.04 * U(rng));
   const Eigen::Vector3d t_off_head = near * t_off_paper;
@@ -264,14 +265,17 @@ std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, dou
     if (i == 2) dir_head = Eigen::Vector3d::UnitX();
     J.col(i) = (meas(p + eps * dir_head) - meas(p - eps * dir_head)) / (2 * eps);
   }
-  const Eigen::Matrix3d Ji = J.inverse();
-  std::array<double, 3> out{};
-  for (int i = 0; i < 3; ++i) out[i] = 1e3 * Ji.row(i).cwiseAbs().sum();
-  if (!Ji.allFinite() || !Eigen::FullPivLU<Eigen::Matrix3d>(J).isInvertible()) {
+  // Eigen's closed-form 3×3 inverse for the values (the published bounds), the LU only to refuse
+  // a singular J.
+  const bool invertible = Eigen::FullPivLU<Eigen::Matrix3d>(J).isInvertible();
+  const Eigen::Matrix3d Ji = invertible ? Eigen::Matrix3d(J.inverse()) : Eigen::Matrix3d::Constant(NAN);
+  if (!Ji.allFinite()) {
     throw Error("the one-pixel bound is undefined: the image coordinates do not determine depth at baseline " +
                     std::to_string(baseline_m) + " m, depth " + std::to_string(depth_m) + " m",
                 "baseline_m");
   }
+  std::array<double, 3> out{};
+  for (int i = 0; i < 3; ++i) out[i] = 1e3 * Ji.row(i).cwiseAbs().sum();
   return out;
 }
 
@@ -486,7 +490,7 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
   // their image motion (∝ probe / depth) must stay inside its patch. The configured probe is sized
   // for the paper's 2.05 m; nearer targets get a proportionally smaller one (at 0.8 m the 6 mm
   // probe moved corners ~17 px at 25 mm and every trial lost them).
-  sc.coarse_probe_m = cfg.servo.coarse_probe_m * std::min(1.0, cfg.depth_m / kPaperDepthM);
+  sc.coarse_probe_m = cfg.servo.coarse_probe_m * near_target_scale(cfg);
 
   const double k_true_before = head.camera(HeadCamera::left).fx;
   std::mt19937_64 acquisition_rng(acquisition_seed);
