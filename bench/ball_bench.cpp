@@ -4,9 +4,9 @@
 // Counters: step_ms, baseline_ms and ratio = step / baseline (< 1: the tracker is faster), all
 // from the thread's CPU time (CLOCK_THREAD_CPUTIME_ID: the machine is shared, wall time is not
 // one core's latency).
-#include <ctime>
-
 #include <benchmark/benchmark.h>
+
+#include <ctime>
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
@@ -23,8 +23,8 @@ struct Frame {
   sim::StereoImages images;
 };
 
-// The ball 0.8 m (r ≈ 37 px: the `sim grasp` loop's range, the largest silhouette), 1, 2 (r ≈ 15 px:
-// the accuracy target's range) or 3 m ahead.
+// The ball 0.8 m (r ≈ 37 px: the `sim grasp` loop's range, the largest silhouette), 1, 2 (r ≈ 15
+// px: the accuracy target's range) or 3 m ahead.
 Frame make_frame(double distance_m) {
   {
     Frame fr;
@@ -32,7 +32,8 @@ Frame make_frame(double distance_m) {
     Eigen::Isometry3d T_left_right = fr.rig.T_left_right();
     T_left_right.translation() = Eigen::Vector3d(0.10, 0, 0);
     fr.rig.T_right_left = T_left_right.inverse();
-    const Eigen::Isometry3d T = T_world_camera_from_angles(Eigen::Vector3d(0, 0.05, 1.0), 0.0, 5.0 * 3.14159265 / 180);
+    const Eigen::Isometry3d T =
+        T_world_camera_from_angles(Eigen::Vector3d(0, 0.05, 1.0), 0.0, 5.0 * 3.14159265 / 180);
     sim::Scene scene;
     scene.wall = sim::Wall{};
     sim::Sphere ball;
@@ -49,12 +50,17 @@ Frame make_frame(double distance_m) {
 }
 
 const Frame& frame(int distance_mm = 2000) {
-  static const Frame at_08m = make_frame(0.8), at_1m = make_frame(1.0), at_2m = make_frame(2.0), at_3m = make_frame(3.0);
+  static const Frame at_08m = make_frame(0.8), at_1m = make_frame(1.0), at_2m = make_frame(2.0),
+                     at_3m = make_frame(3.0);
   switch (distance_mm) {
-    case 800: return at_08m;
-    case 1000: return at_1m;
-    case 3000: return at_3m;
-    default: return at_2m;
+    case 800:
+      return at_08m;
+    case 1000:
+      return at_1m;
+    case 3000:
+      return at_3m;
+    default:
+      return at_2m;
   }
 }
 
@@ -108,7 +114,8 @@ void BM_BallTrackingStep(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
     ++steps;
   }
-  const double step_ms = (thread_cpu_ms() - s0) / static_cast<double>(std::max<std::int64_t>(steps, 1));
+  const double step_ms =
+      (thread_cpu_ms() - s0) / static_cast<double>(std::max<std::int64_t>(steps, 1));
   state.counters["step_ms"] = step_ms;
   state.counters["baseline_ms"] = baseline_ms;
   state.counters["ratio"] = step_ms / baseline_ms;

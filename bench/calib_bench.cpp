@@ -1,9 +1,9 @@
 // `--method ekf` against `--method opencv` on OpenCV's stereo sample set, same corners (issue 3).
 // The OpenCV baseline (calibrateCamera ×2 + stereoCalibrate CALIB_FIX_INTRINSIC) runs in the same
 // process; the ratio is reported as the counter ekf_over_opencv.
-#include <chrono>
-
 #include <benchmark/benchmark.h>
+
+#include <chrono>
 
 #include "stereoguide/calib/stereo_calibration.hpp"
 
@@ -14,8 +14,10 @@ using namespace stereoguide::calib;
 const StereoCornerSet& corners() {
   static const StereoCornerSet set = [] {
     const std::string dir = std::string(SG_TEST_DATA_DIR) + "/opencv-samples/";
-    return detect_stereo_corners(expand_image_glob(dir + "left*.jpg", "left"), expand_image_glob(dir + "right*.jpg", "right"),
-                                 BoardSpec{9, 6, 0.025}, 3, SubpixWindow::fixed);  // OpenCV sample reference
+    return detect_stereo_corners(expand_image_glob(dir + "left*.jpg", "left"),
+                                 expand_image_glob(dir + "right*.jpg", "right"),
+                                 BoardSpec{9, 6, 0.025}, 3,
+                                 SubpixWindow::fixed);  // OpenCV sample reference
   }();
   return set;
 }
@@ -41,6 +43,9 @@ void BM_CalibrateStereo_EkfVsOpenCv(benchmark::State& state) {
   state.counters["opencv_ms"] = 1e3 * ocv_s / n;
   state.counters["ekf_over_opencv"] = ekf_s / ocv_s;
 }
-BENCHMARK(BM_CalibrateStereo_EkfVsOpenCv)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_CalibrateStereo_EkfVsOpenCv)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace

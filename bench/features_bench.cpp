@@ -5,9 +5,9 @@
 //    pipeline uses), enhanced peaks.
 // Counters: ours_ms, opencv_ms and opencv_over_ours (> 1 means ours is faster), line counts.
 // Times are thread CPU times (see stairs_bench.cpp), one thread.
-#include <ctime>
-
 #include <benchmark/benchmark.h>
+
+#include <ctime>
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/features/edges.hpp"
@@ -30,7 +30,8 @@ cv::Mat test_image() {
   std::vector<cv::Point> poly{{180, 330}, {470, 300}, {455, 120}, {200, 140}};
   cv::fillConvexPoly(img, poly, cv::Scalar(170), cv::LINE_AA);
   for (int k = 1; k < 5; ++k)
-    cv::line(img, {185 + 2 * k, 330 - 40 * k + k}, {468 - 2 * k, 300 - 38 * k}, cv::Scalar(130), 3, cv::LINE_AA);
+    cv::line(img, {185 + 2 * k, 330 - 40 * k + k}, {468 - 2 * k, 300 - 38 * k}, cv::Scalar(130), 3,
+             cv::LINE_AA);
   img += noise;
   return img;
 }
@@ -38,8 +39,8 @@ cv::Mat test_image() {
 void run(benchmark::State& state, bool gradient_voting) {
   cv::setNumThreads(1);
   cv::Mat edges;
-  const auto edge_pts =
-      stereoguide::features::canny_subpixel_edge_points(test_image(), cv::Rect(0, 0, 640, 480), {}, &edges);
+  const auto edge_pts = stereoguide::features::canny_subpixel_edge_points(
+      test_image(), cv::Rect(0, 0, 640, 480), {}, &edges);
   std::vector<Eigen::Vector2d> pts, grads;
   if (gradient_voting) {
     for (const auto& e : edge_pts) {

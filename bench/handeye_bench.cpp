@@ -6,14 +6,13 @@
 //    relative disparity, Broyden update of M, M⁻¹e) vs what a calibrated loop does instead per
 //    frame: cv::triangulatePoints of F and T and their difference.
 // Counters: ours_us, opencv_us, opencv_over_ours (> 1: ours is faster).
+#include <benchmark/benchmark.h>
 #include <time.h>
 
-#include <random>
-#include <vector>
-
-#include <benchmark/benchmark.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
 
 #include "stereoguide/handeye/corner_refiner.hpp"
 #include "stereoguide/handeye/image_robot_map.hpp"
@@ -57,11 +56,13 @@ const std::vector<CornerPatch>& patches() {
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> off(-2.0, 2.0);
     for (int k = 0; k < 16; ++k) {
-      scene.plates[0].T_world_plate.translation() = Eigen::Vector3d(2.0, 0.05 + 0.0003 * k, -0.05 + 0.0002 * k);
-      const Eigen::Vector2d q = *head.project(robot::HeadCamera::left, scene.plates[0].T_world_plate.translation());
+      scene.plates[0].T_world_plate.translation() =
+          Eigen::Vector3d(2.0, 0.05 + 0.0003 * k, -0.05 + 0.0002 * k);
+      const Eigen::Vector2d q =
+          *head.project(robot::HeadCamera::left, scene.plates[0].T_world_plate.translation());
       const Eigen::Vector2d guess = q + Eigen::Vector2d(off(rng), off(rng));
-      const cv::Rect rect(static_cast<int>(std::lround(guess.x())) - 14, static_cast<int>(std::lround(guess.y())) - 14, 29,
-                          29);
+      const cv::Rect rect(static_cast<int>(std::lround(guess.x())) - 14,
+                          static_cast<int>(std::lround(guess.y())) - 14, 29, 29);
       const robot::StereoPatches sp = head.capture_patches({rect}, {});
       out.push_back({sp.left[0].image, sp.left[0].rect, guess, q});
     }
@@ -95,7 +96,8 @@ void BM_CornerRefinerVsCornerSubPix(benchmark::State& state) {
     } else {
       ++failed;
     }
-    err_cv2 += (Eigen::Vector2d(pts[0].x + p.rect.x, pts[0].y + p.rect.y) - p.truth_px).squaredNorm();
+    err_cv2 +=
+        (Eigen::Vector2d(pts[0].x + p.rect.x, pts[0].y + p.rect.y) - p.truth_px).squaredNorm();
     ++n;
   }
   state.counters["ours_us"] = ours / n;
@@ -120,11 +122,13 @@ void BM_RsdMapStepVsTriangulatePoints(benchmark::State& state) {
   cv::Mat K = (cv::Mat_<double>(3, 3) << fx, 0, 383.5, 0, fx, 287.5, 0, 0, 1);
   cv::Mat Pl = K * cv::Mat::eye(3, 4, CV_64F);
   const double a = std::atan(0.47 / 2.0) * 2;
-  cv::Mat Rt = (cv::Mat_<double>(3, 4) << std::cos(a), 0, -std::sin(a), -0.94 * std::cos(a / 2), 0, 1, 0, 0,
-                std::sin(a), 0, std::cos(a), -0.94 * std::sin(a / 2));
+  cv::Mat Rt = (cv::Mat_<double>(3, 4) << std::cos(a), 0, -std::sin(a), -0.94 * std::cos(a / 2), 0,
+                1, 0, 0, std::sin(a), 0, std::cos(a), -0.94 * std::sin(a / 2));
   cv::Mat Pr = K * Rt;
-  cv::Mat ql = (cv::Mat_<double>(2, 2) << t.left_px.x(), f.left_px.x(), t.left_px.y(), f.left_px.y());
-  cv::Mat qr = (cv::Mat_<double>(2, 2) << t.right_px.x(), f.right_px.x(), t.right_px.y(), f.right_px.y());
+  cv::Mat ql =
+      (cv::Mat_<double>(2, 2) << t.left_px.x(), f.left_px.x(), t.left_px.y(), f.left_px.y());
+  cv::Mat qr =
+      (cv::Mat_<double>(2, 2) << t.right_px.x(), f.right_px.x(), t.right_px.y(), f.right_px.y());
   double ours = 0, theirs = 0;
   int n = 0;
   for (auto _ : state) {

@@ -2,10 +2,10 @@
 // ≤ 150 ms on one core). Baseline in the same run: OpenCV warping a floor texture to the same two
 // 640×480 images with cv::warpPerspective (bilinear) — the cheapest way to "render" a textured
 // floor; the ratio says how much the exact ray caster costs over it.
+#include <benchmark/benchmark.h>
+
 #include <chrono>
 #include <ctime>
-
-#include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -77,7 +77,11 @@ void BM_SimRenderStereoPair640x480(benchmark::State& state) {
   state.counters["ratio_vs_opencv_warp"] = render_ms / warp_ms;
   state.counters["target_ms"] = 150;
 }
-BENCHMARK(BM_SimRenderStereoPair640x480)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SimRenderStereoPair640x480)
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 
 // A 160×120 region of interest (closed-loop experiments render only around the target).
 void BM_SimRenderRoi160x120(benchmark::State& state) {

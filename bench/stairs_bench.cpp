@@ -4,10 +4,10 @@
 // and our per-stage times (colour, off_plane, edges, hough, lines, matching). Times are the
 // thread's CPU time (clock_gettime(CLOCK_THREAD_CPUTIME_ID)), so that other processes on a shared
 // machine do not inflate either side; one thread (cv::setNumThreads(1)), as on the robot.
-#include <ctime>
-
 #include <benchmark/benchmark.h>
+
 #include <Eigen/Eigenvalues>
+#include <ctime>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -37,7 +37,8 @@ const Fixture& fixture() {
     x.rig.ground = stereoguide::sim::ground_plane_in_camera(T);
     auto o = stereoguide::sim::default_render_options(1);
     o.noise_sigma = 1.5;
-    x.img = stereoguide::sim::render_stereo(stereoguide::sim::default_stair_scene(2.0, 10.0, 3), x.rig, T, o);
+    x.img = stereoguide::sim::render_stereo(stereoguide::sim::default_stair_scene(2.0, 10.0, 3),
+                                            x.rig, T, o);
     cv::Mat R1, R2, P1, P2, Rm, Tm;
     cv::Mat Rcv(3, 3, CV_64F), Tcv(3, 1, CV_64F);
     for (int r = 0; r < 3; ++r) {
@@ -45,10 +46,13 @@ const Fixture& fixture() {
       Tcv.at<double>(r) = x.rig.T_right_left.translation()(r);
     }
     const cv::Size size = x.rig.image_size();
-    cv::stereoRectify(x.rig.left.camera_matrix(), x.rig.left.dist_coeffs(), x.rig.right.camera_matrix(),
-                      x.rig.right.dist_coeffs(), size, Rcv, Tcv, R1, R2, P1, P2, x.Q, cv::CALIB_ZERO_DISPARITY, 0);
-    cv::initUndistortRectifyMap(x.rig.left.camera_matrix(), x.rig.left.dist_coeffs(), R1, P1, size, CV_32F, x.map1x, x.map1y);
-    cv::initUndistortRectifyMap(x.rig.right.camera_matrix(), x.rig.right.dist_coeffs(), R2, P2, size, CV_32F, x.map2x, x.map2y);
+    cv::stereoRectify(x.rig.left.camera_matrix(), x.rig.left.dist_coeffs(),
+                      x.rig.right.camera_matrix(), x.rig.right.dist_coeffs(), size, Rcv, Tcv, R1,
+                      R2, P1, P2, x.Q, cv::CALIB_ZERO_DISPARITY, 0);
+    cv::initUndistortRectifyMap(x.rig.left.camera_matrix(), x.rig.left.dist_coeffs(), R1, P1, size,
+                                CV_32F, x.map1x, x.map1y);
+    cv::initUndistortRectifyMap(x.rig.right.camera_matrix(), x.rig.right.dist_coeffs(), R2, P2,
+                                size, CV_32F, x.map2x, x.map2y);
     return x;
   }();
   return f;
@@ -57,7 +61,8 @@ const Fixture& fixture() {
 void BM_StairsVsSgbmPlaneFit(benchmark::State& state) {
   const Fixture& f = fixture();
   cv::setNumThreads(1);  // one core, as on the robot (issue 4 "Speed")
-  auto sgbm = cv::StereoSGBM::create(0, 64, 5, 8 * 3 * 25, 32 * 3 * 25, 1, 0, 10, 100, 2, cv::StereoSGBM::MODE_SGBM_3WAY);
+  auto sgbm = cv::StereoSGBM::create(0, 64, 5, 8 * 3 * 25, 32 * 3 * 25, 1, 0, 10, 100, 2,
+                                     cv::StereoSGBM::MODE_SGBM_3WAY);
   double ours = 0, theirs = 0;
   bool found = false;
   stereoguide::stairs::StairTiming stages;

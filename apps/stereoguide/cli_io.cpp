@@ -48,9 +48,11 @@ CLI::Validator number_check(bool allow_zero) {
   return CLI::Validator(
       [allow_zero](std::string& text) -> std::string {
         double x = 0;
-        if (!CLI::detail::lexical_cast(text, x) || !std::isfinite(x)) return "not a finite number: " + text;
+        if (!CLI::detail::lexical_cast(text, x) || !std::isfinite(x))
+          return "not a finite number: " + text;
         if (allow_zero ? x >= 0 : x > 0) return {};
-        return std::string(allow_zero ? "must be zero or positive" : "must be positive") + ", got " + text;
+        return std::string(allow_zero ? "must be zero or positive" : "must be positive") +
+               ", got " + text;
       },
       allow_zero ? "NONNEGATIVE" : "POSITIVE");
 }
@@ -60,7 +62,9 @@ CLI::Validator positive_number() { return number_check(false); }
 CLI::Validator non_negative_number() { return number_check(true); }
 
 void add_threads_option(CLI::App& cmd, int& threads) {
-  cmd.add_option("--threads", threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 4096));
+  cmd.add_option("--threads", threads, "worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4096));
 }
 
 void require_output_path(const std::string& path, const std::string& option) {
@@ -68,7 +72,8 @@ void require_output_path(const std::string& path, const std::string& option) {
   if (path.empty()) throw Error("the output file name is empty", option);
   if (fs::is_directory(path)) throw Error("is a directory, not a file: " + path, option);
   const fs::path dir = fs::path(path).parent_path();
-  if (!dir.empty() && !fs::is_directory(dir)) throw Error("output directory does not exist: " + dir.string(), option);
+  if (!dir.empty() && !fs::is_directory(dir))
+    throw Error("output directory does not exist: " + dir.string(), option);
 }
 
 void check_json_target(const std::string& json_path, const std::string& option) {

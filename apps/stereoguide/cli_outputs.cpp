@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -13,7 +12,8 @@
 
 namespace stereoguide::cli {
 
-std::unique_ptr<AtomicFile> pending_output(const std::string& path, const std::string& option, bool image) {
+std::unique_ptr<AtomicFile> pending_output(const std::string& path, const std::string& option,
+                                           bool image) {
   if (path.empty() || (!image && path == "-")) return nullptr;
   require_output_path(path, option);
   if (image && !cv::haveImageWriter(path))
@@ -63,22 +63,28 @@ FloorStereoInput read_floor_stereo_input(const std::string& rig_path, const std:
   in.right = read_bgr_image(right_path, right_grey);
   if (!in.rig.ground)
     throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + rig_path +
-                    " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " + rig_path + "`",
+                    " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " +
+                    rig_path + "`",
                 rig_path + ":ground_plane");
-  const auto size_text = [](const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); };
+  const auto size_text = [](const cv::Mat& m) {
+    return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+  };
   if (in.left.size() != in.right.size())
-    throw Error("left and right images differ in size (" + size_text(in.left) + " vs " + size_text(in.right) + ")",
+    throw Error("left and right images differ in size (" + size_text(in.left) + " vs " +
+                    size_text(in.right) + ")",
                 right_path);
   if (in.left.size() != in.rig.image_size())
-    throw Error("image size " + size_text(in.left) + " differs from the rig's " + std::to_string(in.rig.left.width) +
-                    "x" + std::to_string(in.rig.left.height),
+    throw Error("image size " + size_text(in.left) + " differs from the rig's " +
+                    std::to_string(in.rig.left.width) + "x" + std::to_string(in.rig.left.height),
                 left_path);
   if (left_grey || right_grey) in.greyscale_path = left_grey ? left_path : right_path;
   return in;
 }
 
 Error greyscale_image_error(const std::string& path) {
-  return Error("a greyscale image: the stair is found by its colour, so colour (BGR) images are needed", path);
+  return Error(
+      "a greyscale image: the stair is found by its colour, so colour (BGR) images are needed",
+      path);
 }
 
 }  // namespace stereoguide::cli

@@ -4,10 +4,9 @@
 // output is checked before any work (its directory exists, it is not a directory; for an image,
 // OpenCV can encode its extension), written to a temporary, and all are renamed at the end.
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "stereoguide/camera/stereo_rig.hpp"
 #include "stereoguide/core/atomic_file.hpp"
@@ -16,7 +15,8 @@
 namespace stereoguide::cli {
 
 // nullptr when `path` is empty (or "-" for JSON: stdout). Throws Error naming `option`.
-std::unique_ptr<AtomicFile> pending_output(const std::string& path, const std::string& option, bool image);
+std::unique_ptr<AtomicFile> pending_output(const std::string& path, const std::string& option,
+                                           bool image);
 void write_pending_image(const AtomicFile& file, const cv::Mat& image);
 // Writes `value` to `json` (stdout when null), then renames the overlay and the JSON into place.
 void commit_outputs(const nlohmann::json& value, AtomicFile* overlay, AtomicFile* json);

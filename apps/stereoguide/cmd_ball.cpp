@@ -1,5 +1,6 @@
 // stereoguide ball --rig rig.yaml --left GLOB|VIDEO|INDEX --right GLOB|VIDEO|INDEX
-//                  [--json FILE] [--overlay-dir DIR] [--fps F] [--hue-min-deg H --hue-max-deg H ...]
+//                  [--json FILE] [--overlay-dir DIR] [--fps F] [--hue-min-deg H --hue-max-deg H
+//                  ...]
 //                  [--color-model hsv|hue-histogram] [--hist-bins N]
 // One JSON object per frame (JSON Lines): frame, time_s, found, status, center_left_px,
 // position_m (this frame's stereo measurement, left camera frame), filtered_position_m and
@@ -10,12 +11,11 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <sstream>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
 
 #include "cli_outputs.hpp"
 #include "commands.hpp"
@@ -62,7 +62,8 @@ nlohmann::json frame_json(const ball::BallFrame& f) {
     j["fit_rms_px"] = m.sphere.rms_px;
   }
   if (f.filtered_position_left) j["filtered_position_m"] = vec(*f.filtered_position_left);
-  // A track's first fix has no velocity estimate yet (the filter's zero prior): null, not [0, 0, 0].
+  // A track's first fix has no velocity estimate yet (the filter's zero prior): null, not [0, 0,
+  // 0].
   if (f.velocity_left_mps && !f.track_started) j["velocity_mps"] = vec(*f.velocity_left_mps);
   if (f.predicted_position_left) j["predicted_position_m"] = vec(*f.predicted_position_left);
   return j;
@@ -79,11 +80,12 @@ void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tra
 
 void run_ball(const BallArgs& a) {
   const StereoRig rig = read_rig_file(a.rig);
-  for (const auto& [value, option] :
-       {std::pair{a.hsv.hue_min_deg, "--hue-min-deg"}, std::pair{a.hsv.hue_max_deg, "--hue-max-deg"}})
+  for (const auto& [value, option] : {std::pair{a.hsv.hue_min_deg, "--hue-min-deg"},
+                                      std::pair{a.hsv.hue_max_deg, "--hue-max-deg"}})
     if (!std::isfinite(value)) throw Error("must be a hue in degrees", option);
   check_json_target(a.json);  // before the sequence is read, not after
-  if (!a.overlay_dir.empty() && std::filesystem::exists(a.overlay_dir) && !std::filesystem::is_directory(a.overlay_dir))
+  if (!a.overlay_dir.empty() && std::filesystem::exists(a.overlay_dir) &&
+      !std::filesystem::is_directory(a.overlay_dir))
     throw Error("'" + a.overlay_dir + "' is a file, not a directory", "--overlay-dir");
   ball::BallTrackerOptions options;
   if (!(a.min_depth_m > 0 && a.max_depth_m > a.min_depth_m && std::isfinite(a.max_depth_m)))
@@ -94,14 +96,16 @@ void run_ball(const BallArgs& a) {
   if (a.color_model == "hue-histogram") {
     options.learn_hue_histogram_bins = a.hist_bins;
   } else if (a.color_model != "hsv") {
-    throw Error("unknown colour model '" + a.color_model + "' (hsv, hue-histogram)", "--color-model");
+    throw Error("unknown colour model '" + a.color_model + "' (hsv, hue-histogram)",
+                "--color-model");
   }
   ball::StereoBallTracker tracker(rig, options);
   // A run that fails part-way (a corrupt frame, a size change) leaves no overlays behind, and
   // overwrites no earlier run's: overlays are staged as temporaries and renamed at the end, and a
   // directory this run created is removed again.
   std::filesystem::path created_root;
-  for (std::filesystem::path p = a.overlay_dir; !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+  for (std::filesystem::path p = a.overlay_dir; !p.empty() && !std::filesystem::exists(p);
+       p = p.parent_path()) {
     created_root = p;
     if (p == p.parent_path()) break;
   }
@@ -123,16 +127,19 @@ void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tra
   int frames = 0, found = 0, unmatched = 0;
   while (auto frame = source->next()) {
     if (frame->left.size() != rig.image_size())
-      throw Error("frame size " + std::to_string(frame->left.cols) + "x" + std::to_string(frame->left.rows) +
-                      " differs from the rig's " + std::to_string(rig.image_size().width) + "x" +
+      throw Error("frame size " + std::to_string(frame->left.cols) + "x" +
+                      std::to_string(frame->left.rows) + " differs from the rig's " +
+                      std::to_string(rig.image_size().width) + "x" +
                       std::to_string(rig.image_size().height),
                   frame->left_name + " (frame " + std::to_string(frame->index) + ")");
-    if (frame->left.type() != CV_8UC3) throw Error("expected 8-bit colour images", frame->left_name);
+    if (frame->left.type() != CV_8UC3)
+      throw Error("expected 8-bit colour images", frame->left_name);
     if (first)
-      for (const auto& [image, name] :
-           {std::pair{&frame->left, &frame->left_name}, std::pair{&frame->right, &frame->right_name}})
+      for (const auto& [image, name] : {std::pair{&frame->left, &frame->left_name},
+                                        std::pair{&frame->right, &frame->right_name}})
         if (is_grey(*image))
-          std::cerr << "note: " << *name << " is greyscale: a ball is found by its colour, so no frame of a "
+          std::cerr << "note: " << *name
+                    << " is greyscale: a ball is found by its colour, so no frame of a "
                     << "greyscale sequence will find one\n";
     first = false;
     const ball::BallFrame f = tracker.process(frame->left, frame->right, frame->time_s);
@@ -150,7 +157,8 @@ void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tra
       std::snprintf(name, sizeof name, "ball_%06d.png", f.frame);
       const std::filesystem::path path = std::filesystem::path(a.overlay_dir) / name;
       overlays.push_back(std::make_unique<AtomicFile>(path));
-      write_pending_image(*overlays.back(), ball::draw_ball_overlay(frame->left, f, rig, tracker.track_radius_m()));
+      write_pending_image(*overlays.back(),
+                          ball::draw_ball_overlay(frame->left, f, rig, tracker.track_radius_m()));
     }
   }
   if (!a.json.empty() && a.json != "-") write_text_atomically(a.json, lines.str());
@@ -158,34 +166,44 @@ void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tra
   // Seen on the left but never on the right's epipolar band: the usual cause is a swapped pair or
   // another rig's calibration, which otherwise only shows as no_stereo_match on every line.
   if (found == 0 && unmatched > 0)
-    std::cerr << "note: a ball was seen in the left images but never matched in the right ones (" << unmatched << " of "
-              << frames << " frames): are --left and --right swapped, or is " << a.rig
-              << " another rig's calibration?\n";
+    std::cerr << "note: a ball was seen in the left images but never matched in the right ones ("
+              << unmatched << " of " << frames << " frames): are --left and --right swapped, or is "
+              << a.rig << " another rig's calibration?\n";
 }
 
 }  // namespace
 
 void add_ball_command(CLI::App& app) {
   auto args = std::make_shared<BallArgs>();
-  auto* cmd = app.add_subcommand("ball", "Track a red ball in stereo: one JSON object per frame (JSON Lines)");
+  auto* cmd = app.add_subcommand(
+      "ball", "Track a red ball in stereo: one JSON object per frame (JSON Lines)");
   cmd->add_option("--rig", args->rig, "rig file (OpenCV YAML)")->required();
-  cmd->add_option("--left", args->left_values, "left images (glob, quoted), a video file, or a camera index")
+  cmd->add_option("--left", args->left_values,
+                  "left images (glob, quoted), a video file, or a camera index")
       ->required()
       ->type_name("TEXT");
-  cmd->add_option("--right", args->right_values, "right images (glob, quoted), a video file, or a camera index")
+  cmd->add_option("--right", args->right_values,
+                  "right images (glob, quoted), a video file, or a camera index")
       ->required()
       ->type_name("TEXT");
-  cmd->add_option("--json", args->json, "write the JSON Lines to FILE (atomically) instead of stdout");
-  cmd->add_option("--overlay-dir", args->overlay_dir, "write annotated left frames ball_NNNNNN.png here");
-  cmd->add_option("--fps", args->fps, "frame rate of image sequences (timestamps; videos use their own)")
+  cmd->add_option("--json", args->json,
+                  "write the JSON Lines to FILE (atomically) instead of stdout");
+  cmd->add_option("--overlay-dir", args->overlay_dir,
+                  "write annotated left frames ball_NNNNNN.png here");
+  cmd->add_option("--fps", args->fps,
+                  "frame rate of image sequences (timestamps; videos use their own)")
       ->check(positive_number())
       ->capture_default_str();
-  cmd->add_option("--min-depth-m", args->min_depth_m,
-                  "nearest ball centre searched (left camera z); a closer ball is reported as not found")
+  cmd->add_option(
+         "--min-depth-m", args->min_depth_m,
+         "nearest ball centre searched (left camera z); a closer ball is reported as not found")
       ->capture_default_str();
-  cmd->add_option("--max-depth-m", args->max_depth_m, "farthest ball centre searched")->capture_default_str();
-  cmd->add_option("--hue-min-deg", args->hsv.hue_min_deg, "ball hue range start (wraps through 0)")->capture_default_str();
-  cmd->add_option("--hue-max-deg", args->hsv.hue_max_deg, "ball hue range end")->capture_default_str();
+  cmd->add_option("--max-depth-m", args->max_depth_m, "farthest ball centre searched")
+      ->capture_default_str();
+  cmd->add_option("--hue-min-deg", args->hsv.hue_min_deg, "ball hue range start (wraps through 0)")
+      ->capture_default_str();
+  cmd->add_option("--hue-max-deg", args->hsv.hue_max_deg, "ball hue range end")
+      ->capture_default_str();
   cmd->add_option("--sat-min", args->hsv.saturation_min, "minimum saturation [0, 1]")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
@@ -193,7 +211,8 @@ void add_ball_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--color-model", args->color_model,
-                  "hsv: the HSV box above; hue-histogram: a hue histogram learnt from the first frame in which the "
+                  "hsv: the HSV box above; hue-histogram: a hue histogram learnt from the first "
+                  "frame in which the "
                   "HSV box finds the ball, back-projected from then on")
       ->capture_default_str();
   cmd->add_option("--hist-bins", args->hist_bins, "hue-histogram bins over 0..360 deg")
@@ -202,10 +221,12 @@ void add_ball_command(CLI::App& app) {
   cmd->callback([args] {
     // An unquoted glob is expanded by the shell into many file names; CLI11 alone would only list
     // them as "not expected". Each option takes them all, and this says what happened.
-    for (auto [values, option] : {std::pair{&args->left_values, "--left"}, std::pair{&args->right_values, "--right"}}) {
+    for (auto [values, option] :
+         {std::pair{&args->left_values, "--left"}, std::pair{&args->right_values, "--right"}}) {
       if (values->size() == 1) continue;
       std::string what = option;
-      what += " takes one glob, video or camera index, not " + std::to_string(values->size()) + " arguments ('";
+      what += " takes one glob, video or camera index, not " + std::to_string(values->size()) +
+              " arguments ('";
       what += values->front() + "', '" + (*values)[1] + "'" + (values->size() > 2 ? ", …" : "");
       what += "): quote globs, e.g. --left 'l_*.png', so that the shell does not expand them";
       throw CLI::ValidationError(what);

@@ -18,7 +18,8 @@ namespace {
 nlohmann::json camera_json(const calib::CameraCalibration& c) {
   nlohmann::json params = nlohmann::json::object();
   for (const auto& p : c.parameters) {
-    params[p.name] = {{"value", p.value}, {"sigma", p.sigma ? nlohmann::json(*p.sigma) : nlohmann::json(nullptr)},
+    params[p.name] = {{"value", p.value},
+                      {"sigma", p.sigma ? nlohmann::json(*p.sigma) : nlohmann::json(nullptr)},
                       {"estimated", p.sigma.has_value()}};
   }
   return {{"rms_px", c.rms_px}, {"parameters", params}, {"per_view_rms_px", c.per_view_rms_px}};
@@ -28,28 +29,34 @@ nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::stri
   nlohmann::json views = nlohmann::json::array();
   nlohmann::json flagged = nlohmann::json::array();
   for (const auto& v : cal.views) {
-    views.push_back({{"left", v.left_name}, {"right", v.right_name}, {"rms_left_px", v.rms_left_px},
-                     {"rms_right_px", v.rms_right_px}, {"rms_px", v.rms_px}, {"outlier", v.outlier}});
+    views.push_back({{"left", v.left_name},
+                     {"right", v.right_name},
+                     {"rms_left_px", v.rms_left_px},
+                     {"rms_right_px", v.rms_right_px},
+                     {"rms_px", v.rms_px},
+                     {"outlier", v.outlier}});
     if (v.outlier) flagged.push_back(v.left_name);
   }
   nlohmann::json skipped = nlohmann::json::array();
-  for (const auto& s : cal.skipped) skipped.push_back({{"left", s.left_name}, {"right", s.right_name}, {"reason", s.reason}});
+  for (const auto& s : cal.skipped)
+    skipped.push_back({{"left", s.left_name}, {"right", s.right_name}, {"reason", s.reason}});
   const Eigen::Vector3d t = cal.rig.T_right_left.translation();
-  nlohmann::json out = {{"method", cal.method == calib::CalibrationMethod::opencv ? "opencv" : "ekf"},
-          {"rig", rig_path},
-          {"image_width", cal.rig.left.width},
-          {"image_height", cal.rig.left.height},
-          {"pairs_used", cal.views.size()},
-          {"pairs_skipped", skipped},
-          {"rms_left_px", cal.left.rms_px},
-          {"rms_right_px", cal.right.rms_px},
-          {"rms_stereo_px", cal.rms_stereo_px},
-          {"baseline_m", cal.rig.baseline_m()},
-          {"T_right_left_translation_m", {t.x(), t.y(), t.z()}},
-          {"left", camera_json(cal.left)},
-          {"right", camera_json(cal.right)},
-          {"per_view", views},
-          {"outlier_views", flagged}};
+  nlohmann::json out = {
+      {"method", cal.method == calib::CalibrationMethod::opencv ? "opencv" : "ekf"},
+      {"rig", rig_path},
+      {"image_width", cal.rig.left.width},
+      {"image_height", cal.rig.left.height},
+      {"pairs_used", cal.views.size()},
+      {"pairs_skipped", skipped},
+      {"rms_left_px", cal.left.rms_px},
+      {"rms_right_px", cal.right.rms_px},
+      {"rms_stereo_px", cal.rms_stereo_px},
+      {"baseline_m", cal.rig.baseline_m()},
+      {"T_right_left_translation_m", {t.x(), t.y(), t.z()}},
+      {"left", camera_json(cal.left)},
+      {"right", camera_json(cal.right)},
+      {"per_view", views},
+      {"outlier_views", flagged}};
   if (cal.method == calib::CalibrationMethod::ekf) {
     out["ekf_passes"] = cal.ekf_passes;
     out["ekf_converged"] = cal.ekf_converged;
@@ -66,21 +73,23 @@ std::string fmt(double v, const char* f = "%.6f") {
 // The `calibration` section of the results doc: both methods on the same corners, side by side,
 // with issue 3's acceptance checks (ekf's stereo RMS within 2 % of opencv's; every intrinsic
 // within 3 σ, σ of both combined: abs(a − b) ≤ 3 √(σa² + σb²); no "|" in cells).
-std::string comparison_markdown(const calib::StereoCalibration& cv, const calib::StereoCalibration& ekf,
-                                const std::string& command) {
+std::string comparison_markdown(const calib::StereoCalibration& cv,
+                                const calib::StereoCalibration& ekf, const std::string& command) {
   std::ostringstream md;
   md << "### Stereo calibration, opencv vs ekf on the same corners\n\n`" << command << "`\n\n"
      << cv.views.size() << " pairs used, " << cv.skipped.size() << " skipped.\n\n"
-     << "| | opencv (calibrateCamera + stereoCalibrate) | ekf (METHODS A1) | check |\n|---|---|---|---|\n";
+     << "| | opencv (calibrateCamera + stereoCalibrate) | ekf (METHODS A1) | check "
+        "|\n|---|---|---|---|\n";
   const double ratio = ekf.rms_stereo_px / cv.rms_stereo_px;
-  md << "| rms left (px) | " << fmt(cv.left.rms_px) << " | " << fmt(ekf.left.rms_px) << " | ekf/opencv "
-     << fmt(ekf.left.rms_px / cv.left.rms_px, "%.4f") << " |\n";
-  md << "| rms right (px) | " << fmt(cv.right.rms_px) << " | " << fmt(ekf.right.rms_px) << " | ekf/opencv "
-     << fmt(ekf.right.rms_px / cv.right.rms_px, "%.4f") << " |\n";
-  md << "| rms stereo (px) | " << fmt(cv.rms_stereo_px) << " | " << fmt(ekf.rms_stereo_px) << " | ekf/opencv "
-     << fmt(ratio, "%.4f") << (ratio <= 1.02 ? " ≤ 1.02: **pass**" : " > 1.02: **FAIL**") << " |\n";
-  md << "| baseline (m) | " << fmt(cv.rig.baseline_m()) << " | " << fmt(ekf.rig.baseline_m()) << " | "
-     << fmt(100 * (ekf.rig.baseline_m() / cv.rig.baseline_m() - 1), "%+.3f") << " % |\n";
+  md << "| rms left (px) | " << fmt(cv.left.rms_px) << " | " << fmt(ekf.left.rms_px)
+     << " | ekf/opencv " << fmt(ekf.left.rms_px / cv.left.rms_px, "%.4f") << " |\n";
+  md << "| rms right (px) | " << fmt(cv.right.rms_px) << " | " << fmt(ekf.right.rms_px)
+     << " | ekf/opencv " << fmt(ekf.right.rms_px / cv.right.rms_px, "%.4f") << " |\n";
+  md << "| rms stereo (px) | " << fmt(cv.rms_stereo_px) << " | " << fmt(ekf.rms_stereo_px)
+     << " | ekf/opencv " << fmt(ratio, "%.4f")
+     << (ratio <= 1.02 ? " ≤ 1.02: **pass**" : " > 1.02: **FAIL**") << " |\n";
+  md << "| baseline (m) | " << fmt(cv.rig.baseline_m()) << " | " << fmt(ekf.rig.baseline_m())
+     << " | " << fmt(100 * (ekf.rig.baseline_m() / cv.rig.baseline_m() - 1), "%+.3f") << " % |\n";
   int within = 0, compared = 0;
   for (int c = 0; c < 2; ++c) {
     const auto& a = c == 0 ? cv.left : cv.right;
@@ -100,44 +109,56 @@ std::string comparison_markdown(const calib::StereoCalibration& cv, const calib:
       };
       std::string check = "not estimated by both";
       if (pa.sigma && pb.sigma) {
-        const double z = std::abs(pa.value - pb.value) / std::sqrt(*pa.sigma * *pa.sigma + *pb.sigma * *pb.sigma);
+        const double z = std::abs(pa.value - pb.value) /
+                         std::sqrt(*pa.sigma * *pa.sigma + *pb.sigma * *pb.sigma);
         ++compared;
         within += z <= 3.0 ? 1 : 0;
         check = "abs(Δ)/σ ";
         check += fmt(z, "%.2f");
         check += z <= 3.0 ? " ≤ 3: **pass**" : " > 3: **FAIL**";
       }
-      md << "| " << (c == 0 ? "left " : "right ") << pa.name << " | " << cell(pa) << " | " << cell(pb) << " | " << check
-         << " |\n";
+      md << "| " << (c == 0 ? "left " : "right ") << pa.name << " | " << cell(pa) << " | "
+         << cell(pb) << " | " << check << " |\n";
     }
   }
-  md << "\n" << within << " of " << compared << " intrinsics estimated by both within 3 σ; EKF passes run: "
-     << ekf.ekf_passes << ". σ: OpenCV's stdDeviationsIntrinsics, the EKF's final covariance.\n";
+  md << "\n"
+     << within << " of " << compared
+     << " intrinsics estimated by both within 3 σ; EKF passes run: " << ekf.ekf_passes
+     << ". σ: OpenCV's stdDeviationsIntrinsics, the EKF's final covariance.\n";
   return md.str();
 }
 
 }  // namespace
 
 void add_calibrate_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("calibrate", "Calibrate a stereo pair from chessboard images (opencv or the paper's EKF)");
+  auto* cmd = app.add_subcommand(
+      "calibrate", "Calibrate a stereo pair from chessboard images (opencv or the paper's EKF)");
   struct Args {
-    std::string board, left, right, out, method = "opencv", json, results_doc, subpix_window = "adaptive";
+    std::string board, left, right, out, method = "opencv", json, results_doc,
+                                         subpix_window = "adaptive";
     double square_m = 0;
     int ekf_passes = 100;
     bool ekf_tangential = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--board", args->board, "Inner corners COLSxROWS as OpenCV counts them (e.g. 9x6)")->required();
+  cmd->add_option("--board", args->board,
+                  "Inner corners COLSxROWS as OpenCV counts them (e.g. 9x6)")
+      ->required();
   cmd->add_option("--square", args->square_m, "Square side in metres")->required();
   cmd->add_option("--left", args->left, "Left images (glob, quote it: 'left*.png')")->required();
-  cmd->add_option("--right", args->right, "Right images (glob), paired with --left in sorted order")->required();
+  cmd->add_option("--right", args->right, "Right images (glob), paired with --left in sorted order")
+      ->required();
   cmd->add_option("-o,--output", args->out, "Rig file to write (OpenCV YAML)")->required();
-  cmd->add_option("--method", args->method, "opencv (calibrateCamera + stereoCalibrate) or ekf (the paper's filter)")
+  cmd->add_option("--method", args->method,
+                  "opencv (calibrateCamera + stereoCalibrate) or ekf (the paper's filter)")
       ->capture_default_str();
-  cmd->add_option("--subpix-window", args->subpix_window,
-                  "cornerSubPix window: adaptive (half-window 11, shrunk so it never reaches a neighbouring corner: "
-                  "small or distant boards) or fixed (half-window 11 always, as OpenCV's stereo_calib; biased where "
-                  "corners are < 24 px apart: 1 % focal, 3 % baseline error on rendered 25 px squares)")
+  cmd->add_option(
+         "--subpix-window", args->subpix_window,
+         "cornerSubPix window: adaptive (half-window 11, shrunk so it never reaches a neighbouring "
+         "corner: "
+         "small or distant boards) or fixed (half-window 11 always, as OpenCV's stereo_calib; "
+         "biased where "
+         "corners are < 24 px apart: 1 % focal, 3 % baseline error on rendered 25 px squares)")
       ->capture_default_str();
   cmd->add_option("--ekf-passes", args->ekf_passes,
                   "EKF: maximum passes over all points (it stops earlier once the RMS settles)")
@@ -145,10 +166,11 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_flag("--ekf-tangential", args->ekf_tangential,
                 "EKF: also estimate p1, p2 (the paper's state holds k1 k2 k5 only)");
   cmd->add_option("--json", args->json, "Write the JSON summary to this file instead of stdout");
-  cmd->add_option("--results-doc", args->results_doc,
-                  "Also calibrate with the other method on the same corners and write both side by side, with "
-                  "issue 3's checks (ekf RMS within 2 %, intrinsics within 3 sigma), into the `calibration` "
-                  "section of this markdown file (docs/results.md)");
+  cmd->add_option(
+      "--results-doc", args->results_doc,
+      "Also calibrate with the other method on the same corners and write both side by side, with "
+      "issue 3's checks (ekf RMS within 2 %, intrinsics within 3 sigma), into the `calibration` "
+      "section of this markdown file (docs/results.md)");
   cmd->callback([args] {
     // Every argument and output path is checked before the (slow) detection, so a typo fails in a
     // second and never after the rig file was written.
@@ -167,31 +189,38 @@ void add_calibrate_command(CLI::App& app) {
     for (size_t i = 0; i < left.size() && i < right.size(); ++i)
       if (std::error_code ec; std::filesystem::equivalent(left[i], right[i], ec))
         throw Error("--left and --right name the same image " + left[i].string(), "--left/--right");
-    std::cerr << "detecting " << board.cols << "x" << board.rows << " corners in " << left.size() << " pairs\n";
+    std::cerr << "detecting " << board.cols << "x" << board.rows << " corners in " << left.size()
+              << " pairs\n";
     const auto corners = calib::detect_stereo_corners(left, right, board, 3, window);
-    for (const auto& s : corners.skipped) std::cerr << "skipped " << s.left_name << " / " << s.right_name << ": " << s.reason << "\n";
+    for (const auto& s : corners.skipped)
+      std::cerr << "skipped " << s.left_name << " / " << s.right_name << ": " << s.reason << "\n";
     const auto cal = calib::calibrate_stereo(corners, board, method, ekf);
     if (const auto why = calib::stereo_inconsistency(cal)) throw Error(*why, "--left/--right");
     // The left camera is the reference and X_right = R X_left + T: a side-by-side rig has T_x < 0.
     const Eigen::Vector3d T = cal.rig.T_right_left.translation();
     if (T.x() > 0 && T.x() > std::abs(T.y()) && T.x() > std::abs(T.z()))
-      std::cerr << "warning: T_x = " << T.x() << " m > 0: the --left camera is to the right of the --right one; "
+      std::cerr << "warning: T_x = " << T.x()
+                << " m > 0: the --left camera is to the right of the --right one; "
                    "were --left and --right swapped?\n";
     if (method == calib::CalibrationMethod::ekf && !cal.ekf_converged)
-      std::cerr << "warning: the EKF had not settled after --ekf-passes " << ekf.passes
-                << " (ekf_converged false in the JSON); raise --ekf-passes or use --method opencv\n";
+      std::cerr
+          << "warning: the EKF had not settled after --ekf-passes " << ekf.passes
+          << " (ekf_converged false in the JSON); raise --ekf-passes or use --method opencv\n";
     // Flagged views (JSON `outlier`) are worth a warning only when they are bad in absolute terms
     // too: on rendered sets a 0.11 px view among 0.05 px ones is flagged, and fine (OpenCV's sample
     // set: 0.53 px among 0.3 px).
     for (const auto& v : cal.views)
       if (v.outlier && v.rms_px > 1.0)
-        std::cerr << "warning: " << v.left_name << " / " << v.right_name << " fits far worse than the other pairs (rms "
-                  << v.rms_px << " px): a mismatched pair, a moved board or a bad detection? If so, remove it and rerun\n";
+        std::cerr << "warning: " << v.left_name << " / " << v.right_name
+                  << " fits far worse than the other pairs (rms " << v.rms_px
+                  << " px): a mismatched pair, a moved board or a bad detection? If so, remove it "
+                     "and rerun\n";
     validate_rig(cal.rig, "calibration result");
     write_rig_file(args->out, cal.rig);
     if (!args->results_doc.empty()) {
-      const auto other_method =
-          method == calib::CalibrationMethod::opencv ? calib::CalibrationMethod::ekf : calib::CalibrationMethod::opencv;
+      const auto other_method = method == calib::CalibrationMethod::opencv
+                                    ? calib::CalibrationMethod::ekf
+                                    : calib::CalibrationMethod::opencv;
       const auto other = calib::calibrate_stereo(corners, board, other_method, ekf);
       const bool cv_first = method == calib::CalibrationMethod::opencv;
       std::string command = "stereoguide calibrate --board ";
@@ -208,8 +237,9 @@ void add_calibrate_command(CLI::App& app) {
       if (window == calib::SubpixWindow::fixed) command += " --subpix-window fixed";
       command += " --results-doc ";
       command += args->results_doc;
-      update_results_section(args->results_doc, "calibration",
-                             comparison_markdown(cv_first ? cal : other, cv_first ? other : cal, command));
+      update_results_section(
+          args->results_doc, "calibration",
+          comparison_markdown(cv_first ? cal : other, cv_first ? other : cal, command));
     }
     emit_json(summary_json(cal, args->out), args->json);
   });

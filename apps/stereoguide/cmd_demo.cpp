@@ -14,9 +14,9 @@
 namespace stereoguide::cli {
 
 namespace {
-// The report directory must be creatable and writable before minutes of stages run (std::filesystem's
-// own messages, e.g. "cannot create directories: Invalid argument []", name neither the option
-// nor the problem in words).
+// The report directory must be creatable and writable before minutes of stages run
+// (std::filesystem's own messages, e.g. "cannot create directories: Invalid argument []", name
+// neither the option nor the problem in words).
 void check_report_directory(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   if (dir.empty()) throw Error("the report directory path is empty", "--out");
@@ -49,9 +49,11 @@ void add_demo_command(CLI::App& app) {
       "Each panel shows a picture beside its numbers and the command that reproduces it. Opens\n"
       "offline (the plotting library is written beside the page). Progress goes to stderr when\n"
       "it is a terminal. Default run: a few minutes on 2 cores; --quick: under a minute.");
-  cmd->add_option("--out", *out_dir, "Report directory (created if missing)")->capture_default_str();
+  cmd->add_option("--out", *out_dir, "Report directory (created if missing)")
+      ->capture_default_str();
   cmd->add_flag("--quick", options->quick, "Small Monte-Carlo runs (a minute instead of a few)");
-  cmd->add_option("--seed", options->seed, "Seed of every random draw (same seed, same report)")->capture_default_str();
+  cmd->add_option("--seed", options->seed, "Seed of every random draw (same seed, same report)")
+      ->capture_default_str();
   cmd->callback([options, out_dir] {
     options->out_dir = *out_dir;
     check_report_directory(options->out_dir);
@@ -61,8 +63,8 @@ void add_demo_command(CLI::App& app) {
                 << (options->quick ? " (about a minute)" : " (a few minutes)") << "\n";
     }
     const auto result = report::run_demo(*options);
-    std::cout << "stereoguide demo: " << result.stages.size() << " stages in " << format_duration(result.seconds)
-              << "\n";
+    std::cout << "stereoguide demo: " << result.stages.size() << " stages in "
+              << format_duration(result.seconds) << "\n";
     for (const auto& stage : result.stages) {
       std::cout << "  " << stage.headline << "  [" << format_duration(stage.seconds) << "]\n";
     }

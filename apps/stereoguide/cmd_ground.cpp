@@ -20,7 +20,8 @@ nlohmann::json plane_json(const GroundPlane& g) {
 }  // namespace
 
 void add_ground_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("ground", "Write the ground plane into a rig file (board on the floor or head kinematics)");
+  auto* cmd = app.add_subcommand(
+      "ground", "Write the ground plane into a rig file (board on the floor or head kinematics)");
   struct Args {
     std::string rig, left, right, out, board, json;
     std::optional<double> square_m, height_m, pitch_deg;
@@ -30,36 +31,50 @@ void add_ground_command(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--rig", a->rig, "Input rig file")->required();
-  cmd->add_option("--left", a->left, "Left image (board mode; also used for the stereo floor check)");
+  cmd->add_option("--left", a->left,
+                  "Left image (board mode; also used for the stereo floor check)");
   cmd->add_option("--right", a->right, "Right image");
-  cmd->add_option("-o,--output", a->out, "Rig file to write (may be the same as --rig)")->required();
-  cmd->add_option("--board", a->board, "Board mode: inner corners COLSxROWS of a board lying on the floor");
+  cmd->add_option("-o,--output", a->out, "Rig file to write (may be the same as --rig)")
+      ->required();
+  cmd->add_option("--board", a->board,
+                  "Board mode: inner corners COLSxROWS of a board lying on the floor");
   cmd->add_option("--square", a->square_m, "Board mode: square side in metres");
-  cmd->add_option("--height", a->height_m, "Kinematic mode: left camera height above the floor, metres");
-  cmd->add_option("--pitch-deg", a->pitch_deg, "Kinematic mode: camera pitch below the horizon, degrees");
-  cmd->add_option("--roll-deg", a->roll_deg, "Kinematic mode: roll about the optical axis, degrees (clockwise in image +)")
+  cmd->add_option("--height", a->height_m,
+                  "Kinematic mode: left camera height above the floor, metres");
+  cmd->add_option("--pitch-deg", a->pitch_deg,
+                  "Kinematic mode: camera pitch below the horizon, degrees");
+  cmd->add_option("--roll-deg", a->roll_deg,
+                  "Kinematic mode: roll about the optical axis, degrees (clockwise in image +)")
       ->capture_default_str();
-  cmd->add_option("--max-angle-deg", a->max_angle_deg, "Board mode: allowed left/right plane normal disagreement")
+  cmd->add_option("--max-angle-deg", a->max_angle_deg,
+                  "Board mode: allowed left/right plane normal disagreement")
       ->capture_default_str();
-  cmd->add_option("--max-offset-m", a->max_offset_m, "Board mode: allowed left/right plane offset disagreement")
+  cmd->add_option("--max-offset-m", a->max_offset_m,
+                  "Board mode: allowed left/right plane offset disagreement")
       ->capture_default_str();
-  cmd->add_option("--check-max-angle-deg", a->check_angle_deg,
-                  "Stereo floor check: normal disagreement with the written plane above which it warns")
+  cmd->add_option(
+         "--check-max-angle-deg", a->check_angle_deg,
+         "Stereo floor check: normal disagreement with the written plane above which it warns")
       ->capture_default_str();
   cmd->add_option("--check-max-height-m", a->check_height_m,
-                  "Stereo floor check: camera-height disagreement with the written plane above which it warns")
+                  "Stereo floor check: camera-height disagreement with the written plane above "
+                  "which it warns")
       ->capture_default_str();
   cmd->add_option("--json", a->json, "Write the JSON summary to this file instead of stdout");
   cmd->footer(
-      "With --left and --right the plane is also fitted from the stereo pair alone (SAD-matched floor points, "
-      "RANSAC) and compared with the plane written: `stereo_floor_fit` in the JSON, with `agrees` false and a "
-      "warning on stderr when they differ by more than --check-max-angle-deg / --check-max-height-m (a bumped "
+      "With --left and --right the plane is also fitted from the stereo pair alone (SAD-matched "
+      "floor points, "
+      "RANSAC) and compared with the plane written: `stereo_floor_fit` in the JSON, with `agrees` "
+      "false and a "
+      "warning on stderr when they differ by more than --check-max-angle-deg / "
+      "--check-max-height-m (a bumped "
       "camera, a wrong pitch). The rig file is written either way.");
   cmd->callback([a] {
     const bool board_mode = !a->board.empty();
     const bool kin_mode = a->height_m.has_value() || a->pitch_deg.has_value();
     if (board_mode == kin_mode)
-      throw Error("give either --board and --square, or --height and --pitch-deg", "--board/--height");
+      throw Error("give either --board and --square, or --height and --pitch-deg",
+                  "--board/--height");
     // Arguments and output paths first, so a typo fails before the images are read and fitted.
     require_output_path(a->out, "-o");
     check_json_target(a->json);
@@ -68,7 +83,9 @@ void add_ground_command(CLI::App& app) {
       if (!a->square_m) throw Error("--square is required with --board", "--square");
       board = calib::parse_board(a->board, *a->square_m);
     } else if (a->square_m) {
-      throw Error("--square belongs to board mode (--board); kinematic mode takes --height and --pitch-deg", "--square");
+      throw Error(
+          "--square belongs to board mode (--board); kinematic mode takes --height and --pitch-deg",
+          "--square");
     }
     StereoRig rig = read_rig_file(a->rig);
     nlohmann::json j;
@@ -85,13 +102,20 @@ void add_ground_command(CLI::App& app) {
         c->height = size.height;
       }
     }
-    auto size_text = [](cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); };
+    auto size_text = [](cv::Size s) {
+      return std::to_string(s.width) + "x" + std::to_string(s.height);
+    };
     if (!left.empty() && left.size() != rig.image_size())
-      throw Error("image size " + size_text(left.size()) + " differs from the rig's " + size_text(rig.image_size()), a->left);
+      throw Error("image size " + size_text(left.size()) + " differs from the rig's " +
+                      size_text(rig.image_size()),
+                  a->left);
     if (!right.empty() && right.size() != rig.image_size())
-      throw Error("image size " + size_text(right.size()) + " differs from the rig's " + size_text(rig.image_size()), a->right);
+      throw Error("image size " + size_text(right.size()) + " differs from the rig's " +
+                      size_text(rig.image_size()),
+                  a->right);
     if (board_mode) {
-      if (left.empty() || right.empty()) throw Error("--left and --right are required with --board", "--left/--right");
+      if (left.empty() || right.empty())
+        throw Error("--left and --right are required with --board", "--left/--right");
       calib::BoardGroundOptions o;
       o.max_normal_angle_deg = a->max_angle_deg;
       o.max_offset_difference_m = a->max_offset_m;
@@ -105,20 +129,26 @@ void add_ground_command(CLI::App& app) {
            {"offset_difference_m", g->offset_difference_m},
            {"pnp_rms_left_px", g->rms_left_px},
            {"pnp_rms_right_px", g->rms_right_px},
-           {"stereo_square_m", g->stereo_square_m ? nlohmann::json(*g->stereo_square_m) : nlohmann::json(nullptr)}};
+           {"stereo_square_m",
+            g->stereo_square_m ? nlohmann::json(*g->stereo_square_m) : nlohmann::json(nullptr)}};
       if (!g->consistent) {
         throw Error("the board's plane seen by the left and right cameras disagrees (" +
-                        std::to_string(g->normal_angle_deg) + " deg, " + std::to_string(g->offset_difference_m) +
+                        std::to_string(g->normal_angle_deg) + " deg, " +
+                        std::to_string(g->offset_difference_m) +
                         " m): the rig calibration does not fit this pair (camera bumped?)",
                     a->rig);
       }
       rig.ground = g->plane;
     } else {
-      if (!a->height_m || !a->pitch_deg) throw Error("--height and --pitch-deg are both required", "--height/--pitch-deg");
-      if (!(*a->height_m > 0) || !std::isfinite(*a->height_m)) throw Error("must be a positive height in metres", "--height");
-      if (!std::isfinite(*a->pitch_deg) || std::abs(*a->pitch_deg) >= 90) throw Error("must be in (-90, 90)", "--pitch-deg");
+      if (!a->height_m || !a->pitch_deg)
+        throw Error("--height and --pitch-deg are both required", "--height/--pitch-deg");
+      if (!(*a->height_m > 0) || !std::isfinite(*a->height_m))
+        throw Error("must be a positive height in metres", "--height");
+      if (!std::isfinite(*a->pitch_deg) || std::abs(*a->pitch_deg) >= 90)
+        throw Error("must be in (-90, 90)", "--pitch-deg");
       if (!std::isfinite(a->roll_deg)) throw Error("must be finite", "--roll-deg");
-      rig.ground = calib::ground_from_kinematics(*a->height_m, *a->pitch_deg * M_PI / 180, a->roll_deg * M_PI / 180);
+      rig.ground = calib::ground_from_kinematics(*a->height_m, *a->pitch_deg * M_PI / 180,
+                                                 a->roll_deg * M_PI / 180);
       j = {{"mode", "kinematics"}};
     }
     j["ground_plane"] = plane_json(*rig.ground);
@@ -136,7 +166,8 @@ void add_ground_command(CLI::App& app) {
                                  {"height_difference_m", *fit->height_difference_m},
                                  {"agrees", agrees}};
         if (!agrees) {
-          std::cerr << "warning: the floor seen by the stereo pair disagrees with the ground plane written by "
+          std::cerr << "warning: the floor seen by the stereo pair disagrees with the ground plane "
+                       "written by "
                     << *fit->normal_angle_deg << " deg and " << *fit->height_difference_m
                     << " m in camera height: camera bumped, or wrong height/pitch?\n";
         }

@@ -9,18 +9,21 @@
 namespace stereoguide::cli {
 
 void add_obstacles_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("obstacles", "Segment off-floor structure with the floor homography");
+  auto* cmd =
+      app.add_subcommand("obstacles", "Segment off-floor structure with the floor homography");
   struct Args {
     std::string rig, left, right, json, overlay;
     int min_area_px = 150;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--rig", args->rig, "Rig file (with ground_plane; see `stereoguide ground`)")->required();
+  cmd->add_option("--rig", args->rig, "Rig file (with ground_plane; see `stereoguide ground`)")
+      ->required();
   cmd->add_option("--left", args->left, "Left image")->required();
   cmd->add_option("--right", args->right, "Right image")->required();
   cmd->add_option("--json", args->json, "Write the JSON here instead of stdout");
   cmd->add_option("--overlay", args->overlay, "Write an overlay PNG of the off-floor regions");
-  cmd->add_option("--min-area", args->min_area_px, "Smallest region kept (pixels)")->check(CLI::Range(1, 1 << 30));
+  cmd->add_option("--min-area", args->min_area_px, "Smallest region kept (pixels)")
+      ->check(CLI::Range(1, 1 << 30));
   cmd->callback([args] {
     // Outputs checked before any work, written to temporaries and renamed only when all are ready.
     const auto overlay_file = pending_output(args->overlay, "--overlay", true);
@@ -40,15 +43,18 @@ void add_obstacles_command(CLI::App& app) {
         const auto& p = r.footprint_left_m[k];
         fp.push_back({p.x(), p.y(), p.z()});
       }
-      regions.push_back({{"bbox_px", {r.bbox_px.x, r.bbox_px.y, r.bbox_px.width, r.bbox_px.height}},
-                         {"area_px", r.area_px},
-                         {"footprint_m", fp},
-                         {"nearest_m", {r.nearest_left_m.x(), r.nearest_left_m.y(), r.nearest_left_m.z()}},
-                         {"nearest_distance_m", r.nearest_distance_m},
-                         {"cut_by_image_border", r.cut_by_image_border}});
+      regions.push_back(
+          {{"bbox_px", {r.bbox_px.x, r.bbox_px.y, r.bbox_px.width, r.bbox_px.height}},
+           {"area_px", r.area_px},
+           {"footprint_m", fp},
+           {"nearest_m", {r.nearest_left_m.x(), r.nearest_left_m.y(), r.nearest_left_m.z()}},
+           {"nearest_distance_m", r.nearest_distance_m},
+           {"cut_by_image_border", r.cut_by_image_border}});
     }
-    nlohmann::json j{{"count", res.regions.size()}, {"threshold", res.threshold}, {"regions", regions}};
-    if (overlay_file) write_pending_image(*overlay_file, obstacles::draw_off_plane_overlay(left, res));
+    nlohmann::json j{
+        {"count", res.regions.size()}, {"threshold", res.threshold}, {"regions", regions}};
+    if (overlay_file)
+      write_pending_image(*overlay_file, obstacles::draw_off_plane_overlay(left, res));
     commit_outputs(j, overlay_file.get(), json_file.get());
   });
 }

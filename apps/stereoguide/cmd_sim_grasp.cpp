@@ -32,14 +32,17 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
   if (o.trials < 1) throw Error("--trials must be at least 1", "--trials");
   if (o.speeds.empty()) throw Error("--speed-mps needs at least one speed", "--speed-mps");
   for (std::size_t i = 0; i < o.speeds.size(); ++i) {
-    if (!(o.speeds[i] > 0 && o.speeds[i] <= 5)) throw Error("speeds must lie in (0, 5] m/s", "--speed-mps");
+    if (!(o.speeds[i] > 0 && o.speeds[i] <= 5))
+      throw Error("speeds must lie in (0, 5] m/s", "--speed-mps");
     // The same speed twice would run the same seeded trials twice and report two identical rows.
     for (std::size_t j = 0; j < i; ++j)
       if (o.speeds[j] == o.speeds[i])
-        throw Error("the speed " + std::to_string(o.speeds[i]) + " m/s is listed twice", "--speed-mps");
+        throw Error("the speed " + std::to_string(o.speeds[i]) + " m/s is listed twice",
+                    "--speed-mps");
   }
   // Finite: a trial that never grasps runs until max_time_s.
-  if (!(o.max_time_s > 0 && o.max_time_s <= 3600)) throw Error("--max-time-s must lie in (0, 3600] s", "--max-time-s");
+  if (!(o.max_time_s > 0 && o.max_time_s <= 3600))
+    throw Error("--max-time-s must lie in (0, 3600] s", "--max-time-s");
   check_json_target(o.json_path);  // now, not after the whole Monte-Carlo run
   cfg.trials = o.trials;
   cfg.seed = o.seed;
@@ -47,16 +50,18 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
   cfg.threads = o.threads;
   cfg.max_time_s = o.max_time_s;
   const auto pred = experiments::grasp_predictions_from_string(o.prediction);
-  if (!pred) throw Error("unknown prediction mode '" + o.prediction + "' (on, off, both)", "--prediction");
+  if (!pred)
+    throw Error("unknown prediction mode '" + o.prediction + "' (on, off, both)", "--prediction");
   cfg.predictions = *pred;
   const auto perc = experiments::grasp_perception_from_string(o.perception);
-  if (!perc) throw Error("unknown perception '" + o.perception + "' (rendered, synthetic)", "--perception");
+  if (!perc)
+    throw Error("unknown perception '" + o.perception + "' (rendered, synthetic)", "--perception");
   cfg.perception = *perc;
 
   const auto results_doc = results_doc_target(o.results);
   const experiments::GraspExperimentResult result = experiments::run_grasp_experiment(cfg);
-  std::cerr << "sim grasp: " << result.trials.size() << " runs in " << result.seconds << " s on " << result.threads_used
-            << " threads\n";
+  std::cerr << "sim grasp: " << result.trials.size() << " runs in " << result.seconds << " s on "
+            << result.threads_used << " threads\n";
   emit_json(experiments::to_json(result), o.json_path);
 
   if (results_doc) {
@@ -76,7 +81,8 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
     double best = -1;
     for (std::size_t i = 0; i < result.trials.size(); ++i) {
       const auto& t = result.trials[i];
-      if (t.trial == 0 && t.prediction == cfg.predictions.front() && t.speed_mps <= 0.5 + 1e-9 && t.speed_mps > best) {
+      if (t.trial == 0 && t.prediction == cfg.predictions.front() && t.speed_mps <= 0.5 + 1e-9 &&
+          t.speed_mps > best) {
         best = t.speed_mps;
         shown = i;
       }
@@ -95,20 +101,28 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
 }  // namespace
 
 void add_sim_grasp_command(CLI::App& sim) {
-  auto* cmd = sim.add_subcommand("grasp", "Monte-Carlo moving-ball tracking and grasping (head follow + arm intercept)");
+  auto* cmd = sim.add_subcommand(
+      "grasp", "Monte-Carlo moving-ball tracking and grasping (head follow + arm intercept)");
   auto o = std::make_shared<SimGraspOptions>();
-  cmd->add_option("--trials", o->trials, "trials per speed and prediction mode")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed; trial i is seeded from (seed, i)")->capture_default_str();
-  cmd->add_option("--speed-mps", o->speeds, "nominal ball speeds, comma-separated (default 0.1,0.2,…,1.0)")
+  cmd->add_option("--trials", o->trials, "trials per speed and prediction mode")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed; trial i is seeded from (seed, i)")
+      ->capture_default_str();
+  cmd->add_option("--speed-mps", o->speeds,
+                  "nominal ball speeds, comma-separated (default 0.1,0.2,…,1.0)")
       ->delimiter(',');
-  cmd->add_option("--prediction", o->prediction, "on | off | both (arm to the Kalman-predicted intercept or to the "
-                                                 "current estimate)")
+  cmd->add_option("--prediction", o->prediction,
+                  "on | off | both (arm to the Kalman-predicted intercept or to the "
+                  "current estimate)")
       ->capture_default_str();
   cmd->add_option("--perception", o->perception,
-                  "rendered (ray-cast 640x480 stereo -> ball tracker) | synthetic (no images: true centre + pixel noise, "
+                  "rendered (ray-cast 640x480 stereo -> ball tracker) | synthetic (no images: true "
+                  "centre + pixel noise, "
                   "for big sweeps)")
       ->capture_default_str();
-  cmd->add_option("--max-time-s", o->max_time_s, "give up a trial after this long (s, at most 3600)")->capture_default_str();
+  cmd->add_option("--max-time-s", o->max_time_s,
+                  "give up a trial after this long (s, at most 3600)")
+      ->capture_default_str();
   add_threads_option(*cmd, o->threads);
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
   add_results_doc_options(*cmd, o->results, "`sim grasp (<perception>)`");

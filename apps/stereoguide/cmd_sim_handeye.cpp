@@ -5,29 +5,31 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "stereoguide/core/progress.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/progress.hpp"
 #include "stereoguide/core/results_doc.hpp"
 #include "stereoguide/experiments/handeye_experiment.hpp"
 
 namespace stereoguide::cli {
 
 void add_sim_handeye_command(CLI::App& sim) {
-  auto* cmd = sim.add_subcommand("handeye", "Paper B's hand-eye accuracy experiment with an active stereo head");
+  auto* cmd = sim.add_subcommand(
+      "handeye", "Paper B's hand-eye accuracy experiment with an active stereo head");
   struct Opts {
     int trials = 50;
     std::uint64_t seed = 1;
     std::vector<double> focal{25, 35, 45};
     std::string mode = "both";
     double baseline_m = 0.94, depth_m = 2.05;
-    std::string json, corners = "rendered", ratio = "unity", update = "broyden", zoom_k = "image_size";
+    std::string json, corners = "rendered", ratio = "unity", update = "broyden",
+                      zoom_k = "image_size";
     double vertical_offset_m = 0.02;
     int threads = 0;
     ResultsDocOption results;
     bool robustness = false;
     // Error-source knobs (studies of what limits the accuracy; defaults = the paper's setting).
-    std::optional<double> arm_repeatability_m, plate_thickness_m, image_noise_grey, pan_tilt_sigma_rad,
-        analytic_noise_px;
+    std::optional<double> arm_repeatability_m, plate_thickness_m, image_noise_grey,
+        pan_tilt_sigma_rad, analytic_noise_px;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--trials", o->trials, "trials per setting")
@@ -70,7 +72,8 @@ void add_sim_handeye_command(CLI::App& sim) {
       ->check(non_negative_number());
   cmd->add_option("--plate-thickness-m", o->plate_thickness_m, "plate thickness (m; default 0.001)")
       ->check(CLI::Range(1e-5, 0.01));
-  cmd->add_option("--image-noise", o->image_noise_grey, "rendered image noise σ, grey levels (default 1.5)")
+  cmd->add_option("--image-noise", o->image_noise_grey,
+                  "rendered image noise σ, grey levels (default 1.5)")
       ->check(non_negative_number());
   cmd->add_option("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad,
                   "pan/tilt repeatability per command, 1σ (rad; default 2e-05)")
@@ -78,9 +81,10 @@ void add_sim_handeye_command(CLI::App& sim) {
   cmd->add_option("--analytic-noise-px", o->analytic_noise_px,
                   "corner noise σ with --corners analytic (px; default 0.05)")
       ->check(non_negative_number());
-  cmd->add_flag("--robustness", o->robustness,
-                "instead: uncalibrated servoing vs calibrated triangulation under calibration errors (static "
-                "cameras at the last --focal-mm)");
+  cmd->add_flag(
+      "--robustness", o->robustness,
+      "instead: uncalibrated servoing vs calibrated triangulation under calibration errors (static "
+      "cameras at the last --focal-mm)");
   cmd->callback([o, cmd] {
     experiments::HandeyeExperimentConfig c;
     c.trials = o->trials;
@@ -97,14 +101,17 @@ void add_sim_handeye_command(CLI::App& sim) {
     if (o->mode != "static") c.modes.push_back(experiments::HeadMode::fixating);
     c.baseline_m = o->baseline_m;
     c.depth_m = o->depth_m;
-    if (c.depth_m < 0.5 || c.depth_m > 10) throw Error("depth out of range [0.5, 10] m", "--depth-m");
+    if (c.depth_m < 0.5 || c.depth_m > 10)
+      throw Error("depth out of range [0.5, 10] m", "--depth-m");
     // Below a centimetre the one-pixel depth bound runs into metres (and vanishes numerically).
-    if (c.baseline_m < 0.01 || c.baseline_m > 10) throw Error("baseline out of range [0.01, 10] m", "--baseline-m");
-    c.corners = o->corners == "analytic" ? experiments::CornerMode::analytic : experiments::CornerMode::rendered;
+    if (c.baseline_m < 0.01 || c.baseline_m > 10)
+      throw Error("baseline out of range [0.01, 10] m", "--baseline-m");
+    c.corners = o->corners == "analytic" ? experiments::CornerMode::analytic
+                                         : experiments::CornerMode::rendered;
     c.servo.rsd.ratio = *handeye::ratio_mode_from_string(o->ratio);
     c.servo.update = *handeye::map_update_from_string(o->update);
     c.servo.zoom_source = o->zoom_k == "lens_model" ? handeye::ZoomFactorSource::lens_model
-                                                     : handeye::ZoomFactorSource::image_size;
+                                                    : handeye::ZoomFactorSource::image_size;
     c.servo.vertical_offset_m = o->vertical_offset_m;
     c.threads = o->threads;
     // Non-default knobs are part of the reproduce line.
@@ -127,12 +134,15 @@ void add_sim_handeye_command(CLI::App& sim) {
     geometry << " --baseline-m " << c.baseline_m << " --depth-m " << c.depth_m;
     std::ostringstream servo;
     servo << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k " << o->zoom_k;
-    if (cmd->count("--vertical-offset-m") > 0) servo << " --vertical-offset-m " << c.servo.vertical_offset_m;
+    if (cmd->count("--vertical-offset-m") > 0)
+      servo << " --vertical-offset-m " << c.servo.vertical_offset_m;
     if (o->robustness) {
       const auto perturbations = experiments::default_perturbations();
-      ProgressBar bar("sim handeye --robustness", c.trials * static_cast<int>(perturbations.size()));
+      ProgressBar bar("sim handeye --robustness",
+                      c.trials * static_cast<int>(perturbations.size()));
       c.progress = bar.callback();
-      const experiments::RobustnessResult rr = experiments::run_robustness_experiment(c, perturbations);
+      const experiments::RobustnessResult rr =
+          experiments::run_robustness_experiment(c, perturbations);
       bar.finish();
       emit_json(experiments::to_json(rr), o->json);
       if (results_doc) {
@@ -149,7 +159,8 @@ void add_sim_handeye_command(CLI::App& sim) {
         cmdline += geometry.str();
         cmdline += servo.str();
         cmdline += knobs.str();
-        update_results_section(*results_doc, "sim-handeye-robustness", experiments::to_markdown(rr, cmdline));
+        update_results_section(*results_doc, "sim-handeye-robustness",
+                               experiments::to_markdown(rr, cmdline));
       }
       return;
     }
@@ -160,10 +171,14 @@ void add_sim_handeye_command(CLI::App& sim) {
     emit_json(experiments::to_json(r), o->json);
     if (results_doc) {
       std::ostringstream cmdline;
-      cmdline << "stereoguide sim handeye --trials " << c.trials << " --seed " << c.seed << " --focal-mm ";
-      for (std::size_t i = 0; i < c.focal_mm.size(); ++i) cmdline << (i ? "," : "") << c.focal_mm[i];
-      cmdline << " --mode " << o->mode << geometry.str() << " --corners " << o->corners << servo.str() << knobs.str();
-      update_results_section(*results_doc, "sim-handeye", experiments::to_markdown(r, cmdline.str()));
+      cmdline << "stereoguide sim handeye --trials " << c.trials << " --seed " << c.seed
+              << " --focal-mm ";
+      for (std::size_t i = 0; i < c.focal_mm.size(); ++i)
+        cmdline << (i ? "," : "") << c.focal_mm[i];
+      cmdline << " --mode " << o->mode << geometry.str() << " --corners " << o->corners
+              << servo.str() << knobs.str();
+      update_results_section(*results_doc, "sim-handeye",
+                             experiments::to_markdown(r, cmdline.str()));
     }
   });
 }

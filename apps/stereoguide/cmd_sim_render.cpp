@@ -19,24 +19,28 @@ struct SimRenderOptions {
 
 void add_sim_render_command(CLI::App& sim) {
   auto options = std::make_shared<SimRenderOptions>();
-  auto* cmd = sim.add_subcommand(
-      "render",
-      "Render a scene file to DIR/left.png, DIR/right.png (8-bit BGR), DIR/rig.yaml (the scene's rig,\n"
-      "plus the exact ground plane when the floor is on) and DIR/truth.json (poses, chessboard corners,\n"
-      "stair key points and measurements, sphere centres and silhouettes, plate corners: world and left\n"
-      "camera frames in metres, both images in pixels, with visibility). All four files are written or\n"
-      "none. Scene format: docs/scene-format.md.");
+  auto* cmd = sim.add_subcommand("render",
+                                 "Render a scene file to DIR/left.png, DIR/right.png (8-bit BGR), "
+                                 "DIR/rig.yaml (the scene's rig,\n"
+                                 "plus the exact ground plane when the floor is on) and "
+                                 "DIR/truth.json (poses, chessboard corners,\n"
+                                 "stair key points and measurements, sphere centres and "
+                                 "silhouettes, plate corners: world and left\n"
+                                 "camera frames in metres, both images in pixels, with "
+                                 "visibility). All four files are written or\n"
+                                 "none. Scene format: docs/scene-format.md.");
   cmd->add_option("--scene", options->scene_path, "Scene file (YAML or JSON, docs/scene-format.md)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", options->out_dir, "Output directory (created if missing)")->required();
-  options->seed_option =
-      cmd->add_option("--seed", options->seed, "Noise seed (overrides render.seed of the scene file)");
+  options->seed_option = cmd->add_option("--seed", options->seed,
+                                         "Noise seed (overrides render.seed of the scene file)");
   cmd->callback([options] {
     sim::SceneFile scene = sim::read_scene_file(options->scene_path);
     if (options->seed_option->count() > 0) scene.render.seed = options->seed;
     const auto rendered = sim::render_scene_file(scene);
-    for (const auto& path : sim::write_rendered_scene(options->out_dir, rendered)) std::cerr << "wrote " << path.string() << "\n";
+    for (const auto& path : sim::write_rendered_scene(options->out_dir, rendered))
+      std::cerr << "wrote " << path.string() << "\n";
   });
 }
 

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "stereoguide/core/progress.hpp"
 #include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/progress.hpp"
 #include "stereoguide/core/results_doc.hpp"
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
 
@@ -20,7 +20,7 @@ namespace {
 struct SimStairsOptions {
   int trials = 20;
   std::uint64_t seed = 1;
-  std::string strategy;  // empty: all
+  std::string strategy;    // empty: all
   std::string perception;  // empty: rendered when available, else synthetic
   std::string source = "floor_constraint";
   int stage_steps = 4;
@@ -39,29 +39,37 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
   cfg.controller.stage_steps = o.stage_steps;
   if (!o.strategy.empty()) {
     const auto s = navigation::strategy_from_string(o.strategy);
-    if (!s) throw Error("unknown strategy '" + o.strategy + "' (open_loop, staged, every_step)", "--strategy");
+    if (!s)
+      throw Error("unknown strategy '" + o.strategy + "' (open_loop, staged, every_step)",
+                  "--strategy");
     cfg.strategies = {*s};
   }
   if (o.perception.empty()) {
-    cfg.perception = experiments::rendered_stair_perception_available() ? experiments::StairPerception::rendered
-                                                                        : experiments::StairPerception::synthetic;
+    cfg.perception = experiments::rendered_stair_perception_available()
+                         ? experiments::StairPerception::rendered
+                         : experiments::StairPerception::synthetic;
     if (cfg.perception == experiments::StairPerception::synthetic) {
       std::cerr << "note: the `stairs` pipeline is not built in; using --perception synthetic\n";
     }
   } else {
     const auto p = experiments::stair_perception_from_string(o.perception);
-    if (!p) throw Error("unknown perception '" + o.perception + "' (synthetic, rendered)", "--perception");
+    if (!p)
+      throw Error("unknown perception '" + o.perception + "' (synthetic, rendered)",
+                  "--perception");
     cfg.perception = *p;
   }
   const auto src = experiments::stair_source_from_string(o.source);
-  if (!src) throw Error("unknown source '" + o.source + "' (floor_constraint, triangulation, combined)", "--source");
+  if (!src)
+    throw Error("unknown source '" + o.source + "' (floor_constraint, triangulation, combined)",
+                "--source");
   cfg.source = *src;
 
   check_json_target(o.json_path);  // now, not after the run
   const auto results_doc = results_doc_target(o.results);
   ProgressBar bar("sim stairs", cfg.trials * static_cast<int>(cfg.strategies.size()));
   cfg.progress = bar.callback();
-  const experiments::StairApproachExperimentResult result = experiments::run_stair_approach_experiment(cfg);
+  const experiments::StairApproachExperimentResult result =
+      experiments::run_stair_approach_experiment(cfg);
   bar.finish();
   std::cerr << "sim stairs: " << result.trials.size() << " runs in " << result.seconds << " s\n";
   emit_json(experiments::to_json(result), o.json_path);
@@ -97,8 +105,8 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
     if (cfg.perception == experiments::StairPerception::rendered &&
         cfg.source == experiments::StairMeasurementSource::floor_constraint) {
       const navigation::MeasurementStrategy shown =
-          std::find(cfg.strategies.begin(), cfg.strategies.end(), navigation::MeasurementStrategy::staged) !=
-                  cfg.strategies.end()
+          std::find(cfg.strategies.begin(), cfg.strategies.end(),
+                    navigation::MeasurementStrategy::staged) != cfg.strategies.end()
               ? navigation::MeasurementStrategy::staged
               : cfg.strategies.front();
       const cv::Mat overlays = experiments::overlay_strip(cfg, 0, shown, 4, 320);
@@ -106,7 +114,8 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
         write_image_atomically(fig_dir / strip, overlays);
         md += "\n![detector overlays along trial 0 (";
         md += navigation::to_string(shown);
-        md += "), first to last look, true camera-to-baseline distance in the corner](results/" + strip + ")\n";
+        md += "), first to last look, true camera-to-baseline distance in the corner](results/" +
+              strip + ")\n";
       }
     }
     update_results_section(md_path, std::string("sim stairs (") + tag + ")", md);
@@ -116,16 +125,23 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
 }  // namespace
 
 void add_sim_stairs_command(CLI::App& sim) {
-  auto* cmd = sim.add_subcommand("stairs", "Monte-Carlo humanoid stair approach with staged stereo correction");
+  auto* cmd = sim.add_subcommand(
+      "stairs", "Monte-Carlo humanoid stair approach with staged stereo correction");
   auto o = std::make_shared<SimStairsOptions>();
-  cmd->add_option("--trials", o->trials, "number of random start poses (2–6 m, ±30° yaw)")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed; trial i is seeded from (seed, i)")->capture_default_str();
-  cmd->add_option("--strategy", o->strategy, "open_loop | staged | every_step (default: all on the same trials)");
-  cmd->add_option("--perception", o->perception,
-                  "rendered (ray-cast images → stairs pipeline) | synthetic (no images; default when the "
-                  "pipeline is not built in)");
-  cmd->add_option("--source", o->source, "floor_constraint | triangulation | combined")->capture_default_str();
-  cmd->add_option("--stage-steps", o->stage_steps, "K of the staged strategy")->capture_default_str();
+  cmd->add_option("--trials", o->trials, "number of random start poses (2–6 m, ±30° yaw)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed; trial i is seeded from (seed, i)")
+      ->capture_default_str();
+  cmd->add_option("--strategy", o->strategy,
+                  "open_loop | staged | every_step (default: all on the same trials)");
+  cmd->add_option(
+      "--perception", o->perception,
+      "rendered (ray-cast images → stairs pipeline) | synthetic (no images; default when the "
+      "pipeline is not built in)");
+  cmd->add_option("--source", o->source, "floor_constraint | triangulation | combined")
+      ->capture_default_str();
+  cmd->add_option("--stage-steps", o->stage_steps, "K of the staged strategy")
+      ->capture_default_str();
   add_threads_option(*cmd, o->threads);
   cmd->add_option("--json", o->json_path, "write the JSON here instead of stdout");
   add_results_doc_options(*cmd, o->results, "`sim stairs (<perception>)`");

@@ -1,12 +1,11 @@
 #pragma once
 // One file per subcommand (DESIGN.md: the CLI parses, calls the library, prints; no algorithms).
 // Each add_*_command registers its options and callback on the root app.
+#include <CLI/CLI.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 namespace stereoguide::cli {
 
@@ -47,7 +46,8 @@ void add_results_doc_options(CLI::App& cmd, ResultsDocOption& option, const std:
 // Call before the experiment runs, so a bad path fails in a second, not after the run.
 std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& option);
 
-// JSON to stdout (json_path empty or "-") or atomically to a file; pretty-printed, newline-terminated.
+// JSON to stdout (json_path empty or "-") or atomically to a file; pretty-printed,
+// newline-terminated.
 void emit_json(const nlohmann::json& value, const std::string& json_path = {});
 
 // Option checks with a plain message ("must be positive, got -1"); CLI11's own print DBL_MAX.

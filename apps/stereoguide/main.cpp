@@ -1,6 +1,5 @@
 // stereoguide: stereo-vision guidance of robots. Subcommands are in cmd_*.cpp.
 #include <iostream>
-
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
@@ -17,7 +16,8 @@ int main(int argc, char** argv) {
       "obstacles and a moving ball, close hand-eye loops, and simulate it all with exact truth.\n"
       "Units are SI (metres, radians unless a name says _deg/_mm). JSON goes to stdout unless\n"
       "--json FILE is given; logs and progress go to stderr."};
-  app.set_version_flag("--version", std::string("stereoguide ") + SG_VERSION + " (OpenCV " + CV_VERSION + ")");
+  app.set_version_flag("--version",
+                       std::string("stereoguide ") + SG_VERSION + " (OpenCV " + CV_VERSION + ")");
   app.require_subcommand(1);
   app.fallthrough();
 

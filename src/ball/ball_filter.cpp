@@ -1,8 +1,7 @@
 #include "stereoguide/ball/ball_filter.hpp"
 
-#include <algorithm>
-
 #include <Eigen/Dense>
+#include <algorithm>
 
 #include "stereoguide/core/error.hpp"
 
@@ -48,7 +47,8 @@ void BallFilter::predict(double dt) {
   } else {
     F.block<3, 3>(0, 6) = 0.5 * dt2 * I;
     F.block<3, 3>(3, 6) = dt * I;
-    const double c[3][3] = {{dt5 / 20, dt4 / 8, dt3 / 6}, {dt4 / 8, dt3 / 3, dt2 / 2}, {dt3 / 6, dt2 / 2, dt}};
+    const double c[3][3] = {
+        {dt5 / 20, dt4 / 8, dt3 / 6}, {dt4 / 8, dt3 / 3, dt2 / 2}, {dt3 / 6, dt2 / 2, dt}};
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) Q.block<3, 3>(3 * i, 3 * j) = q * c[i][j] * I;
   }
@@ -90,7 +90,8 @@ Eigen::MatrixXd manoeuvre_increment(int n, double sigma, double dt) {
 }
 }  // namespace
 
-bool BallFilter::manoeuvre_gate(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double elapsed_s) const {
+bool BallFilter::manoeuvre_gate(const Eigen::Vector3d& z, const Eigen::Matrix3d& R,
+                                double elapsed_s) const {
   SG_EXPECTS(initialised_);
   if (!(options_.manoeuvre_velocity_sigma_mps > 0)) return false;
   const double dt = std::clamp(elapsed_s, 0.0, options_.max_manoeuvre_elapsed_s);
@@ -100,7 +101,8 @@ bool BallFilter::manoeuvre_gate(const Eigen::Vector3d& z, const Eigen::Matrix3d&
   return nu.dot(S.ldlt().solve(nu)) <= options_.gate_chi2;
 }
 
-bool BallFilter::gate_or_manoeuvre(const Eigen::Vector3d& z, const Eigen::Matrix3d& R, double elapsed_s) {
+bool BallFilter::gate_or_manoeuvre(const Eigen::Vector3d& z, const Eigen::Matrix3d& R,
+                                   double elapsed_s) {
   if (gate(z, R)) return true;
   if (!manoeuvre_gate(z, R, elapsed_s)) return false;
   const double dt = std::clamp(elapsed_s, 0.0, options_.max_manoeuvre_elapsed_s);

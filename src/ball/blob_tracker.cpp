@@ -1,10 +1,9 @@
 #include "stereoguide/ball/blob_tracker.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Dense>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -14,7 +13,8 @@
 namespace stereoguide::ball {
 namespace {
 
-std::optional<BlobCandidate> candidate_from_contour(const std::vector<cv::Point>& contour, cv::Point offset,
+std::optional<BlobCandidate> candidate_from_contour(const std::vector<cv::Point>& contour,
+                                                    cv::Point offset,
                                                     const BlobSearchOptions& options) {
   if (contour.size() < 5) return std::nullopt;
   const double area = cv::contourArea(contour);
@@ -24,7 +24,8 @@ std::optional<BlobCandidate> candidate_from_contour(const std::vector<cv::Point>
   for (const auto& p : contour) pts.emplace_back(p.x, p.y);
   const auto fitted = fit_ellipse(pts);  // cv::fitEllipse's estimator, without its SVD
   const cv::RotatedRect e = fitted ? *fitted : cv::fitEllipse(contour);
-  const double a = 0.5 * std::max(e.size.width, e.size.height), b = 0.5 * std::min(e.size.width, e.size.height);
+  const double a = 0.5 * std::max(e.size.width, e.size.height),
+               b = 0.5 * std::min(e.size.width, e.size.height);
   if (!(b > 0.5) || a / b > options.max_aspect) return std::nullopt;
   BlobCandidate c;
   c.center_px = {e.center.x + offset.x, e.center.y + offset.y};
@@ -36,20 +37,23 @@ std::optional<BlobCandidate> candidate_from_contour(const std::vector<cv::Point>
   return c;
 }
 
-std::vector<BlobCandidate> candidates_from_mask(const cv::Mat& mask, cv::Point offset, const BlobSearchOptions& options) {
+std::vector<BlobCandidate> candidates_from_mask(const cv::Mat& mask, cv::Point offset,
+                                                const BlobSearchOptions& options) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   std::vector<BlobCandidate> out;
   for (const auto& contour : contours) {
     if (auto c = candidate_from_contour(contour, offset, options)) out.push_back(*c);
   }
-  std::sort(out.begin(), out.end(), [](const BlobCandidate& x, const BlobCandidate& y) { return x.area_px > y.area_px; });
+  std::sort(out.begin(), out.end(),
+            [](const BlobCandidate& x, const BlobCandidate& y) { return x.area_px > y.area_px; });
   if (static_cast<int>(out.size()) > options.max_candidates) out.resize(options.max_candidates);
   return out;
 }
 
 // Kåsa algebraic circle fit: u² + v² + D u + E v + F = 0 in least squares.
-std::optional<std::pair<Eigen::Vector2d, double>> fit_circle(const std::vector<Eigen::Vector2d>& pts) {
+std::optional<std::pair<Eigen::Vector2d, double>> fit_circle(
+    const std::vector<Eigen::Vector2d>& pts) {
   if (pts.size() < 3) return std::nullopt;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& p : pts) mean += p;
@@ -80,7 +84,11 @@ double median_of(std::vector<double> v) {
 class EllipseDistance {
  public:
   explicit EllipseDistance(const cv::RotatedRect& e)
-      : cx_(e.center.x), cy_(e.center.y), a_(0.5 * e.size.width), b_(0.5 * e.size.height), sqrt_ab_(std::sqrt(a_ * b_)) {
+      : cx_(e.center.x),
+        cy_(e.center.y),
+        a_(0.5 * e.size.width),
+        b_(0.5 * e.size.height),
+        sqrt_ab_(std::sqrt(a_ * b_)) {
     const double t = e.angle * std::numbers::pi / 180.0;
     c_ = std::cos(t);
     s_ = std::sin(t);
@@ -101,7 +109,8 @@ class EllipseDistance {
 cv::RotatedRect fit_ellipse_fallback(const std::vector<Eigen::Vector2d>& pts) {
   std::vector<cv::Point2f> cv_pts;
   cv_pts.reserve(pts.size());
-  for (const auto& p : pts) cv_pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  for (const auto& p : pts)
+    cv_pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
   return cv::fitEllipseDirect(cv_pts);
 }
 
@@ -122,7 +131,8 @@ std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& p
   // 1. Conic with the constant fixed: A x² + B y² + C xy − D x − E y = −1 (× 10⁴ in OpenCV, which
   //    does not change the solution's geometry), least squares on the 5×5 normal equations.
   // The normal matrix holds the 12 moments of degree 2–4 of the points: accumulated once each.
-  double x4 = 0, x3y = 0, x2y2 = 0, xy3 = 0, y4 = 0, x3 = 0, x2y = 0, xy2 = 0, y3 = 0, x2 = 0, xy = 0, y2 = 0;
+  double x4 = 0, x3y = 0, x2y2 = 0, xy3 = 0, y4 = 0, x3 = 0, x2y = 0, xy2 = 0, y3 = 0, x2 = 0,
+         xy = 0, y2 = 0;
   double sx = 0, sy = 0;
   for (const auto& p0 : pts) {
     const double x = (p0.x() - c.x()) * scale, y = (p0.y() - c.y()) * scale;
@@ -133,11 +143,8 @@ std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& p
   }
   // row = (−x², −y², −xy, x, y): N = Σ row rowᵀ, rhs = Σ row.
   Eigen::Matrix<double, 5, 5> N;
-  N << x4, x2y2, x3y, -x3, -x2y,
-       x2y2, y4, xy3, -xy2, -y3,
-       x3y, xy3, x2y2, -x2y, -xy2,
-       -x3, -xy2, -x2y, x2, xy,
-       -x2y, -y3, -xy2, xy, y2;
+  N << x4, x2y2, x3y, -x3, -x2y, x2y2, y4, xy3, -xy2, -y3, x3y, xy3, x2y2, -x2y, -xy2, -x3, -xy2,
+      -x2y, x2, xy, -x2y, -y3, -xy2, xy, y2;
   Eigen::Matrix<double, 5, 1> rhs;
   rhs << -x2, -y2, -xy, sx, sy;
   const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(N);
@@ -161,9 +168,7 @@ std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& p
   }
   // row = (x², y², xy) about the centre.
   Eigen::Matrix3d N3;
-  N3 << d4x, d2x2y, d3x1y,
-        d2x2y, d4y, d1x3y,
-        d3x1y, d1x3y, d2x2y;
+  N3 << d4x, d2x2y, d3x1y, d2x2y, d4y, d1x3y, d3x1y, d1x3y, d2x2y;
   const Eigen::Vector3d rhs3(d2x, d2y, dxy);
   const Eigen::Vector3d q = N3.ldlt().solve(rhs3);
   Eigen::Matrix2d Qc;
@@ -171,39 +176,46 @@ std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& p
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> qs(Qc);
   const Eigen::Vector2d lambda = qs.eigenvalues();
   if (!q.allFinite() || !(lambda(0) > 0) || !(lambda(1) > 0)) return std::nullopt;
-  const double ax0 = 1.0 / (std::sqrt(lambda(0)) * scale), ax1 = 1.0 / (std::sqrt(lambda(1)) * scale);
+  const double ax0 = 1.0 / (std::sqrt(lambda(0)) * scale),
+               ax1 = 1.0 / (std::sqrt(lambda(1)) * scale);
   if (!std::isfinite(ax0) || !std::isfinite(ax1) || std::max(ax0, ax1) > 1e6) return std::nullopt;
   const Eigen::Vector2d e0 = qs.eigenvectors().col(0);
   const Eigen::Vector2d centre = x0 / scale + c;
-  return cv::RotatedRect(cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())),
-                         cv::Size2f(static_cast<float>(2 * ax0), static_cast<float>(2 * ax1)),
-                         static_cast<float>(std::atan2(e0.y(), e0.x()) * 180.0 / std::numbers::pi));
+  return cv::RotatedRect(
+      cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())),
+      cv::Size2f(static_cast<float>(2 * ax0), static_cast<float>(2 * ax1)),
+      static_cast<float>(std::atan2(e0.y(), e0.x()) * 180.0 / std::numbers::pi));
 }
 
-std::vector<BlobCandidate> find_blobs(const ColorModel& model, const cv::Mat& bgr, const cv::Rect& roi,
-                                      const BlobSearchOptions& options) {
+std::vector<BlobCandidate> find_blobs(const ColorModel& model, const cv::Mat& bgr,
+                                      const cv::Rect& roi, const BlobSearchOptions& options) {
   const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (r.area() == 0) return {};
   return candidates_from_mask(model.mask(bgr, r), r.tl(), options);
 }
 
-std::optional<BlobCandidate> camshift_step(const ColorModel& model, const cv::Mat& bgr, const cv::Rect& window,
+std::optional<BlobCandidate> camshift_step(const ColorModel& model, const cv::Mat& bgr,
+                                           const cv::Rect& window,
                                            const BlobSearchOptions& options) {
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
-  const cv::Rect search =
-      cv::Rect(window.x - window.width / 2, window.y - window.height / 2, 2 * window.width, 2 * window.height) & image;
+  const cv::Rect search = cv::Rect(window.x - window.width / 2, window.y - window.height / 2,
+                                   2 * window.width, 2 * window.height) &
+                          image;
   cv::Rect local = (window & image) - search.tl();
   if (search.area() == 0 || local.area() == 0) return std::nullopt;
   const cv::Mat likelihood = model.likelihood(bgr, search);
   // cv::CamShift (Bradski 1998): mean-shift of the window to the likelihood centroid (≤ 10
   // iterations or a move < 0.5 px), then the window resized from the zeroth moment.
   const cv::RotatedRect box =
-      cv::CamShift(likelihood, local, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.5));
+      cv::CamShift(likelihood, local,
+                   cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.5));
   local &= cv::Rect(0, 0, likelihood.cols, likelihood.rows);
-  if (!(box.size.area() > 0) || local.area() == 0 || cv::sum(likelihood(local))[0] / 255.0 < options.min_area_px)
+  if (!(box.size.area() > 0) || local.area() == 0 ||
+      cv::sum(likelihood(local))[0] / 255.0 < options.min_area_px)
     return std::nullopt;
   const cv::Point2d c_local(box.center.x, box.center.y);
-  auto candidates = candidates_from_mask(model.mask_from_likelihood(likelihood), search.tl(), options);
+  auto candidates =
+      candidates_from_mask(model.mask_from_likelihood(likelihood), search.tl(), options);
   const Eigen::Vector2d centre(c_local.x + search.x, c_local.y + search.y);
   std::optional<BlobCandidate> best;
   double best_d = 0;
@@ -225,30 +237,33 @@ cv::Rect BlobObservation::window() const {
 }
 
 std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Mat& bgr,
-                                           const Eigen::Vector2d& seed_center_px, double seed_radius_px,
-                                           const EdgeOptions& o) {
+                                           const Eigen::Vector2d& seed_center_px,
+                                           double seed_radius_px, const EdgeOptions& o) {
   SG_EXPECTS(bgr.type() == CV_8UC3 && seed_radius_px > 0);
   const double r0 = seed_radius_px;
   const double s_hi = o.search_hi * r0 + 2 + o.edge_half_px + 1;
   const int half = static_cast<int>(std::ceil(s_hi)) + 2;
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
   const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(seed_center_px.x())) - half,
-                                static_cast<int>(std::floor(seed_center_px.y())) - half, 2 * half + 2, 2 * half + 2) &
+                                static_cast<int>(std::floor(seed_center_px.y())) - half,
+                                2 * half + 2, 2 * half + 2) &
                        image;
   if (roi.area() == 0) return std::nullopt;
   // Contrast w · (B, G, R) in float, one pass over the ROI (what convertTo + cv::transform gave).
   cv::Mat contrast(roi.size(), CV_32FC1);
   {
     const auto& w = model.contrast_weights_bgr();
-    const float w0 = static_cast<float>(w[0]), w1 = static_cast<float>(w[1]), w2 = static_cast<float>(w[2]);
+    const float w0 = static_cast<float>(w[0]), w1 = static_cast<float>(w[1]),
+                w2 = static_cast<float>(w[2]);
     const cv::Mat src = bgr(roi);
     for (int y = 0; y < src.rows; ++y) {
       const uchar* p = src.ptr<uchar>(y);
       float* o = contrast.ptr<float>(y);
       int x = 0;
 #if CV_SIMD128
-      const cv::v_float32x4 vw0 = cv::v_setall_f32(w0), vw1 = cv::v_setall_f32(w1), vw2 = cv::v_setall_f32(w2);
-      auto to_f32 = [](const cv::v_uint8x16& c, cv::v_float32x4 (&out)[4]) {
+      const cv::v_float32x4 vw0 = cv::v_setall_f32(w0), vw1 = cv::v_setall_f32(w1),
+                            vw2 = cv::v_setall_f32(w2);
+      auto to_f32 = [](const cv::v_uint8x16& c, cv::v_float32x4(&out)[4]) {
         cv::v_uint16x8 h0, h1;
         cv::v_expand(c, h0, h1);
         cv::v_uint32x4 q0, q1, q2, q3;
@@ -266,7 +281,8 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
         to_f32(b, fb);
         to_f32(g, fg);
         to_f32(r, fr);
-        for (int k = 0; k < 4; ++k) cv::v_store(o + x + 4 * k, vw0 * fb[k] + vw1 * fg[k] + vw2 * fr[k]);
+        for (int k = 0; k < 4; ++k)
+          cv::v_store(o + x + 4 * k, vw0 * fb[k] + vw1 * fg[k] + vw2 * fr[k]);
       }
 #endif
       for (; x < src.cols; ++x, p += 3) o[x] = w0 * p[0] + w1 * p[1] + w2 * p[2];
@@ -276,18 +292,24 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
   const cv::Point tl = roi.tl();
   // Valid sample positions: inside the image by border_margin_px.
   const double u_min = o.border_margin_px - 0.5, v_min = o.border_margin_px - 0.5;
-  const double u_max = bgr.cols - 0.5 - o.border_margin_px, v_max = bgr.rows - 0.5 - o.border_margin_px;
+  const double u_max = bgr.cols - 0.5 - o.border_margin_px,
+               v_max = bgr.rows - 0.5 - o.border_margin_px;
 
-  const int n_rays = std::clamp(static_cast<int>(std::lround(o.rays_per_px * 2 * std::numbers::pi * r0)), o.min_rays, o.max_rays);
+  const int n_rays =
+      std::clamp(static_cast<int>(std::lround(o.rays_per_px * 2 * std::numbers::pi * r0)),
+                 o.min_rays, o.max_rays);
   BlobObservation obs;
   obs.edge_px.reserve(static_cast<std::size_t>(n_rays));
   // A sample position is valid inside the image by border_margin_px and where the bilinear
   // neighbourhood lies in the contrast ROI. Both are rectangles, so a segment of a ray is valid
   // iff its two ends are: one test per ray instead of one per sample.
-  const double x_lo = std::max(u_min, static_cast<double>(tl.x)), y_lo = std::max(v_min, static_cast<double>(tl.y));
+  const double x_lo = std::max(u_min, static_cast<double>(tl.x)),
+               y_lo = std::max(v_min, static_cast<double>(tl.y));
   const double x_hi = u_max, y_hi = v_max;
   const double x_end = tl.x + contrast.cols - 1.0, y_end = tl.y + contrast.rows - 1.0;  // exclusive
-  auto valid = [&](double u, double v) { return u >= x_lo && v >= y_lo && u <= x_hi && v <= y_hi && u < x_end && v < y_end; };
+  auto valid = [&](double u, double v) {
+    return u >= x_lo && v >= y_lo && u <= x_hi && v <= y_hi && u < x_end && v < y_end;
+  };
   auto sample_at = [&](double u, double v) {  // bilinear; precondition valid(u, v)
     const double x = u - tl.x, y = v - tl.y;
     const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);  // x, y ≥ 0: truncation = floor
@@ -303,7 +325,8 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
   const double s_lo = std::max(0.3 * r0, o.search_lo * r0 - o.edge_half_px);
   const int n_coarse = static_cast<int>(std::floor((s_hi - s_lo) / step + 1e-9)) + 1;
   const double s_last = s_lo + (n_coarse - 1) * step;
-  const double g_lo = o.search_lo * r0, g_hi = o.search_hi * r0 + 2;  // where the steepest drop may lie
+  const double g_lo = o.search_lo * r0,
+               g_hi = o.search_hi * r0 + 2;  // where the steepest drop may lie
   std::vector<float> profile(static_cast<std::size_t>(n_coarse));
   // Profile indices whose central difference is searched (only their neighbours are sampled; the
   // whole range [s_lo, s_last] still decides whether a ray left the image).
@@ -336,20 +359,24 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
       // touches the ROI's last column or row inside the buffer.
       const float du = static_cast<float>(step * cu), dv = static_cast<float>(step * sv);
       const double s0 = s_lo + (i_first - 1) * step;
-      float x = static_cast<float>(cu0 + s0 * cu - tl.x), y = static_cast<float>(cv0 + s0 * sv - tl.y);
+      float x = static_cast<float>(cu0 + s0 * cu - tl.x),
+            y = static_cast<float>(cv0 + s0 * sv - tl.y);
       for (int i = i_first - 1; i <= i_last + 1; ++i, x += du, y += dv) {
-        const int x0 = std::clamp(static_cast<int>(x), 0, x0_max), y0 = std::clamp(static_cast<int>(y), 0, y0_max);
+        const int x0 = std::clamp(static_cast<int>(x), 0, x0_max),
+                  y0 = std::clamp(static_cast<int>(y), 0, y0_max);
         const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
         const float* r0p = base + static_cast<std::size_t>(y0) * stride + x0;
         const float* r1p = r0p + stride;
-        profile[static_cast<std::size_t>(i)] = (1 - fy) * ((1 - fx) * r0p[0] + fx * r0p[1]) + fy * ((1 - fx) * r1p[0] + fx * r1p[1]);
+        profile[static_cast<std::size_t>(i)] =
+            (1 - fy) * ((1 - fx) * r0p[0] + fx * r0p[1]) + fy * ((1 - fx) * r1p[0] + fx * r1p[1]);
       }
     }
     // Steepest drop (central difference) inside [lo·r, hi·r + 2].
     int best = -1;
     double best_grad = 0;
     for (int i = i_first; i <= i_last; ++i) {
-      const double g = profile[static_cast<std::size_t>(i + 1)] - profile[static_cast<std::size_t>(i - 1)];
+      const double g =
+          profile[static_cast<std::size_t>(i + 1)] - profile[static_cast<std::size_t>(i - 1)];
       if (best < 0 || g < best_grad) {
         best = i;
         best_grad = g;
@@ -383,7 +410,8 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
   if (!circle) return std::nullopt;
   {
     std::vector<double> res;
-    for (const auto& p : obs.edge_px) res.push_back(std::abs((p - circle->first).norm() - circle->second));
+    for (const auto& p : obs.edge_px)
+      res.push_back(std::abs((p - circle->first).norm() - circle->second));
     const double thr = std::max(3.0 * 1.4826 * median_of(res), 1.0);
     std::vector<Eigen::Vector2d> kept;
     for (std::size_t i = 0; i < res.size(); ++i)
@@ -403,7 +431,8 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
     std::vector<Eigen::Vector2d> kept;
     for (std::size_t i = 0; i < res.size(); ++i)
       if (res[i] <= thr) kept.push_back(obs.edge_px[i]);
-    if (kept.size() != obs.edge_px.size() && static_cast<int>(kept.size()) >= std::max(o.min_edges, 6)) {
+    if (kept.size() != obs.edge_px.size() &&
+        static_cast<int>(kept.size()) >= std::max(o.min_edges, 6)) {
       const auto e = fit_ellipse(kept);
       obs.ellipse = e ? *e : fit_ellipse_fallback(kept);
       obs.edge_px = std::move(kept);

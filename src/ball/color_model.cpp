@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -27,8 +26,10 @@ struct HsvTables {
   std::array<int, 256> sdiv{}, hdiv{};  // round(255·2¹²/v), round(180·2¹²/(6 d)); 0 at 0
   HsvTables() {
     for (int i = 1; i < 256; ++i) {
-      sdiv[static_cast<std::size_t>(i)] = static_cast<int>(std::lrint((255 << kHsvShift) / static_cast<double>(i)));
-      hdiv[static_cast<std::size_t>(i)] = static_cast<int>(std::lrint((180 << kHsvShift) / (6.0 * i)));
+      sdiv[static_cast<std::size_t>(i)] =
+          static_cast<int>(std::lrint((255 << kHsvShift) / static_cast<double>(i)));
+      hdiv[static_cast<std::size_t>(i)] =
+          static_cast<int>(std::lrint((180 << kHsvShift) / (6.0 * i)));
     }
   }
 };
@@ -85,14 +86,17 @@ std::array<double, 3> contrast_for_hue_range(const HsvRange& r) {
 
 }  // namespace
 
-ColorModel::ColorModel(const HsvRange& range, const std::optional<std::array<double, 3>>& contrast_bgr)
+ColorModel::ColorModel(const HsvRange& range,
+                       const std::optional<std::array<double, 3>>& contrast_bgr)
     : kind_(ColorModelKind::hsv_range), range_(range) {
-  if (!(range.saturation_min >= 0 && range.saturation_min <= 1 && range.value_min >= 0 && range.value_min <= 1))
+  if (!(range.saturation_min >= 0 && range.saturation_min <= 1 && range.value_min >= 0 &&
+        range.value_min <= 1))
     throw Error("saturation_min and value_min must lie in [0, 1]", "ball colour model");
   if (!std::isfinite(range.hue_min_deg) || !std::isfinite(range.hue_max_deg))
     throw Error("hue bounds must be finite (degrees)", "ball colour model");
   w_ = contrast_bgr ? *contrast_bgr : contrast_for_hue_range(range);
-  // 0..360 (or any interval of 360° or more) is every hue; wrapping its end to 0 would keep only red.
+  // 0..360 (or any interval of 360° or more) is every hue; wrapping its end to 0 would keep only
+  // red.
   hue_lo_ = covers_all_hues(range) ? 0 : to_cv_hue(range.hue_min_deg);
   hue_hi_ = covers_all_hues(range) ? 180 : to_cv_hue(range.hue_max_deg);
   // cv::inRange rounds scalar bounds to the nearest integer (ties to even), as lrint does.
@@ -106,7 +110,8 @@ ColorModel::ColorModel(const HsvRange& range, const std::optional<std::array<dou
     if (v >= v_lo) {
       // S grows with the chroma max − min at fixed V: the first chroma that reaches s_lo.
       for (int d = 0; d <= v; ++d) {
-        if (((d * t.sdiv[static_cast<std::size_t>(v)] + (1 << (kHsvShift - 1))) >> kHsvShift) >= s_lo) {
+        if (((d * t.sdiv[static_cast<std::size_t>(v)] + (1 << (kHsvShift - 1))) >> kHsvShift) >=
+            s_lo) {
           m = static_cast<std::uint16_t>(d);
           break;
         }
@@ -140,17 +145,21 @@ void ColorModel::box_likelihood(const cv::Mat& bgr_roi, cv::Mat& out) const {
     // (s_lo − 1) V — S = round(255 (max − min) / V) to within 0.04, so every pixel with S ≥ s_lo
     // passes. Most background pixels (grey, dark) fail it in all 16 lanes; any other group of 16 is
     // classified exactly, pixel by pixel.
-    const cv::v_uint16x8 v_lo = cv::v_setall_u16(prefilter_value_), s_lo = cv::v_setall_u16(prefilter_saturation_),
+    const cv::v_uint16x8 v_lo = cv::v_setall_u16(prefilter_value_),
+                         s_lo = cv::v_setall_u16(prefilter_saturation_),
                          k255 = cv::v_setall_u16(255);
     for (; x + 16 <= bgr_roi.cols; x += 16, p += 48) {
       cv::v_uint8x16 b, g, r;
       cv::v_load_deinterleave(p, b, g, r);
-      const cv::v_uint8x16 vmax = cv::v_max(b, cv::v_max(g, r)), vmin = cv::v_min(b, cv::v_min(g, r));
+      const cv::v_uint8x16 vmax = cv::v_max(b, cv::v_max(g, r)),
+                           vmin = cv::v_min(b, cv::v_min(g, r));
       cv::v_uint16x8 v0, v1, d0, d1;
       cv::v_expand(vmax, v0, v1);
       cv::v_expand(vmax - vmin, d0, d1);
-      const cv::v_uint16x8 pass0 = (v0 >= v_lo) & (cv::v_mul_wrap(d0, k255) >= cv::v_mul_wrap(v0, s_lo));
-      const cv::v_uint16x8 pass1 = (v1 >= v_lo) & (cv::v_mul_wrap(d1, k255) >= cv::v_mul_wrap(v1, s_lo));
+      const cv::v_uint16x8 pass0 =
+          (v0 >= v_lo) & (cv::v_mul_wrap(d0, k255) >= cv::v_mul_wrap(v0, s_lo));
+      const cv::v_uint16x8 pass1 =
+          (v1 >= v_lo) & (cv::v_mul_wrap(d1, k255) >= cv::v_mul_wrap(v1, s_lo));
       if (!cv::v_check_any(pass0 | pass1)) {
         cv::v_store(o + x, cv::v_setzero_u8());
         continue;
@@ -172,14 +181,15 @@ bool ColorModel::hue_in_range(double hue_deg) const {
   return lo <= hi ? (h >= lo && h <= hi) : (h >= lo || h <= hi);
 }
 
-std::optional<ColorModel> ColorModel::learn_hue_histogram(const cv::Mat& bgr, const cv::Mat& mask, int bins,
-                                                          const HsvRange& floor) {
-  SG_EXPECTS(bgr.type() == CV_8UC3 && mask.type() == CV_8UC1 && mask.size() == bgr.size() && bins > 1);
+std::optional<ColorModel> ColorModel::learn_hue_histogram(const cv::Mat& bgr, const cv::Mat& mask,
+                                                          int bins, const HsvRange& floor) {
+  SG_EXPECTS(bgr.type() == CV_8UC3 && mask.type() == CV_8UC1 && mask.size() == bgr.size() &&
+             bins > 1);
   cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
   cv::Mat sv_ok;
-  cv::inRange(hsv, cv::Scalar(0, floor.saturation_min * 255.0, floor.value_min * 255.0), cv::Scalar(180, 256, 256),
-              sv_ok);
+  cv::inRange(hsv, cv::Scalar(0, floor.saturation_min * 255.0, floor.value_min * 255.0),
+              cv::Scalar(180, 256, 256), sv_ok);
   cv::Mat use = sv_ok & mask;
   if (cv::countNonZero(use) < 20) return std::nullopt;
   ColorModel model(floor);
@@ -196,15 +206,20 @@ std::optional<ColorModel> ColorModel::learn_hue_histogram(const cv::Mat& bgr, co
   return model;
 }
 
-std::optional<ColorModel> ColorModel::learn_hue_histogram_from_disc(const cv::Mat& bgr, const cv::Point2d& center_px,
-                                                                    double radius_px, int bins, const HsvRange& floor,
+std::optional<ColorModel> ColorModel::learn_hue_histogram_from_disc(const cv::Mat& bgr,
+                                                                    const cv::Point2d& center_px,
+                                                                    double radius_px, int bins,
+                                                                    const HsvRange& floor,
                                                                     double shrink) {
   SG_EXPECTS(bgr.type() == CV_8UC3 && radius_px > 0 && shrink > 0);
   cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8UC1);
   // cv::circle takes fixed-point centres: 4 fractional bits keep the disc sub-pixel placed.
   constexpr int kShift = 4;
-  cv::circle(mask, cv::Point(static_cast<int>(std::lround(center_px.x * 16)), static_cast<int>(std::lround(center_px.y * 16))),
-             static_cast<int>(std::lround(shrink * radius_px * 16)), cv::Scalar(255), cv::FILLED, cv::LINE_8, kShift);
+  cv::circle(mask,
+             cv::Point(static_cast<int>(std::lround(center_px.x * 16)),
+                       static_cast<int>(std::lround(center_px.y * 16))),
+             static_cast<int>(std::lround(shrink * radius_px * 16)), cv::Scalar(255), cv::FILLED,
+             cv::LINE_8, kShift);
   return learn_hue_histogram(bgr, mask, bins, floor);
 }
 

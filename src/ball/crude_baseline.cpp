@@ -27,7 +27,8 @@ std::optional<Eigen::Vector2d> largest_blob_centroid(const cv::Mat& bgr, const H
 }
 
 std::optional<CrudeBallEstimate> crude_ball_baseline(const StereoRig& rig, const cv::Mat& left_bgr,
-                                                     const cv::Mat& right_bgr, const HsvRange& range) {
+                                                     const cv::Mat& right_bgr,
+                                                     const HsvRange& range) {
   const auto ql = largest_blob_centroid(left_bgr, range);
   const auto qr = largest_blob_centroid(right_bgr, range);
   if (!ql || !qr) return std::nullopt;

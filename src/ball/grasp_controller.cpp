@@ -10,17 +10,23 @@ namespace stereoguide::ball {
 
 const char* to_string(GraspPhase p) {
   switch (p) {
-    case GraspPhase::searching: return "searching";
-    case GraspPhase::tracking: return "tracking";
-    case GraspPhase::closing: return "closing";
-    case GraspPhase::closed: return "closed";
+    case GraspPhase::searching:
+      return "searching";
+    case GraspPhase::tracking:
+      return "tracking";
+    case GraspPhase::closing:
+      return "closing";
+    case GraspPhase::closed:
+      return "closed";
   }
   return "?";
 }
 
-GraspController::GraspController(robot::PanTiltHead& head, robot::Arm& arm, const GraspControllerOptions& options)
+GraspController::GraspController(robot::PanTiltHead& head, robot::Arm& arm,
+                                 const GraspControllerOptions& options)
     : head_(head), arm_(arm), options_(options), filter_(options.filter) {
-  SG_EXPECTS(options.head_gain_per_s >= 0 && options.close_tolerance_m > 0 && options.max_intercept_horizon_s > 0);
+  SG_EXPECTS(options.head_gain_per_s >= 0 && options.close_tolerance_m > 0 &&
+             options.max_intercept_horizon_s > 0);
 }
 
 // Rest-to-rest time over distance d with speed limit v and acceleration limit a (trapezoidal
@@ -46,7 +52,8 @@ Eigen::Vector3d GraspController::fold_into_region(Eigen::Vector3d p) const {
   if (options_.ball_region) {
     // Elastic bounces: fold each coordinate back into [lo, hi] (period 2 (hi − lo)).
     for (int k = 0; k < 2; ++k) {
-      const double lo = options_.ball_region->min_xy(k), hi = options_.ball_region->max_xy(k), L = hi - lo;
+      const double lo = options_.ball_region->min_xy(k), hi = options_.ball_region->max_xy(k),
+                   L = hi - lo;
       if (!(L > 0)) continue;
       double u = std::fmod(p(k) - lo, 2 * L);
       if (u < 0) u += 2 * L;
@@ -84,18 +91,22 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
       for (int k = 0; k < 2; ++k) {
         const double lo = options_.ball_region->min_xy(k), hi = options_.ball_region->max_xy(k);
         const double pk = filter_.position()(k), vk = filter_.velocity()(k);
-        if (pk < lo && vk < 0) filter_.reflect(k, lo);
-        else if (pk > hi && vk > 0) filter_.reflect(k, hi);
+        if (pk < lo && vk < 0)
+          filter_.reflect(k, lo);
+        else if (pk > hi && vk > 0)
+          filter_.reflect(k, hi);
       }
     }
   }
   if (s.p_left) {
     const Eigen::Vector3d z = T_base_left_capture * *s.p_left;
-    const Eigen::Matrix3d R = T_base_left_capture.linear() * s.covariance_left * T_base_left_capture.linear().transpose();
+    const Eigen::Matrix3d R =
+        T_base_left_capture.linear() * s.covariance_left * T_base_left_capture.linear().transpose();
     if (!filter_.initialised()) {
       filter_.initialise(z, R);
       out.measurement_used = true;
-    } else if (filter_.gate_or_manoeuvre(z, R, last_measurement_s_ ? s.capture_time_s - *last_measurement_s_ : 0.0)) {
+    } else if (filter_.gate_or_manoeuvre(
+                   z, R, last_measurement_s_ ? s.capture_time_s - *last_measurement_s_ : 0.0)) {
       filter_.update(z, R);
       gate_failures_ = 0;
       out.measurement_used = true;
@@ -108,7 +119,8 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
     if (out.measurement_used) last_measurement_s_ = s.capture_time_s;
   }
   if (filter_.initialised()) filter_time_s_ = s.capture_time_s;
-  if (filter_.initialised() && (!last_measurement_s_ || s.capture_time_s - *last_measurement_s_ > options_.lost_timeout_s)) {
+  if (filter_.initialised() &&
+      (!last_measurement_s_ || s.capture_time_s - *last_measurement_s_ > options_.lost_timeout_s)) {
     // Where to look first: the estimate moved on by its velocity (the ball keeps rolling).
     lost_at_base_ = predict_ball(std::max(0.0, now_s - s.capture_time_s) + options_.search_lead_s);
     lost_since_s_ = now_s;
@@ -132,7 +144,8 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
   out.ball_velocity_base = v_ball;
 
   // The frame interval (the time this frame's commands stay in force).
-  const double frame_s = last_now_s_ && now_s > *last_now_s_ ? std::clamp(now_s - *last_now_s_, 0.005, 0.1) : 1.0 / 30;
+  const double frame_s =
+      last_now_s_ && now_s > *last_now_s_ ? std::clamp(now_s - *last_now_s_, 0.005, 0.1) : 1.0 / 30;
 
   // 2. Head: visual servo on the image error of the ball at now_s, plus feed-forward.
   const robot::PanTilt q = head_.joint_angles();
@@ -151,7 +164,9 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
       const Eigen::Vector3d c = T_base_left_now.translation();
       const Eigen::Vector3d r0 = p_now - c, r1 = predict_ball(lead + h) - c;
       auto pan_of = [](const Eigen::Vector3d& r) { return std::atan2(r.y(), r.x()); };
-      auto tilt_of = [](const Eigen::Vector3d& r) { return std::atan2(r.z(), std::hypot(r.x(), r.y())); };
+      auto tilt_of = [](const Eigen::Vector3d& r) {
+        return std::atan2(r.z(), std::hypot(r.x(), r.y()));
+      };
       if (std::hypot(r0.x(), r0.y()) > 1e-3 && std::hypot(r1.x(), r1.y()) > 1e-3) {
         pan_rate += std::remainder(pan_of(r1) - pan_of(r0), 2 * std::numbers::pi) / h;
         tilt_rate += (tilt_of(r1) - tilt_of(r0)) / h;
@@ -166,7 +181,8 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
   const robot::ArmWorkspace ws = arm_.workspace();
   const Eigen::Vector3d hand = arm_.reported_position();
   Eigen::Vector3d hand_v = Eigen::Vector3d::Zero();
-  if (last_hand_ && last_now_s_ && now_s > *last_now_s_) hand_v = (hand - *last_hand_) / (now_s - *last_now_s_);
+  if (last_hand_ && last_now_s_ && now_s > *last_now_s_)
+    hand_v = (hand - *last_hand_) / (now_s - *last_now_s_);
   last_hand_ = hand;
   last_now_s_ = now_s;
   const double latency = arm_.limits().latency_s;
@@ -183,7 +199,9 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
     const double eps = 1e-3;
     const Eigen::Vector3d p = predict_ball(lead + t);
     const Eigen::Vector3d v_then = (predict_ball(lead + t + eps) - p) / eps;
-    return Eigen::Vector3d((p + v_then * (v_then.norm() / (2 * a_max))).cwiseMax(ws.min_base_m).cwiseMin(ws.max_base_m));
+    return Eigen::Vector3d((p + v_then * (v_then.norm() / (2 * a_max)))
+                               .cwiseMax(ws.min_base_m)
+                               .cwiseMin(ws.max_base_m));
   };
   Eigen::Vector3d target = p_now;
   if (phase_ == GraspPhase::closing) {
@@ -196,12 +214,16 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
     // of Δv²/(2a) the arm cannot avoid). Waiting at the committed point (led by v|v|/(2a)), the
     // hand starts when the ball's ride-along position reaches it and, accelerating at a,
     // reaches the ball's speed as the ball reaches it — then it rides along.
-    auto feasible = [&](double t) { return move_time_s((led_target(t) - hand).norm()) <= t - latency; };
+    auto feasible = [&](double t) {
+      return move_time_s((led_target(t) - hand).norm()) <= t - latency;
+    };
     const double lead_m = v_ball.squaredNorm() / (2 * a_max);
     const bool riding = intercept_at_s_ && *intercept_at_s_ <= now_s + ride_along_s;
     bool plan = !intercept_at_s_;
-    if (riding && (p_now - hand).norm() > options_.ride_along_radius_m + lead_m) plan = true;  // fell off (a bounce)
-    if (!riding && intercept_at_s_ && !feasible(*intercept_at_s_ - now_s)) plan = true;          // no longer reachable
+    if (riding && (p_now - hand).norm() > options_.ride_along_radius_m + lead_m)
+      plan = true;  // fell off (a bounce)
+    if (!riding && intercept_at_s_ && !feasible(*intercept_at_s_ - now_s))
+      plan = true;  // no longer reachable
     if (plan) {
       double tau = options_.max_intercept_horizon_s;
       for (double t = latency; t <= options_.max_intercept_horizon_s + 1e-9; t += 0.01) {
@@ -225,10 +247,12 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
   if (phase_ == GraspPhase::tracking) {
     const double horizon = options_.use_prediction ? options_.gripper_close_time_s : 0.0;
     const Eigen::Vector3d p_close = predict_ball(lead + horizon);
-    const Eigen::Vector3d hand_close = options_.use_prediction ? Eigen::Vector3d(hand + horizon * hand_v) : hand;
+    const Eigen::Vector3d hand_close =
+        options_.use_prediction ? Eigen::Vector3d(hand + horizon * hand_v) : hand;
     out.predicted_close_distance_m = (p_close - hand_close).norm();
     out.relative_speed_mps = (hand_v - v_ball).norm();
-    const bool matched = !options_.use_prediction || *out.relative_speed_mps <= options_.max_relative_speed_mps;
+    const bool matched =
+        !options_.use_prediction || *out.relative_speed_mps <= options_.max_relative_speed_mps;
     if (matched && *out.predicted_close_distance_m <= options_.close_tolerance_m) {
       arm_.close_gripper();
       out.close_commanded = true;

@@ -1,9 +1,8 @@
 #include "stereoguide/ball/sphere_fit.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Dense>
 
 #include "stereoguide/geometry/triangulation.hpp"
 
@@ -14,7 +13,8 @@ namespace {
 // BrownCamera::undistort's: residual below 1e-13 (1 + |xy_d|) and det J > 0 at the root; iterates
 // to the rounding floor (no further improvement, or below 4e-16 (1 + |xy_d|)). nullopt when that is
 // not reached within a few steps (the caller then falls back to BrownCamera::undistort).
-std::optional<Eigen::Vector2d> undistort_near(const BrownCamera& camera, const Eigen::Vector2d& xy_d,
+std::optional<Eigen::Vector2d> undistort_near(const BrownCamera& camera,
+                                              const Eigen::Vector2d& xy_d,
                                               const Eigen::Vector2d& x0, Eigen::Matrix2d& J) {
   const double tolerance = 4e-16 * (1 + xy_d.norm()), accept = 1e-13 * (1 + xy_d.norm());
   Eigen::Vector2d x = x0;
@@ -44,7 +44,8 @@ std::optional<Eigen::Vector2d> undistort_near(const BrownCamera& camera, const E
 // domain check, which holds on a disc about the axis) is checked once, on the point farthest from
 // the axis; the first point, and any point the warm start does not settle, go through
 // BrownCamera::undistort itself.
-std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera, const std::vector<Eigen::Vector2d>& px) {
+std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera,
+                                                      const std::vector<Eigen::Vector2d>& px) {
   std::vector<Eigen::Vector3d> rays;
   rays.reserve(px.size());
   if (!camera.has_distortion()) {
@@ -66,7 +67,8 @@ std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera,
     if (!xy_d.allFinite()) return std::nullopt;
     Eigen::Matrix2d J;
     std::optional<Eigen::Vector2d> x;
-    if (have_prev) x = undistort_near(camera, xy_d, x_prev + J_prev.inverse() * (xy_d - xd_prev), J);
+    if (have_prev)
+      x = undistort_near(camera, xy_d, x_prev + J_prev.inverse() * (xy_d - xd_prev), J);
     if (!x) {
       x = camera.undistort(xy_d);
       if (!x) return std::nullopt;
@@ -83,7 +85,8 @@ std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera,
     rays.push_back(Eigen::Vector3d(x->x(), x->y(), 1.0).normalized());
   }
   // The warm starts must not have walked onto a root beyond the lens's fold: the farthest of them
-  // is the root undistort itself finds (which checks the radially monotonic region), or none is used.
+  // is the root undistort itself finds (which checks the radially monotonic region), or none is
+  // used.
   if (farthest_s >= 0) {
     const auto u = camera.undistort(camera.pixel_to_normalized(px[farthest]));
     if (!u || (*u - x_farthest).norm() > 1e-9 * (1.0 + x_farthest.norm())) return std::nullopt;
@@ -92,7 +95,8 @@ std::optional<std::vector<Eigen::Vector3d>> unit_rays(const BrownCamera& camera,
 }
 
 // with_rms: also the RMS angular residual (one acos per ray; the stereo fit does not use it).
-std::optional<SilhouetteCone> cone_from_rays(const BrownCamera& camera, const std::vector<Eigen::Vector3d>& rays,
+std::optional<SilhouetteCone> cone_from_rays(const BrownCamera& camera,
+                                             const std::vector<Eigen::Vector3d>& rays,
                                              bool with_rms = true) {
   if (rays.size() < 5) return std::nullopt;
   // u_i · w = 1 in least squares: (Σ u uᵀ) w = Σ u.
@@ -122,13 +126,15 @@ std::optional<SilhouetteCone> cone_from_rays(const BrownCamera& camera, const st
 
 }  // namespace
 
-std::optional<SilhouetteCone> fit_silhouette_cone(const BrownCamera& camera, const std::vector<Eigen::Vector2d>& edge_px) {
+std::optional<SilhouetteCone> fit_silhouette_cone(const BrownCamera& camera,
+                                                  const std::vector<Eigen::Vector2d>& edge_px) {
   const auto rays = unit_rays(camera, edge_px);
   if (!rays) return std::nullopt;
   return cone_from_rays(camera, *rays);
 }
 
-std::optional<SphereEstimate> fit_sphere_stereo(const StereoRig& rig, const std::vector<Eigen::Vector2d>& edge_left_px,
+std::optional<SphereEstimate> fit_sphere_stereo(const StereoRig& rig,
+                                                const std::vector<Eigen::Vector2d>& edge_left_px,
                                                 const std::vector<Eigen::Vector2d>& edge_right_px,
                                                 const SphereFitOptions& options) {
   const auto rays_l = unit_rays(rig.left, edge_left_px);
@@ -137,8 +143,10 @@ std::optional<SphereEstimate> fit_sphere_stereo(const StereoRig& rig, const std:
   const auto cone_l = cone_from_rays(rig.left, *rays_l, false);
   const auto cone_r = cone_from_rays(rig.right, *rays_r, false);
   if (!cone_l || !cone_r) return std::nullopt;
-  // Start: midpoint triangulation of the two cone axes (through their pixels), R from the left cone.
-  const auto start = triangulate_midpoint(rig, cone_l->center_projection_px, cone_r->center_projection_px);
+  // Start: midpoint triangulation of the two cone axes (through their pixels), R from the left
+  // cone.
+  const auto start =
+      triangulate_midpoint(rig, cone_l->center_projection_px, cone_r->center_projection_px);
   if (!start) return std::nullopt;
 
   // Rays in the left frame with their origins: left camera at 0, right camera at t_left_right.
@@ -149,7 +157,8 @@ std::optional<SphereEstimate> fit_sphere_stereo(const StereoRig& rig, const std:
   std::vector<Ray> rays;
   rays.reserve(rays_l->size() + rays_r->size());
   for (const auto& u : *rays_l) rays.push_back({Eigen::Vector3d::Zero(), u});
-  for (const auto& u : *rays_r) rays.push_back({T_left_right.translation(), T_left_right.linear() * u});
+  for (const auto& u : *rays_r)
+    rays.push_back({T_left_right.translation(), T_left_right.linear() * u});
 
   Eigen::Vector3d X = start->p_left;
   double R = X.norm() * std::sin(cone_l->half_angle_rad);

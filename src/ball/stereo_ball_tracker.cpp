@@ -29,11 +29,16 @@ bool same_blob(const BlobCandidate& a, const BlobCandidate& b) {
 
 const char* to_string(BallStatus s) {
   switch (s) {
-    case BallStatus::found: return "found";
-    case BallStatus::no_candidate: return "no_candidate";
-    case BallStatus::no_stereo_match: return "no_stereo_match";
-    case BallStatus::rejected_shape: return "rejected_shape";
-    case BallStatus::rejected_gate: return "rejected_gate";
+    case BallStatus::found:
+      return "found";
+    case BallStatus::no_candidate:
+      return "no_candidate";
+    case BallStatus::no_stereo_match:
+      return "no_stereo_match";
+    case BallStatus::rejected_shape:
+      return "rejected_shape";
+    case BallStatus::rejected_gate:
+      return "rejected_gate";
   }
   return "unknown";
 }
@@ -55,7 +60,8 @@ std::optional<Eigen::Vector3d> StereoBallTracker::predict(double horizon_s) cons
   return filter_.predict_position(horizon_s);
 }
 
-std::vector<BlobCandidate> StereoBallTracker::match_right(const cv::Mat& right, const BlobObservation& l) const {
+std::vector<BlobCandidate> StereoBallTracker::match_right(const cv::Mat& right,
+                                                          const BlobObservation& l) const {
   const auto ray = rig_.left.unproject(l.center_px);
   if (!ray) return {};
   // Depth interval: the whole working range, or the track's ±(3σ + radius) when tracking.
@@ -63,7 +69,8 @@ std::vector<BlobCandidate> StereoBallTracker::match_right(const cv::Mat& right, 
   std::optional<double> z_pred;
   if (filter_.initialised()) {
     const Eigen::Vector3d p = filter_.position();
-    const double s = 3.0 * std::sqrt(filter_.position_covariance().trace()) + track_radius_m_.value_or(0.1) + 0.05;
+    const double s = 3.0 * std::sqrt(filter_.position_covariance().trace()) +
+                     track_radius_m_.value_or(0.1) + 0.05;
     z_pred = p.z();
     z_lo = std::max(z_lo, p.z() - s);
     z_hi = std::min(z_hi, p.z() + s);
@@ -88,8 +95,10 @@ std::vector<BlobCandidate> StereoBallTracker::match_right(const cv::Mat& right, 
     u0 = std::min(u0, q.x()), u1 = std::max(u1, q.x());
     v0 = std::min(v0, q.y()), v1 = std::max(v1, q.y());
   }
-  const cv::Rect roi(static_cast<int>(std::floor(u0 - margin)), static_cast<int>(std::floor(v0 - margin)),
-                     static_cast<int>(std::ceil(u1 - u0 + 2 * margin)), static_cast<int>(std::ceil(v1 - v0 + 2 * margin)));
+  const cv::Rect roi(static_cast<int>(std::floor(u0 - margin)),
+                     static_cast<int>(std::floor(v0 - margin)),
+                     static_cast<int>(std::ceil(u1 - u0 + 2 * margin)),
+                     static_cast<int>(std::ceil(v1 - v0 + 2 * margin)));
   auto candidates = find_blobs(options_.color, right, roi, options_.blobs);
   struct Scored {
     BlobCandidate c;
@@ -99,15 +108,18 @@ std::vector<BlobCandidate> StereoBallTracker::match_right(const cv::Mat& right, 
   for (const auto& c : candidates) {
     const double d = distance_to_polyline(c.center_px, curve);
     const double ratio = c.radius_px / l.radius_px;
-    if (d > band + 0.5 * std::abs(c.radius_px - l.radius_px) + 1.0 || ratio < 0.6 || ratio > 1.6) continue;
+    if (d > band + 0.5 * std::abs(c.radius_px - l.radius_px) + 1.0 || ratio < 0.6 || ratio > 1.6)
+      continue;
     double score = d;
     if (z_pred) {  // prefer the predicted disparity
       const Eigen::Vector3d p_right = rig_.T_right_left * (*ray * *z_pred);
-      if (auto q = rig_.right.project_if_in_front(p_right)) score += 0.2 * (c.center_px - *q).norm();
+      if (auto q = rig_.right.project_if_in_front(p_right))
+        score += 0.2 * (c.center_px - *q).norm();
     }
     ok.push_back({c, score});
   }
-  std::sort(ok.begin(), ok.end(), [](const Scored& a, const Scored& b) { return a.score < b.score; });
+  std::sort(ok.begin(), ok.end(),
+            [](const Scored& a, const Scored& b) { return a.score < b.score; });
   std::vector<BlobCandidate> out;
   out.reserve(ok.size());
   for (const auto& s : ok) out.push_back(s.c);
@@ -115,7 +127,8 @@ std::vector<BlobCandidate> StereoBallTracker::match_right(const cv::Mat& right, 
 }
 
 StereoBallTracker::Attempt StereoBallTracker::evaluate(const cv::Mat& left, const cv::Mat& right,
-                                                       const BlobCandidate& seed, double time_s) const {
+                                                       const BlobCandidate& seed,
+                                                       double time_s) const {
   const auto l = refine_blob(options_.color, left, seed.center_px, seed.radius_px, options_.edges);
   if (!l || l->coverage < options_.min_coverage) return {BallStatus::rejected_shape, std::nullopt};
   // Right candidates best first. A second red ball at the same height lies on the same epipolar
@@ -142,7 +155,8 @@ StereoBallTracker::Attempt StereoBallTracker::evaluate(const cv::Mat& left, cons
   BallMeasurement m{*l, *r, *sphere, rig_.left.project(sphere->center_left)};
   double d2 = 0;
   if (filter_.initialised()) {
-    if (track_radius_m_ && std::abs(sphere->radius_m - *track_radius_m_) > options_.radius_gate_ratio * *track_radius_m_)
+    if (track_radius_m_ && std::abs(sphere->radius_m - *track_radius_m_) >
+                               options_.radius_gate_ratio * *track_radius_m_)
       return {BallStatus::rejected_gate, std::nullopt};
     d2 = filter_.mahalanobis2(sphere->center_left, sphere->covariance_left);
     if (d2 > filter_.options().gate_chi2) {
@@ -167,8 +181,8 @@ BallFrame StereoBallTracker::process(const cv::Mat& left, const cv::Mat& right, 
 BallFrame StereoBallTracker::process_impl(const cv::Mat& left, const cv::Mat& right, double time_s,
                                           const Eigen::Isometry3d* T_current_previous) {
   SG_EXPECTS(left.type() == CV_8UC3 && right.type() == CV_8UC3);
-  SG_EXPECTS(left.cols == rig_.left.width && left.rows == rig_.left.height && right.cols == rig_.right.width &&
-             right.rows == rig_.right.height);
+  SG_EXPECTS(left.cols == rig_.left.width && left.rows == rig_.left.height &&
+             right.cols == rig_.right.width && right.rows == rig_.right.height);
   BallFrame out;
   out.frame = frame_++;
   out.time_s = time_s;
@@ -189,22 +203,27 @@ BallFrame StereoBallTracker::process_impl(const cv::Mat& left, const cv::Mat& ri
     if (p.z() > options_.min_depth_m) {
       const Eigen::Vector2d q = rig_.left.project(p);
       const double r_px = rig_.left.fx * *track_radius_m_ / p.z();
-      const double sigma_px = rig_.left.fx * std::sqrt(filter_.position_covariance().trace()) / p.z();
+      const double sigma_px =
+          rig_.left.fx * std::sqrt(filter_.position_covariance().trace()) / p.z();
       const double half = r_px + std::max({0.5 * r_px, 3.0 * sigma_px, 4.0});
-      const cv::Rect window(static_cast<int>(std::lround(q.x() - half)), static_cast<int>(std::lround(q.y() - half)),
-                            static_cast<int>(std::lround(2 * half)), static_cast<int>(std::lround(2 * half)));
+      const cv::Rect window(
+          static_cast<int>(std::lround(q.x() - half)), static_cast<int>(std::lround(q.y() - half)),
+          static_cast<int>(std::lround(2 * half)), static_cast<int>(std::lround(2 * half)));
       tracked = camshift_step(options_.color, left, window, options_.blobs);
       if (tracked) {
         Attempt a = evaluate(left, right, *tracked, time_s);
-        if (a.status == BallStatus::found) accepted = std::move(a);
-        else note(a.status);
+        if (a.status == BallStatus::found)
+          accepted = std::move(a);
+        else
+          note(a.status);
       }
     }
   }
   // 2. Re-detection over the whole image.
   if (!accepted) {
     out.redetected = true;
-    const auto candidates = find_blobs(options_.color, left, cv::Rect(0, 0, left.cols, left.rows), options_.blobs);
+    const auto candidates =
+        find_blobs(options_.color, left, cv::Rect(0, 0, left.cols, left.rows), options_.blobs);
     for (const auto& c : candidates) {
       if (tracked && same_blob(c, *tracked)) continue;
       Attempt a = evaluate(left, right, c, time_s);

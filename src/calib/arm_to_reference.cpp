@@ -1,10 +1,9 @@
 #include "stereoguide/calib/arm_to_reference.hpp"
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-
-#include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 
 #include "stereoguide/core/error.hpp"
@@ -19,7 +18,8 @@ Eigen::Vector3d tool_point(const ArmMove& m, const Eigen::Vector3d& p_tool) {
 }
 
 // Kabsch for p_ref ≈ R s + c; returns (R, c).
-std::optional<RigidFit> kabsch(const std::vector<Eigen::Vector3d>& s, const std::vector<Eigen::Vector3d>& p) {
+std::optional<RigidFit> kabsch(const std::vector<Eigen::Vector3d>& s,
+                               const std::vector<Eigen::Vector3d>& p) {
   return fit_rigid_transform(s, p);
 }
 
@@ -36,20 +36,26 @@ double condition_of_centred(const std::vector<Eigen::Vector3d>& s) {
 
 }  // namespace
 
-ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& moves, const ArmToReferenceOptions& options,
+ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& moves,
+                                                const ArmToReferenceOptions& options,
                                                 const std::string& where) {
   if (static_cast<int>(moves.size()) < options.min_moves) {
-    throw Error("need at least " + std::to_string(options.min_moves) + " moves, got " + std::to_string(moves.size()),
+    throw Error("need at least " + std::to_string(options.min_moves) + " moves, got " +
+                    std::to_string(moves.size()),
                 where);
   }
   bool rotating = false;
   for (size_t i = 0; i < moves.size(); ++i) {
     const auto& m = moves[i];
-    const bool finite = m.d_arm_m.allFinite() && m.p_ref_m.allFinite() && (!m.R_arm_tool || m.R_arm_tool->allFinite());
-    if (!finite) throw Error("non-finite value in move " + std::to_string(i), where + ":moves[" + std::to_string(i) + "]");
+    const bool finite = m.d_arm_m.allFinite() && m.p_ref_m.allFinite() &&
+                        (!m.R_arm_tool || m.R_arm_tool->allFinite());
+    if (!finite)
+      throw Error("non-finite value in move " + std::to_string(i),
+                  where + ":moves[" + std::to_string(i) + "]");
     if (m.R_arm_tool) {
       if (!is_rotation(*m.R_arm_tool, 1e-6))
-        throw Error("R_arm_tool is not a rotation", where + ":moves[" + std::to_string(i) + "].R_arm_tool");
+        throw Error("R_arm_tool is not a rotation",
+                    where + ":moves[" + std::to_string(i) + "].R_arm_tool");
       if (!m.R_arm_tool->isIdentity(1e-12)) rotating = true;
     }
   }
@@ -61,9 +67,10 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
   ArmToReferenceResult result;
   result.move_condition_number = condition_of_centred(s);
   if (!(result.move_condition_number <= options.max_condition_number)) {
-    result.failure_reason = "degenerate moves: the increments are (nearly) coplanar or collinear (condition number " +
-                            std::to_string(result.move_condition_number) + " > " +
-                            std::to_string(options.max_condition_number) + "); R is not determined";
+    result.failure_reason =
+        "degenerate moves: the increments are (nearly) coplanar or collinear (condition number " +
+        std::to_string(result.move_condition_number) + " > " +
+        std::to_string(options.max_condition_number) + "); R is not determined";
     return result;
   }
   auto fit = kabsch(s, p);
@@ -86,7 +93,8 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
       Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
       for (const auto& m : moves) {
         Eigen::Matrix<double, 3, 6> A;
-        A << R * (m.R_arm_tool ? *m.R_arm_tool : Eigen::Matrix3d::Identity()), Eigen::Matrix3d::Identity();
+        A << R * (m.R_arm_tool ? *m.R_arm_tool : Eigen::Matrix3d::Identity()),
+            Eigen::Matrix3d::Identity();
         N += A.transpose() * A;
         b += A.transpose() * (m.p_ref_m - R * m.d_arm_m);
       }
@@ -112,7 +120,8 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
       }
       previous = cost;
     }
-    if (sol.separation_condition_number && *sol.separation_condition_number <= options.max_separation_condition) {
+    if (sol.separation_condition_number &&
+        *sol.separation_condition_number <= options.max_separation_condition) {
       sol.R_ref_arm = R;
       sol.p_tool_m = p_tool;
       sol.t_ref_arm_m = t;
@@ -121,8 +130,10 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
   }
   double ss = 0;
   for (const auto& m : moves) {
-    const Eigen::Vector3d pred = sol.p_tool_m ? Eigen::Vector3d(sol.R_ref_arm * tool_point(m, *sol.p_tool_m) + *sol.t_ref_arm_m)
-                                              : Eigen::Vector3d(sol.R_ref_arm * m.d_arm_m + sol.offset_ref_m);
+    const Eigen::Vector3d pred =
+        sol.p_tool_m
+            ? Eigen::Vector3d(sol.R_ref_arm * tool_point(m, *sol.p_tool_m) + *sol.t_ref_arm_m)
+            : Eigen::Vector3d(sol.R_ref_arm * m.d_arm_m + sol.offset_ref_m);
     const double e = (m.p_ref_m - pred).norm();
     sol.residual_m.push_back(e);
     ss += e * e;
@@ -137,11 +148,14 @@ ArmToReferenceResult calibrate_arm_to_reference(const std::vector<ArmMove>& move
   const double spread_m = std::sqrt(spread_ss / static_cast<double>(moves.size()));
   if (!(sol.rms_m <= options.max_relative_rms * spread_m)) {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "the moves do not fit one rigid transform: residual RMS %.4g m for moves spread over %.4g m",
+    std::snprintf(buf, sizeof buf,
+                  "the moves do not fit one rigid transform: residual RMS %.4g m for moves spread "
+                  "over %.4g m",
                   sol.rms_m, spread_m);
     result.failure_reason = buf;
     result.failure_reason +=
-        " (p_ref_m and delta_m in different units, e.g. mm and m? a mirrored axis? moves and measurements out of order? "
+        " (p_ref_m and delta_m in different units, e.g. mm and m? a mirrored axis? moves and "
+        "measurements out of order? "
         "or measurements too noisy for moves this small: --max-relative-rms)";
     return result;
   }
@@ -158,7 +172,8 @@ double number_at(const nlohmann::json& j, const std::string& where) {
 }
 Eigen::Vector3d vec3_at(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) throw Error("expected an array of 3 numbers", where);
-  return {number_at(j[0], where + "[0]"), number_at(j[1], where + "[1]"), number_at(j[2], where + "[2]")};
+  return {number_at(j[0], where + "[0]"), number_at(j[1], where + "[1]"),
+          number_at(j[2], where + "[2]")};
 }
 }  // namespace
 
@@ -171,7 +186,8 @@ std::vector<ArmMove> read_moves_file(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("not valid JSON: ") + e.what(), path);
   }
-  if (!j.is_object() || !j.contains("moves") || !j["moves"].is_array()) throw Error("missing array 'moves'", path + ":moves");
+  if (!j.is_object() || !j.contains("moves") || !j["moves"].is_array())
+    throw Error("missing array 'moves'", path + ":moves");
   std::vector<ArmMove> moves;
   for (size_t i = 0; i < j["moves"].size(); ++i) {
     const auto& m = j["moves"][i];
@@ -184,8 +200,9 @@ std::vector<ArmMove> read_moves_file(const std::string& path) {
       const std::string& k = item.key();
       if (k == "comment" || k.starts_with('_')) continue;  // annotations a person may add
       if (k != "delta_m" && k != "p_ref_m" && k != "R_arm_tool")
-        throw Error("unknown key '" + k + "' (a move has delta_m, p_ref_m and optionally R_arm_tool; "
-                    "annotations: comment or a key starting with _)",
+        throw Error("unknown key '" + k +
+                        "' (a move has delta_m, p_ref_m and optionally R_arm_tool; "
+                        "annotations: comment or a key starting with _)",
                     w + "." + k);
     }
     ArmMove move;
@@ -193,9 +210,13 @@ std::vector<ArmMove> read_moves_file(const std::string& path) {
     move.p_ref_m = vec3_at(m["p_ref_m"], w + ".p_ref_m");
     if (m.contains("R_arm_tool")) {
       const auto& r = m["R_arm_tool"];
-      if (!r.is_array() || r.size() != 3) throw Error("expected 3 rows of 3 numbers", w + ".R_arm_tool");
+      if (!r.is_array() || r.size() != 3)
+        throw Error("expected 3 rows of 3 numbers", w + ".R_arm_tool");
       Eigen::Matrix3d R;
-      for (int row = 0; row < 3; ++row) R.row(row) = vec3_at(r[static_cast<size_t>(row)], w + ".R_arm_tool[" + std::to_string(row) + "]").transpose();
+      for (int row = 0; row < 3; ++row)
+        R.row(row) =
+            vec3_at(r[static_cast<size_t>(row)], w + ".R_arm_tool[" + std::to_string(row) + "]")
+                .transpose();
       move.R_arm_tool = R;
     }
     moves.push_back(move);

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <regex>
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/natural_order.hpp"
@@ -28,18 +27,22 @@ BoardSpec parse_board(const std::string& text, double square_m, const std::strin
   if (!std::regex_match(text, m, re)) {
     throw Error("board must be COLSxROWS inner corners (e.g. 9x6), got '" + text + "'", where);
   }
-  // std::stoi would throw a bare "stoi" on a count beyond int; no real board has 1000 corners a side.
-  if (m[1].length() > 3 || m[2].length() > 3) throw Error("board counts must be below 1000, got '" + text + "'", where);
+  // std::stoi would throw a bare "stoi" on a count beyond int; no real board has 1000 corners a
+  // side.
+  if (m[1].length() > 3 || m[2].length() > 3)
+    throw Error("board counts must be below 1000, got '" + text + "'", where);
   BoardSpec b;
   b.cols = std::stoi(m[1].str());
   b.rows = std::stoi(m[2].str());
   b.square_m = square_m;
   if (b.cols < 2 || b.rows < 2) throw Error("board needs at least 2x2 inner corners", where);
-  if (!(square_m > 0) || !std::isfinite(square_m)) throw Error("square size must be positive (metres)", "--square");
+  if (!(square_m > 0) || !std::isfinite(square_m))
+    throw Error("square size must be positive (metres)", "--square");
   return b;
 }
 
-std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern, const std::string& where) {
+std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,
+                                                     const std::string& where) {
   std::vector<std::filesystem::path> out;
   if (pattern.find_first_of("*?[") == std::string::npos) {
     if (!std::filesystem::exists(pattern)) throw Error("no such file '" + pattern + "'", where);
@@ -53,7 +56,8 @@ std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,
     found.clear();
   }
   for (const auto& f : found) out.emplace_back(f);
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return natural_less(a.string(), b.string()); });
+  std::sort(out.begin(), out.end(),
+            [](const auto& a, const auto& b) { return natural_less(a.string(), b.string()); });
   if (out.empty()) throw Error("no files match '" + pattern + "'", where);
   return out;
 }
@@ -64,11 +68,13 @@ SubpixWindow parse_subpix_window(const std::string& text, const std::string& whe
   throw Error("must be 'fixed' or 'adaptive', got '" + text + "'", where);
 }
 
-std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, const BoardSpec& board,
+std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray,
+                                                          const BoardSpec& board,
                                                           SubpixWindow window) {
   std::vector<cv::Point2f> corners;
-  const bool found = cv::findChessboardCorners(gray, cv::Size(board.cols, board.rows), corners,
-                                               cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  const bool found =
+      cv::findChessboardCorners(gray, cv::Size(board.cols, board.rows), corners,
+                                cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
   if (!found || static_cast<int>(corners.size()) != board.corner_count()) return std::nullopt;
   // Adaptive: the window (2w + 1 pixels wide) must not reach the neighbouring corners, or their
   // edges pull the estimate (a bias of a pixel or more on small or distant boards).
@@ -76,12 +82,17 @@ std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, c
   for (int r = 0; r < board.rows; ++r) {
     for (int c = 0; c < board.cols; ++c) {
       const cv::Point2f& p = corners[static_cast<std::size_t>(r * board.cols + c)];
-      if (c + 1 < board.cols) spacing_px = std::min(spacing_px, cv::norm(corners[static_cast<std::size_t>(r * board.cols + c + 1)] - p));
-      if (r + 1 < board.rows) spacing_px = std::min(spacing_px, cv::norm(corners[static_cast<std::size_t>((r + 1) * board.cols + c)] - p));
+      if (c + 1 < board.cols)
+        spacing_px = std::min(
+            spacing_px, cv::norm(corners[static_cast<std::size_t>(r * board.cols + c + 1)] - p));
+      if (r + 1 < board.rows)
+        spacing_px = std::min(
+            spacing_px, cv::norm(corners[static_cast<std::size_t>((r + 1) * board.cols + c)] - p));
     }
   }
-  const int half_window =
-      window == SubpixWindow::fixed ? 11 : std::clamp(static_cast<int>(std::floor(spacing_px / 2 - 1)), 2, 11);
+  const int half_window = window == SubpixWindow::fixed
+                              ? 11
+                              : std::clamp(static_cast<int>(std::floor(spacing_px / 2 - 1)), 2, 11);
   cv::cornerSubPix(gray, corners, cv::Size(half_window, half_window), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01));
   return corners;
@@ -90,10 +101,11 @@ std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, c
 namespace {
 
 // Spread of the disparity vectors q_right[map[i]] − q_left[i] about their mean (px²).
-double disparity_spread(const std::vector<cv::Point2f>& q_left, const std::vector<cv::Point2f>& q_right,
-                        const std::vector<int>& map) {
+double disparity_spread(const std::vector<cv::Point2f>& q_left,
+                        const std::vector<cv::Point2f>& q_right, const std::vector<int>& map) {
   cv::Point2d mean(0, 0);
-  for (size_t i = 0; i < q_left.size(); ++i) mean += cv::Point2d(q_right[static_cast<size_t>(map[i])] - q_left[i]);
+  for (size_t i = 0; i < q_left.size(); ++i)
+    mean += cv::Point2d(q_right[static_cast<size_t>(map[i])] - q_left[i]);
   mean *= 1.0 / static_cast<double>(q_left.size());
   double s = 0;
   for (size_t i = 0; i < q_left.size(); ++i) {
@@ -107,7 +119,8 @@ double disparity_spread(const std::vector<cv::Point2f>& q_left, const std::vecto
 
 void align_corner_order(const std::vector<cv::Point2f>& q_left, std::vector<cv::Point2f>& q_right,
                         const BoardSpec& board) {
-  SG_EXPECTS(static_cast<int>(q_left.size()) == board.corner_count() && q_left.size() == q_right.size());
+  SG_EXPECTS(static_cast<int>(q_left.size()) == board.corner_count() &&
+             q_left.size() == q_right.size());
   const int C = board.cols, R = board.rows, n = board.corner_count();
   // Orderings of the same grid that findChessboardCorners may return: the board turned by 180°
   // (corner k ↔ n − 1 − k) when the pattern looks the same turned (cols + rows even; an odd ×
@@ -146,14 +159,17 @@ void align_corner_order(const std::vector<cv::Point2f>& q_left, std::vector<cv::
   }
   if (best == 0) return;
   std::vector<cv::Point2f> reordered(q_right.size());
-  for (int k = 0; k < n; ++k) reordered[static_cast<size_t>(k)] = q_right[static_cast<size_t>(candidates[best][static_cast<size_t>(k)])];
+  for (int k = 0; k < n; ++k)
+    reordered[static_cast<size_t>(k)] =
+        q_right[static_cast<size_t>(candidates[best][static_cast<size_t>(k)])];
   q_right = std::move(reordered);
 }
 
 namespace {
 cv::Mat read_gray(const std::filesystem::path& path) {
   cv::Mat img = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-  if (img.empty()) throw Error("cannot read image (missing, unreadable or not an image)", path.string());
+  if (img.empty())
+    throw Error("cannot read image (missing, unreadable or not an image)", path.string());
   return img;
 }
 }  // namespace
@@ -174,8 +190,8 @@ StereoCornerSet detect_stereo_corners(const std::vector<std::filesystem::path>& 
     for (const auto& [img, path] : {std::pair{&gl, &left[i]}, std::pair{&gr, &right[i]}}) {
       if (img->size() != set.image_size) {
         throw Error("image size " + std::to_string(img->cols) + "x" + std::to_string(img->rows) +
-                        " differs from the first image's " + std::to_string(set.image_size.width) + "x" +
-                        std::to_string(set.image_size.height),
+                        " differs from the first image's " + std::to_string(set.image_size.width) +
+                        "x" + std::to_string(set.image_size.height),
                     path->string());
       }
     }
@@ -191,8 +207,9 @@ StereoCornerSet detect_stereo_corners(const std::vector<std::filesystem::path>& 
   }
   if (static_cast<int>(set.pairs.size()) < min_pairs) {
     throw Error("only " + std::to_string(set.pairs.size()) + " of " + std::to_string(left.size()) +
-                    " pairs show the " + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
-                    " board in both views; at least " + std::to_string(min_pairs) + " are needed",
+                    " pairs show the " + std::to_string(board.cols) + "x" +
+                    std::to_string(board.rows) + " board in both views; at least " +
+                    std::to_string(min_pairs) + " are needed",
                 "--left/--right");
   }
   return set;

@@ -1,10 +1,9 @@
 #include "stereoguide/calib/ekf_calibration.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -17,7 +16,9 @@ namespace stereoguide::calib {
 namespace {
 // METHODS A1's R(q), q = (q0, q1, q2, q3) as the state holds it: geometry's
 // rotation_from_quaternion (exactly the paper's matrix, a rotation times |q|² when |q| ≠ 1).
-Eigen::Matrix3d R_of(const Eigen::Vector4d& q) { return rotation_from_quaternion(q[0], q[1], q[2], q[3]); }
+Eigen::Matrix3d R_of(const Eigen::Vector4d& q) {
+  return rotation_from_quaternion(q[0], q[1], q[2], q[3]);
+}
 }  // namespace
 
 // Columns: ∂(R(q) p)/∂q0 … ∂q3 (differentiating the matrix above entry by entry).
@@ -39,7 +40,9 @@ constexpr int kPaperColumns[7] = {0, 1, 2, 3, 4, 5, 8};
 constexpr int kFullColumns[9] = {0, 1, 2, 3, 4, 5, 6, 7, 8};
 
 int intrinsic_count(const EkfOptions& o) { return o.estimate_tangential ? 9 : 7; }
-const int* intrinsic_columns(const EkfOptions& o) { return o.estimate_tangential ? kFullColumns : kPaperColumns; }
+const int* intrinsic_columns(const EkfOptions& o) {
+  return o.estimate_tangential ? kFullColumns : kPaperColumns;
+}
 
 BrownCamera camera_from_state(const BrownCamera& base, const Eigen::VectorXd& x, Eigen::Index o) {
   BrownCamera c = base;
@@ -105,22 +108,26 @@ std::vector<std::pair<int, int>> visit_order(const std::vector<CalibrationView>&
 // every Jacobian) is undefined: stop with an error that says so, never abort or return garbage.
 static void require_in_front(const Eigen::Vector3d& p_cam) {
   if (!(p_cam.z() > 0)) {
-    throw Error("EKF calibration diverged: a board point moved behind the camera (too few or badly detected "
-                "views? try more views spread over the image, --subpix-window adaptive, or --method opencv)",
-                "--method ekf");
+    throw Error(
+        "EKF calibration diverged: a board point moved behind the camera (too few or badly "
+        "detected "
+        "views? try more views spread over the image, --subpix-window adaptive, or --method "
+        "opencv)",
+        "--method ekf");
   }
 }
 
-Eigen::Vector2d project_board_point(const BrownCamera& camera, const Eigen::Vector4d& q, const Eigen::Vector3d& t,
-                                    const Eigen::Vector3d& p_board, Eigen::Matrix<double, 2, 7>* d_q_d_pose,
+Eigen::Vector2d project_board_point(const BrownCamera& camera, const Eigen::Vector4d& q,
+                                    const Eigen::Vector3d& t, const Eigen::Vector3d& p_board,
+                                    Eigen::Matrix<double, 2, 7>* d_q_d_pose,
                                     Eigen::Matrix<double, 2, 9>* d_q_d_intr) {
   SG_EXPECTS(camera.model != DistortionModel::k4);
   const Eigen::Vector3d p_cam = R_of(q) * p_board + t;
   require_in_front(p_cam);
   Eigen::Matrix<double, 2, 3> d_q_d_p;
   Eigen::MatrixXd d_q_d_params;
-  const Eigen::Vector2d q_px = camera.project(p_cam, d_q_d_pose ? &d_q_d_p : nullptr,
-                                              d_q_d_intr ? &d_q_d_params : nullptr);
+  const Eigen::Vector2d q_px =
+      camera.project(p_cam, d_q_d_pose ? &d_q_d_p : nullptr, d_q_d_intr ? &d_q_d_params : nullptr);
   if (d_q_d_pose) {
     d_q_d_pose->leftCols<4>() = d_q_d_p * d_Rp_d_q(q, p_board);
     d_q_d_pose->rightCols<3>() = d_q_d_p;
@@ -143,7 +150,8 @@ std::vector<CalibrationView> make_views(const std::vector<std::vector<cv::Point3
   return views;
 }
 
-InitialEstimate initial_estimate_zhang(const std::vector<CalibrationView>& views, cv::Size image_size) {
+InitialEstimate initial_estimate_zhang(const std::vector<CalibrationView>& views,
+                                       cv::Size image_size) {
   std::vector<std::vector<cv::Point3f>> obj(views.size());
   std::vector<std::vector<cv::Point2f>> img(views.size());
   for (size_t v = 0; v < views.size(); ++v) {
@@ -151,12 +159,14 @@ InitialEstimate initial_estimate_zhang(const std::vector<CalibrationView>& views
       const auto& p = views[v].p_board[j];
       SG_EXPECTS(p.z() == 0);
       obj[v].emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.f);
-      img[v].emplace_back(static_cast<float>(views[v].q_px[j].x()), static_cast<float>(views[v].q_px[j].y()));
+      img[v].emplace_back(static_cast<float>(views[v].q_px[j].x()),
+                          static_cast<float>(views[v].q_px[j].y()));
     }
   }
   const cv::Mat K = cv::initCameraMatrix2D(obj, img, image_size, 1.0);
   InitialEstimate init;
-  init.camera = BrownCamera::from_opencv(K, cv::Mat::zeros(1, 5, CV_64F), image_size, "initial estimate");
+  init.camera =
+      BrownCamera::from_opencv(K, cv::Mat::zeros(1, 5, CV_64F), image_size, "initial estimate");
   for (size_t v = 0; v < views.size(); ++v) {
     cv::Mat rvec, tvec;
     cv::solvePnP(obj[v], img[v], K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
@@ -174,7 +184,8 @@ InitialEstimate initial_estimate_zhang(const std::vector<CalibrationView>& views
   return init;
 }
 
-std::optional<InitialEstimate> initial_estimate_dlt(const CalibrationView& view, cv::Size image_size) {
+std::optional<InitialEstimate> initial_estimate_dlt(const CalibrationView& view,
+                                                    cv::Size image_size) {
   const size_t n = view.p_board.size();
   if (n < 6) return std::nullopt;
   // Hartley normalisation of both point sets.
@@ -289,8 +300,8 @@ PassResiduals residuals_of(const std::vector<CalibrationView>& views, const Eige
 namespace {
 // Final covariance: remove the last pass's prior information (reinflate mode) and rescale from
 // the assumed R = σ² to the measured σ̂².
-Eigen::MatrixXd data_covariance(const Eigen::MatrixXd& P, const Eigen::MatrixXd& P_prior, bool remove_prior,
-                                double scale) {
+Eigen::MatrixXd data_covariance(const Eigen::MatrixXd& P, const Eigen::MatrixXd& P_prior,
+                                bool remove_prior, double scale) {
   if (!remove_prior) return P * scale;
   const Eigen::LDLT<Eigen::MatrixXd> lp(P), lq(P_prior);
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(P.rows(), P.cols());
@@ -303,10 +314,11 @@ Eigen::MatrixXd data_covariance(const Eigen::MatrixXd& P, const Eigen::MatrixXd&
 // The pass loop shared by the mono and stereo filters. `observe(ekf)` runs all point updates of a
 // pass with the given pixel variance; `sum_sq(x)` is the squared residual sum at x.
 template <typename Observe, typename SumSq>
-int run_passes(detail::SequentialEkf& ekf, const Eigen::MatrixXd& P0, const EkfOptions& options, double points,
-               double residuals_per_point, Observe&& observe, SumSq&& sum_sq, Eigen::MatrixXd& P_out,
-               bool& converged_out) {
-  const double dof = std::max(1.0, residuals_per_point * points - static_cast<double>(ekf.x.size()));
+int run_passes(detail::SequentialEkf& ekf, const Eigen::MatrixXd& P0, const EkfOptions& options,
+               double points, double residuals_per_point, Observe&& observe, SumSq&& sum_sq,
+               Eigen::MatrixXd& P_out, bool& converged_out) {
+  const double dof =
+      std::max(1.0, residuals_per_point * points - static_cast<double>(ekf.x.size()));
   double sigma_px = options.pixel_sigma_px;
   double previous_rms = std::numeric_limits<double>::infinity();
   Eigen::MatrixXd P_prior = P0;
@@ -314,7 +326,8 @@ int run_passes(detail::SequentialEkf& ekf, const Eigen::MatrixXd& P0, const EkfO
   for (int pass = 0; pass < options.passes; ++pass) {
     if (pass > 0) {
       if (options.pass_covariance == PassCovariance::reset) P_prior = P0;
-      if (options.pass_covariance == PassCovariance::reinflate) P_prior = ekf.P * options.reinflation;
+      if (options.pass_covariance == PassCovariance::reinflate)
+        P_prior = ekf.P * options.reinflation;
       if (options.pass_covariance != PassCovariance::carry) ekf.P = P_prior;
     }
     observe(ekf, sigma_px * sigma_px);
@@ -337,8 +350,8 @@ int run_passes(detail::SequentialEkf& ekf, const Eigen::MatrixXd& P0, const EkfO
 }
 }  // namespace
 
-EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views, const InitialEstimate& init,
-                                    const EkfOptions& options) {
+EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views,
+                                    const InitialEstimate& init, const EkfOptions& options) {
   SG_EXPECTS(!views.empty() && views.size() == init.T_camera_board.size());
   SG_EXPECTS(options.passes >= 1 && options.pixel_sigma_px > 0 && options.quaternion_sigma > 0);
   const auto V = static_cast<Eigen::Index>(views.size());
@@ -354,13 +367,16 @@ EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views, c
     write_pose(x, 7 * v, init.T_camera_board[static_cast<size_t>(v)]);
     pose_prior(p0, 7 * v, init.T_camera_board[static_cast<size_t>(v)].translation());
   }
-  const double sf = 0.1 * base.fx, sc = 0.05 * std::max(base.width, base.height), sk = 0.5, sp = 0.01;
+  const double sf = 0.1 * base.fx, sc = 0.05 * std::max(base.width, base.height), sk = 0.5,
+               sp = 0.01;
   if (ni == 9) {
-    x.segment(oi, 9) << base.fx, base.fy, base.cx, base.cy, base.dist[0], base.dist[1], base.dist[2], base.dist[3],
-        base.dist[4];
-    p0.segment(oi, 9) << sf * sf, sf * sf, sc * sc, sc * sc, sk * sk, sk * sk, sp * sp, sp * sp, sk * sk;
+    x.segment(oi, 9) << base.fx, base.fy, base.cx, base.cy, base.dist[0], base.dist[1],
+        base.dist[2], base.dist[3], base.dist[4];
+    p0.segment(oi, 9) << sf * sf, sf * sf, sc * sc, sc * sc, sk * sk, sk * sk, sp * sp, sp * sp,
+        sk * sk;
   } else {
-    x.segment(oi, 7) << base.fx, base.fy, base.cx, base.cy, base.dist[0], base.dist[1], base.dist[4];
+    x.segment(oi, 7) << base.fx, base.fy, base.cx, base.cy, base.dist[0], base.dist[1],
+        base.dist[4];
     p0.segment(oi, 7) << sf * sf, sf * sf, sc * sc, sc * sc, sk * sk, sk * sk, sk * sk;
   }
   const auto order = visit_order(views);
@@ -379,8 +395,8 @@ EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views, c
       Eigen::Matrix<double, 2, 7> d_pose;
       Eigen::Matrix<double, 2, 9> d_intr;
       const auto& view = views[static_cast<size_t>(v)];
-      const Eigen::Vector2d q_hat =
-          project_board_point(cam, q, f.x.segment<3>(o + 4), view.p_board[static_cast<size_t>(j)], &d_pose, &d_intr);
+      const Eigen::Vector2d q_hat = project_board_point(
+          cam, q, f.x.segment<3>(o + 4), view.p_board[static_cast<size_t>(j)], &d_pose, &d_intr);
       for (int k = 0; k < 7; ++k) idx[static_cast<size_t>(k)] = static_cast<int>(o) + k;
       for (int k = 0; k < ni; ++k) idx[static_cast<size_t>(7 + k)] = static_cast<int>(oi) + k;
       H.setZero();
@@ -392,10 +408,12 @@ EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views, c
       f.update(idx, H, innov, rdiag, options.process_noise);
     }
   };
-  auto sum_sq = [&](const Eigen::VectorXd& s) { return residuals_of(views, s, base, false).sum_sq; };
+  auto sum_sq = [&](const Eigen::VectorXd& s) {
+    return residuals_of(views, s, base, false).sum_sq;
+  };
   EkfCalibration out;
-  out.passes_run = run_passes(ekf, P0, options, static_cast<double>(order.size()), 2.0, observe, sum_sq,
-                              out.covariance, out.converged);
+  out.passes_run = run_passes(ekf, P0, options, static_cast<double>(order.size()), 2.0, observe,
+                              sum_sq, out.covariance, out.converged);
   double max_qnorm_err = 0;
   for (Eigen::Index v = 0; v < V; ++v)
     max_qnorm_err = std::max(max_qnorm_err, std::abs(ekf.x.segment<4>(7 * v).squaredNorm() - 1));
@@ -406,11 +424,13 @@ EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views, c
   }
   out.camera = camera_from_state(base, ekf.x, oi);
   for (int k = 0; k < ni; ++k)
-    out.sigma_intrinsics[static_cast<size_t>(columns[k])] = std::sqrt(std::max(0.0, out.covariance(oi + k, oi + k)));
+    out.sigma_intrinsics[static_cast<size_t>(columns[k])] =
+        std::sqrt(std::max(0.0, out.covariance(oi + k, oi + k)));
   const PassResiduals r = residuals_of(views, ekf.x, base, true);
   const double total_points = static_cast<double>(order.size());
   out.rms_px = std::sqrt(r.sum_sq / total_points);
-  out.residual_sigma_px = std::sqrt(r.sum_sq / std::max(1.0, 2.0 * total_points - static_cast<double>(n)));
+  out.residual_sigma_px =
+      std::sqrt(r.sum_sq / std::max(1.0, 2.0 * total_points - static_cast<double>(n)));
   out.per_view_rms_px = r.per_view_rms;
   out.mean_signed_error_px_per_view = r.per_view_mean;
   out.mean_signed_error_px = r.mean;
@@ -435,14 +455,14 @@ Eigen::Matrix<double, 3, 4> d_theta_d_q(const Eigen::Vector4d& q) {
 }
 }  // namespace
 
-EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, const BrownCamera& right,
-                                                   const std::vector<CalibrationView>& views_left,
-                                                   const std::vector<CalibrationView>& views_right,
-                                                   const std::vector<Eigen::Isometry3d>& T_left_board_init,
-                                                   const std::vector<Eigen::Isometry3d>& T_right_board_init,
-                                                   const EkfOptions& options) {
+EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(
+    const BrownCamera& left, const BrownCamera& right,
+    const std::vector<CalibrationView>& views_left, const std::vector<CalibrationView>& views_right,
+    const std::vector<Eigen::Isometry3d>& T_left_board_init,
+    const std::vector<Eigen::Isometry3d>& T_right_board_init, const EkfOptions& options) {
   SG_EXPECTS(!views_left.empty() && views_left.size() == views_right.size());
-  SG_EXPECTS(T_left_board_init.size() == views_left.size() && T_right_board_init.size() == views_left.size());
+  SG_EXPECTS(T_left_board_init.size() == views_left.size() &&
+             T_right_board_init.size() == views_left.size());
   const auto V = static_cast<Eigen::Index>(views_left.size());
   const Eigen::Index n = 7 * V + 7, os = 7 * V;
   // Initial T_right_left: mean over views of T_right_board · T_left_board⁻¹ (sign-aligned
@@ -472,7 +492,8 @@ EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, cons
   for (const auto& v : views_left) total_points += v.p_board.size();
   const auto order = visit_order(views_left);
 
-  auto residuals = [&](const Eigen::VectorXd& s, std::vector<double>* rms_l, std::vector<double>* rms_r) {
+  auto residuals = [&](const Eigen::VectorXd& s, std::vector<double>* rms_l,
+                       std::vector<double>* rms_r) {
     const Eigen::Vector4d q_rl = s.segment<4>(os).normalized();
     const Eigen::Matrix3d R_rl = R_of(q_rl);
     const Eigen::Vector3d t_rl = s.segment<3>(os + 4);
@@ -512,7 +533,8 @@ EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, cons
       const Eigen::Index o = 7 * v;
       const Eigen::Vector4d q = f.x.segment<4>(o), q_rl = f.x.segment<4>(os);
       const Eigen::Vector3d t = f.x.segment<3>(o + 4), t_rl = f.x.segment<3>(os + 4);
-      const Eigen::Vector3d& p_board = views_left[static_cast<size_t>(v)].p_board[static_cast<size_t>(j)];
+      const Eigen::Vector3d& p_board =
+          views_left[static_cast<size_t>(v)].p_board[static_cast<size_t>(j)];
       const Eigen::Vector3d p_left = R_of(q) * p_board + t;
       const Eigen::Matrix3d R_rl = R_of(q_rl);
       const Eigen::Vector3d p_right = R_rl * p_left + t_rl;
@@ -544,9 +566,10 @@ EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, cons
   };
   Eigen::MatrixXd P_final;
   EkfStereoExtrinsics out;
-  const int passes = run_passes(ekf, P0, options, static_cast<double>(total_points), 4.0, observe,
-                                [&](const Eigen::VectorXd& s) { return residuals(s, nullptr, nullptr); }, P_final,
-                                out.converged);
+  const int passes = run_passes(
+      ekf, P0, options, static_cast<double>(total_points), 4.0, observe,
+      [&](const Eigen::VectorXd& s) { return residuals(s, nullptr, nullptr); }, P_final,
+      out.converged);
   ekf.P = P_final;
   for (Eigen::Index v = 0; v <= V; ++v) ekf.x.segment<4>(7 * v).normalize();
   for (Eigen::Index v = 0; v < V; ++v)
@@ -554,8 +577,10 @@ EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, cons
   out.T_right_left = pose_of(ekf.x.segment<4>(os), ekf.x.segment<3>(os + 4));
   const Eigen::Matrix<double, 3, 4> Jt = d_theta_d_q(ekf.x.segment<4>(os));
   const Eigen::Matrix4d Pq = ekf.P.block<4, 4>(os, os);
-  out.sigma_rotation_translation.head<3>() = (Jt * Pq * Jt.transpose()).diagonal().cwiseMax(0).cwiseSqrt();
-  out.sigma_rotation_translation.tail<3>() = ekf.P.diagonal().segment<3>(os + 4).cwiseMax(0).cwiseSqrt();
+  out.sigma_rotation_translation.head<3>() =
+      (Jt * Pq * Jt.transpose()).diagonal().cwiseMax(0).cwiseSqrt();
+  out.sigma_rotation_translation.tail<3>() =
+      ekf.P.diagonal().segment<3>(os + 4).cwiseMax(0).cwiseSqrt();
   const double sum_sq = residuals(ekf.x, &out.per_view_rms_left_px, &out.per_view_rms_right_px);
   out.rms_px = std::sqrt(sum_sq / (2.0 * static_cast<double>(total_points)));
   out.passes_run = passes;

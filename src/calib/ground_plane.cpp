@@ -1,11 +1,9 @@
 #include "stereoguide/calib/ground_plane.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/Geometry>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
@@ -31,18 +29,22 @@ GroundPlane plane_of_board(const Eigen::Isometry3d& T_cam_board) {
   return g;
 }
 
-std::optional<Eigen::Isometry3d> board_pose(const cv::Mat& image, const BrownCamera& cam, const BoardSpec& board,
-                                            double* rms_px, std::vector<cv::Point2f>* corners_out) {
+std::optional<Eigen::Isometry3d> board_pose(const cv::Mat& image, const BrownCamera& cam,
+                                            const BoardSpec& board, double* rms_px,
+                                            std::vector<cv::Point2f>* corners_out) {
   cv::Mat gray;
-  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  else gray = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = image;
   // A board on the floor is far and foreshortened: its corners are often < 24 px apart.
   const auto corners = detect_chessboard(gray, board, SubpixWindow::adaptive);
   if (!corners) return std::nullopt;
   *corners_out = *corners;
   const auto obj = board.object_points();
   cv::Mat rvec, tvec;
-  cv::solvePnP(obj, *corners, cam.camera_matrix(), cam.dist_coeffs(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
+  cv::solvePnP(obj, *corners, cam.camera_matrix(), cam.dist_coeffs(), rvec, tvec, false,
+               cv::SOLVEPNP_ITERATIVE);
   std::vector<cv::Point2f> reproj;
   cv::projectPoints(obj, rvec, tvec, cam.camera_matrix(), cam.dist_coeffs(), reproj);
   double ss = 0;
@@ -69,8 +71,9 @@ double plane_normal_angle_deg(const GroundPlane& a, const GroundPlane& b) {
   return std::acos(std::clamp(a.normal_left.dot(b.normal_left), -1.0, 1.0)) * 180 / M_PI;
 }
 
-std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left, const cv::Mat& right,
-                                             const BoardSpec& board, const BoardGroundOptions& options,
+std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left,
+                                             const cv::Mat& right, const BoardSpec& board,
+                                             const BoardGroundOptions& options,
                                              std::string* failure) {
   BoardGround out;
   std::vector<cv::Point2f> q_left, q_right;
@@ -78,8 +81,11 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
   const auto T_right_board = board_pose(right, rig.right, board, &out.rms_right_px, &q_right);
   if (!T_left_board || !T_right_board) {
     if (failure) {
-      *failure = std::string("board ") + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
-                 " not found in the " + (!T_left_board && !T_right_board ? "left and right" : !T_left_board ? "left" : "right") +
+      *failure = std::string("board ") + std::to_string(board.cols) + "x" +
+                 std::to_string(board.rows) + " not found in the " +
+                 (!T_left_board && !T_right_board ? "left and right"
+                  : !T_left_board                 ? "left"
+                                                  : "right") +
                  " image";
     }
     return std::nullopt;
@@ -90,7 +96,8 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
   align_corner_order(q_left, q_right, board);
   std::vector<std::optional<Eigen::Vector3d>> p_left(q_left.size());
   for (size_t k = 0; k < q_left.size(); ++k) {
-    const auto p = triangulate_linear(rig, Eigen::Vector2d(q_left[k].x, q_left[k].y), Eigen::Vector2d(q_right[k].x, q_right[k].y));
+    const auto p = triangulate_linear(rig, Eigen::Vector2d(q_left[k].x, q_left[k].y),
+                                      Eigen::Vector2d(q_right[k].x, q_right[k].y));
     if (p) p_left[k] = p->p_left;
   }
   // The scale of one similarity fit of the board grid (in squares) to the triangulated corners:
@@ -115,8 +122,10 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
       if (failure) {
         char buf[320];
         std::snprintf(buf, sizeof buf,
-                      "the board's squares measure %.4f m by stereo triangulation with this rig, but the square size "
-                      "given is %.4f m: wrong --square (or --board), or the rig's baseline or extrinsics are wrong",
+                      "the board's squares measure %.4f m by stereo triangulation with this rig, "
+                      "but the square size "
+                      "given is %.4f m: wrong --square (or --board), or the rig's baseline or "
+                      "extrinsics are wrong",
                       *out.stereo_square_m, board.square_m);
         *failure = buf;
       }
@@ -127,7 +136,8 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
   out.plane_right_only = plane_of_board(rig.T_left_right() * *T_right_board);
   out.normal_angle_deg = plane_normal_angle_deg(out.plane_left_only, out.plane_right_only);
   out.offset_difference_m = out.plane_right_only.d_m - out.plane_left_only.d_m;
-  out.plane.normal_left = (out.plane_left_only.normal_left + out.plane_right_only.normal_left).normalized();
+  out.plane.normal_left =
+      (out.plane_left_only.normal_left + out.plane_right_only.normal_left).normalized();
   out.plane.d_m = 0.5 * (out.plane_left_only.d_m + out.plane_right_only.d_m);
   out.consistent = out.normal_angle_deg <= options.max_normal_angle_deg &&
                    std::abs(out.offset_difference_m) <= options.max_offset_difference_m;
@@ -136,8 +146,8 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
 
 GroundPlane ground_from_kinematics(double height_m, double pitch_down_rad, double roll_rad) {
   SG_EXPECTS(height_m > 0);
-  // p_world = R p_cam + (0, 0, h): height above the floor z_world = e_zᵀR p_cam + h, so the plane in
-  // the camera frame has n = Rᵀ e_z (pointing up, toward the camera) and d = h.
+  // p_world = R p_cam + (0, 0, h): height above the floor z_world = e_zᵀR p_cam + h, so the plane
+  // in the camera frame has n = Rᵀ e_z (pointing up, toward the camera) and d = h.
   const Eigen::Isometry3d T_world_camera =
       T_world_camera_from_angles(Eigen::Vector3d(0, 0, height_m), 0.0, pitch_down_rad, roll_rad);
   GroundPlane g;

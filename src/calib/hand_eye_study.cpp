@@ -4,11 +4,10 @@
 #include <cmath>
 #include <future>
 #include <limits>
-#include <random>
-#include <thread>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <random>
+#include <thread>
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/rigid_transform.hpp"
@@ -16,18 +15,24 @@
 namespace stereoguide::calib {
 
 const std::vector<HandEyeMethod>& all_hand_eye_methods() {
-  static const std::vector<HandEyeMethod> m{HandEyeMethod::tsai, HandEyeMethod::park, HandEyeMethod::horaud,
-                                            HandEyeMethod::andreff, HandEyeMethod::daniilidis};
+  static const std::vector<HandEyeMethod> m{HandEyeMethod::tsai, HandEyeMethod::park,
+                                            HandEyeMethod::horaud, HandEyeMethod::andreff,
+                                            HandEyeMethod::daniilidis};
   return m;
 }
 
 std::string to_string(HandEyeMethod m) {
   switch (m) {
-    case HandEyeMethod::tsai: return "tsai";
-    case HandEyeMethod::park: return "park";
-    case HandEyeMethod::horaud: return "horaud";
-    case HandEyeMethod::andreff: return "andreff";
-    case HandEyeMethod::daniilidis: return "daniilidis";
+    case HandEyeMethod::tsai:
+      return "tsai";
+    case HandEyeMethod::park:
+      return "park";
+    case HandEyeMethod::horaud:
+      return "horaud";
+    case HandEyeMethod::andreff:
+      return "andreff";
+    case HandEyeMethod::daniilidis:
+      return "daniilidis";
   }
   return "?";
 }
@@ -35,18 +40,24 @@ std::string to_string(HandEyeMethod m) {
 namespace {
 cv::HandEyeCalibrationMethod cv_method(HandEyeMethod m) {
   switch (m) {
-    case HandEyeMethod::tsai: return cv::CALIB_HAND_EYE_TSAI;
-    case HandEyeMethod::park: return cv::CALIB_HAND_EYE_PARK;
-    case HandEyeMethod::horaud: return cv::CALIB_HAND_EYE_HORAUD;
-    case HandEyeMethod::andreff: return cv::CALIB_HAND_EYE_ANDREFF;
-    case HandEyeMethod::daniilidis: return cv::CALIB_HAND_EYE_DANIILIDIS;
+    case HandEyeMethod::tsai:
+      return cv::CALIB_HAND_EYE_TSAI;
+    case HandEyeMethod::park:
+      return cv::CALIB_HAND_EYE_PARK;
+    case HandEyeMethod::horaud:
+      return cv::CALIB_HAND_EYE_HORAUD;
+    case HandEyeMethod::andreff:
+      return cv::CALIB_HAND_EYE_ANDREFF;
+    case HandEyeMethod::daniilidis:
+      return cv::CALIB_HAND_EYE_DANIILIDIS;
   }
   return cv::CALIB_HAND_EYE_TSAI;
 }
 }  // namespace
 
 Eigen::Isometry3d solve_hand_eye(const std::vector<Eigen::Isometry3d>& T_base_gripper,
-                                 const std::vector<Eigen::Isometry3d>& T_camera_target, HandEyeMethod method) {
+                                 const std::vector<Eigen::Isometry3d>& T_camera_target,
+                                 HandEyeMethod method) {
   SG_EXPECTS(T_base_gripper.size() == T_camera_target.size() && T_base_gripper.size() >= 3);
   std::vector<cv::Mat> Rg, tg, Rc, tc;
   // Fresh Mats for every entry: eigen2cv writes into an existing buffer, which push_back shares.
@@ -99,7 +110,8 @@ TrialErrors run_trial(const HandEyeStudyOptions& o, int trial) {
   T_base_gripper0.translation() = Eigen::Vector3d(0.5, 0, 0.5);
   Eigen::Isometry3d T_camera_target0 = Eigen::Isometry3d::Identity();
   T_camera_target0.linear() = random_rotation(rng, 0.5);
-  T_camera_target0.translation() = Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), 0.75 + 0.25 * u(rng));
+  T_camera_target0.translation() =
+      Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), 0.75 + 0.25 * u(rng));
   const Eigen::Isometry3d T_base_target = T_base_gripper0 * X * T_camera_target0;
   std::vector<Eigen::Isometry3d> Tg, Tc;
   for (int k = 0; k < o.poses; ++k) {
@@ -109,7 +121,9 @@ TrialErrors run_trial(const HandEyeStudyOptions& o, int trial) {
     Eigen::Isometry3d T_ct = (T_bg * X).inverse() * T_base_target;
     // Measurement noise on the camera-to-target pose.
     const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
-    T_ct.linear() = Eigen::AngleAxisd(o.rotation_noise_deg * M_PI / 180 * n(rng), axis).toRotationMatrix() * T_ct.linear();
+    T_ct.linear() =
+        Eigen::AngleAxisd(o.rotation_noise_deg * M_PI / 180 * n(rng), axis).toRotationMatrix() *
+        T_ct.linear();
     T_ct.translation() += o.translation_noise_m * Eigen::Vector3d(n(rng), n(rng), n(rng));
     Tg.push_back(T_bg);
     Tc.push_back(T_ct);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -35,12 +34,14 @@ std::vector<bool> flag_outlier_views(const std::vector<double>& rms_px) {
 }
 
 std::optional<std::string> stereo_inconsistency(const StereoCalibration& cal) {
-  const double mono_px = std::sqrt(0.5 * (cal.left.rms_px * cal.left.rms_px + cal.right.rms_px * cal.right.rms_px));
+  const double mono_px =
+      std::sqrt(0.5 * (cal.left.rms_px * cal.left.rms_px + cal.right.rms_px * cal.right.rms_px));
   const double limit_px = std::max(1.0, 3.0 * mono_px);
   if (!(cal.rms_stereo_px > limit_px)) return std::nullopt;
   std::vector<const ViewReport*> worst;
   for (const auto& v : cal.views) worst.push_back(&v);
-  std::sort(worst.begin(), worst.end(), [](const ViewReport* a, const ViewReport* b) { return a->rms_px > b->rms_px; });
+  std::sort(worst.begin(), worst.end(),
+            [](const ViewReport* a, const ViewReport* b) { return a->rms_px > b->rms_px; });
   // A mismatched pair stands out: its error is many times the others'. A board that moved a
   // little between the two exposures (a hand-held board, loose sync, rolling shutter) raises every
   // view alike: a poor but usable calibration, not refused unless it is far off (swapped pairs:
@@ -51,10 +52,14 @@ std::optional<std::string> stereo_inconsistency(const StereoCalibration& cal) {
     if (!concentrated && !(cal.rms_stereo_px > std::max(5.0, 10.0 * mono_px))) return std::nullopt;
   }
   char buf[160];
-  std::snprintf(buf, sizeof buf, "the left and right views do not fit one rig: stereo RMS %.2f px, each camera alone %.2f / %.2f px",
+  std::snprintf(buf, sizeof buf,
+                "the left and right views do not fit one rig: stereo RMS %.2f px, each camera "
+                "alone %.2f / %.2f px",
                 cal.rms_stereo_px, cal.left.rms_px, cal.right.rms_px);
   std::string why = buf;
-  why += " (mismatched pairs? they are paired in sorted file-name order; or a camera moved between shots). Worst pairs:";
+  why +=
+      " (mismatched pairs? they are paired in sorted file-name order; or a camera moved between "
+      "shots). Worst pairs:";
   for (size_t i = 0; i < worst.size() && i < 3; ++i) {
     std::snprintf(buf, sizeof buf, " %.1f px", worst[i]->rms_px);
     why += " ";
@@ -71,10 +76,13 @@ namespace {
 
 const char* const kParamNames[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
 
-std::vector<ParameterEstimate> parameters_of(const BrownCamera& cam, const std::array<std::optional<double>, 9>& sigma) {
-  const double values[9] = {cam.fx, cam.fy, cam.cx, cam.cy, cam.dist[0], cam.dist[1], cam.dist[2], cam.dist[3], cam.dist[4]};
+std::vector<ParameterEstimate> parameters_of(const BrownCamera& cam,
+                                             const std::array<std::optional<double>, 9>& sigma) {
+  const double values[9] = {cam.fx,      cam.fy,      cam.cx,      cam.cy,     cam.dist[0],
+                            cam.dist[1], cam.dist[2], cam.dist[3], cam.dist[4]};
   std::vector<ParameterEstimate> out;
-  for (int i = 0; i < 9; ++i) out.push_back({kParamNames[i], values[i], sigma[static_cast<size_t>(i)]});
+  for (int i = 0; i < 9; ++i)
+    out.push_back({kParamNames[i], values[i], sigma[static_cast<size_t>(i)]});
   return out;
 }
 
@@ -89,8 +97,8 @@ Eigen::Isometry3d isometry_of(const cv::Mat& R, const cv::Mat& T) {
   return iso;
 }
 
-void fill_views(StereoCalibration& out, const StereoCornerSet& corners, const std::vector<double>& l,
-                const std::vector<double>& r) {
+void fill_views(StereoCalibration& out, const StereoCornerSet& corners,
+                const std::vector<double>& l, const std::vector<double>& r) {
   std::vector<double> both;
   for (size_t i = 0; i < corners.pairs.size(); ++i) {
     ViewReport v;
@@ -134,10 +142,11 @@ StereoCalibration calibrate_opencv(const StereoCornerSet& corners, const BoardSp
   auto calibrate_one = [&](int c) {
     cv::Mat sd_intr, sd_extr, per_view;
     std::vector<cv::Mat> rvecs, tvecs;
-    const double rms = cv::calibrateCamera(obj, c == 0 ? ql : qr, corners.image_size, K[c], D[c], rvecs, tvecs,
-                                           sd_intr, sd_extr, per_view);
+    const double rms = cv::calibrateCamera(obj, c == 0 ? ql : qr, corners.image_size, K[c], D[c],
+                                           rvecs, tvecs, sd_intr, sd_extr, per_view);
     CameraCalibration cc;
-    cc.camera = BrownCamera::from_opencv(K[c], D[c], corners.image_size, c == 0 ? "left calibration" : "right calibration");
+    cc.camera = BrownCamera::from_opencv(K[c], D[c], corners.image_size,
+                                         c == 0 ? "left calibration" : "right calibration");
     std::array<std::optional<double>, 9> sigma;
     for (int i = 0; i < 9; ++i) sigma[static_cast<size_t>(i)] = sd_intr.at<double>(i);
     cc.parameters = parameters_of(cc.camera, sigma);
@@ -148,8 +157,8 @@ StereoCalibration calibrate_opencv(const StereoCornerSet& corners, const BoardSp
   out.left = calibrate_one(0);
   out.right = calibrate_one(1);
   cv::Mat R, T, E, F, per_view;
-  out.rms_stereo_px = cv::stereoCalibrate(obj, ql, qr, K[0], D[0], K[1], D[1], corners.image_size, R, T, E, F,
-                                          per_view, cv::CALIB_FIX_INTRINSIC);
+  out.rms_stereo_px = cv::stereoCalibrate(obj, ql, qr, K[0], D[0], K[1], D[1], corners.image_size,
+                                          R, T, E, F, per_view, cv::CALIB_FIX_INTRINSIC);
   out.rig.left = out.left.camera;
   out.rig.right = out.right.camera;
   out.rig.T_right_left = isometry_of(R, T);
@@ -162,7 +171,8 @@ StereoCalibration calibrate_opencv(const StereoCornerSet& corners, const BoardSp
   return out;
 }
 
-StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec& board, const EkfOptions& options) {
+StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec& board,
+                                const EkfOptions& options) {
   const ViewPoints points = view_points(corners, board);
   const auto& obj = points.obj;
   const auto& ql = points.ql;
@@ -174,7 +184,8 @@ StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec&
   EkfCalibration ekf[2];
   auto calibrate_one = [&](int c) {
     const auto& views = c == 0 ? views_l : views_r;
-    ekf[c] = calibrate_camera_ekf(views, initial_estimate_zhang(views, corners.image_size), options);
+    ekf[c] =
+        calibrate_camera_ekf(views, initial_estimate_zhang(views, corners.image_size), options);
     CameraCalibration cc;
     cc.camera = ekf[c].camera;
     cc.camera.width = corners.image_size.width;
@@ -188,8 +199,9 @@ StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec&
   };
   out.left = calibrate_one(0);
   out.right = calibrate_one(1);
-  const EkfStereoExtrinsics st = estimate_stereo_extrinsics_ekf(out.left.camera, out.right.camera, views_l, views_r,
-                                                                ekf[0].T_camera_board, ekf[1].T_camera_board, options);
+  const EkfStereoExtrinsics st =
+      estimate_stereo_extrinsics_ekf(out.left.camera, out.right.camera, views_l, views_r,
+                                     ekf[0].T_camera_board, ekf[1].T_camera_board, options);
   out.ekf_passes += st.passes_run;
   out.ekf_converged = out.ekf_converged && st.converged;
   out.rms_stereo_px = st.rms_px;
@@ -202,11 +214,12 @@ StereoCalibration calibrate_ekf(const StereoCornerSet& corners, const BoardSpec&
 
 }  // namespace
 
-StereoCalibration calibrate_stereo(const StereoCornerSet& corners, const BoardSpec& board, CalibrationMethod method,
-                                   const EkfOptions& ekf_options) {
+StereoCalibration calibrate_stereo(const StereoCornerSet& corners, const BoardSpec& board,
+                                   CalibrationMethod method, const EkfOptions& ekf_options) {
   SG_EXPECTS(!corners.pairs.empty());
-  StereoCalibration out = method == CalibrationMethod::opencv ? calibrate_opencv(corners, board)
-                                                              : calibrate_ekf(corners, board, ekf_options);
+  StereoCalibration out = method == CalibrationMethod::opencv
+                              ? calibrate_opencv(corners, board)
+                              : calibrate_ekf(corners, board, ekf_options);
   out.skipped = corners.skipped;
   return out;
 }

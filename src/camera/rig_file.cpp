@@ -39,7 +39,8 @@ cv::FileStorage open_for_reading(const fs::path& path) {
   try {
     storage.open(path.string(), cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
-    // OpenCV 4 requires YAML files to start with the "%YAML:1.0" directive; say so when it is absent.
+    // OpenCV 4 requires YAML files to start with the "%YAML:1.0" directive; say so when it is
+    // absent.
     std::ifstream in(path);
     std::string first_line;
     std::getline(in, first_line);
@@ -47,7 +48,8 @@ cv::FileStorage open_for_reading(const fs::path& path) {
     const std::string hint = yaml_extension && first_line.rfind("%YAML", 0) != 0
                                  ? " (the first line of a FileStorage YAML file must be %YAML:1.0)"
                                  : "";
-    throw Error("malformed YAML, OpenCV FileStorage cannot parse it: " + e.err + hint, path.string());
+    throw Error("malformed YAML, OpenCV FileStorage cannot parse it: " + e.err + hint,
+                path.string());
   }
   if (!storage.isOpened())
     throw Error("cannot open as OpenCV FileStorage (YAML/XML/JSON)", path.string());

@@ -1,11 +1,11 @@
 #include "stereoguide/core/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <system_error>
-
-#include <unistd.h>
 
 #include "stereoguide/core/error.hpp"
 

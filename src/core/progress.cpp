@@ -18,7 +18,10 @@ constexpr auto kMinRedraw = std::chrono::milliseconds(100);
 bool ProgressBar::stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 ProgressBar::ProgressBar(std::string label, int total, bool enabled, std::ostream* out)
-    : label_(std::move(label)), total_(std::max(total, 0)), enabled_(enabled), out_(out ? out : &std::cerr),
+    : label_(std::move(label)),
+      total_(std::max(total, 0)),
+      enabled_(enabled),
+      out_(out ? out : &std::cerr),
       start_(std::chrono::steady_clock::now()) {}
 
 ProgressBar::~ProgressBar() { finish(); }
@@ -31,7 +34,8 @@ void ProgressBar::tick(int n) {
 
 void ProgressBar::set(int done) {
   std::lock_guard lock(mutex_);
-  done_ = std::clamp(done, done_, total_);  // callbacks from several threads may arrive out of order
+  done_ =
+      std::clamp(done, done_, total_);  // callbacks from several threads may arrive out of order
   draw_locked();
 }
 
@@ -65,7 +69,8 @@ std::string ProgressBar::line_locked() const {
   s += std::to_string(done_);
   s += '/';
   s += std::to_string(total_);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (done_ >= total_) {
     s += "  done in ";
     s += format_duration(elapsed);

@@ -15,7 +15,9 @@ void update_results_section(const std::filesystem::path& results_md, const std::
     ss << in.rdbuf();
     text = ss.str();
   } else {
-    text = "# Results\n\nEvery section below is written by the command it names; rerun it to refresh.\n";
+    text =
+        "# Results\n\nEvery section below is written by the command it names; rerun it to "
+        "refresh.\n";
   }
   const std::string begin = "<!-- BEGIN " + section + " -->";
   const std::string end = "<!-- END " + section + " -->";

@@ -1,19 +1,18 @@
 #include "stereoguide/experiments/grasp_experiment.hpp"
-#include "experiments/percentile.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iomanip>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
-#include <ctime>
 
-#include <opencv2/imgproc.hpp>
-
+#include "experiments/percentile.hpp"
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
@@ -48,12 +47,14 @@ sim::Scene grasp_scene(const GraspExperimentConfig& c) {
   const Eigen::Vector2d lo = c.table_min_xy.array() - (c.ball_radius_m + 0.05),
                         hi = c.table_max_xy.array() + (c.ball_radius_m + 0.05);
   table.size_m = Eigen::Vector3d(hi.x() - lo.x(), hi.y() - lo.y(), c.table_height_m);
-  table.T_world_box.translation() = Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5 * c.table_height_m);
+  table.T_world_box.translation() =
+      Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5 * c.table_height_m);
   table.material = sim::Material{{0.62, 0.6, 0.56}, sim::Texture::noise, 0.04, 0.3};
   scene.boxes.push_back(table);
   sim::Sphere ball;
   ball.radius_m = c.ball_radius_m;
-  ball.center_world = Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0, c.table_height_m + c.ball_radius_m);
+  ball.center_world =
+      Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0, c.table_height_m + c.ball_radius_m);
   scene.spheres.push_back(ball);
   return scene;
 }
@@ -65,13 +66,15 @@ robot::PanTilt aim_at(const sim::NeckHeadConfig& h, const Eigen::Vector3d& p) {
 }
 
 // Region of a camera's image around the sphere's silhouette (margin_px), or an empty rect.
-cv::Rect sphere_roi(const sim::Sphere& s, const BrownCamera& cam, const Eigen::Isometry3d& T_world_cam, int margin_px) {
+cv::Rect sphere_roi(const sim::Sphere& s, const BrownCamera& cam,
+                    const Eigen::Isometry3d& T_world_cam, int margin_px) {
   const sim::SphereView view = sim::sphere_view(s, cam, T_world_cam);
   cv::Rect box;
   for (const auto& q : view.silhouette_px) {
     if (!q.allFinite()) continue;
-    const cv::Rect p(static_cast<int>(std::floor(q.x())) - margin_px, static_cast<int>(std::floor(q.y())) - margin_px,
-                     2 * margin_px + 1, 2 * margin_px + 1);
+    const cv::Rect p(static_cast<int>(std::floor(q.x())) - margin_px,
+                     static_cast<int>(std::floor(q.y())) - margin_px, 2 * margin_px + 1,
+                     2 * margin_px + 1);
     box = box.area() == 0 ? p : (box | p);
   }
   return box & cv::Rect(0, 0, cam.width, cam.height);
@@ -88,13 +91,18 @@ using detail::percentile;
 
 }  // namespace
 
-const char* to_string(GraspPerception p) { return p == GraspPerception::rendered ? "rendered" : "synthetic"; }
+const char* to_string(GraspPerception p) {
+  return p == GraspPerception::rendered ? "rendered" : "synthetic";
+}
 const char* to_string(GraspPrediction p) { return p == GraspPrediction::on ? "on" : "off"; }
 const char* to_string(GraspStatus s) {
   switch (s) {
-    case GraspStatus::grasped: return "grasped";
-    case GraspStatus::missed: return "missed";
-    case GraspStatus::timeout: return "timeout";
+    case GraspStatus::grasped:
+      return "grasped";
+    case GraspStatus::missed:
+      return "missed";
+    case GraspStatus::timeout:
+      return "timeout";
   }
   return "?";
 }
@@ -110,12 +118,15 @@ std::optional<std::vector<GraspPrediction>> grasp_predictions_from_string(const 
   return std::nullopt;
 }
 
-GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, double speed_mps, GraspPrediction prediction) {
-  SG_EXPECTS(c.frame_rate_hz > 0 && c.processing_latency_s >= 0 && c.processing_latency_s < 1.0 / c.frame_rate_hz);
+GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, double speed_mps,
+                                  GraspPrediction prediction) {
+  SG_EXPECTS(c.frame_rate_hz > 0 && c.processing_latency_s >= 0 &&
+             c.processing_latency_s < 1.0 / c.frame_rate_hz);
   // Everything random about the trial comes from (seed, trial), not from the speed or the mode.
   std::mt19937_64 rng(splitmix(c.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const Eigen::Vector2d inner_lo = c.table_min_xy.array() + 0.05, inner_hi = c.table_max_xy.array() - 0.05;
+  const Eigen::Vector2d inner_lo = c.table_min_xy.array() + 0.05,
+                        inner_hi = c.table_max_xy.array() - 0.05;
   const Eigen::Vector2d start(inner_lo.x() + u01(rng) * (inner_hi.x() - inner_lo.x()),
                               inner_lo.y() + u01(rng) * (inner_hi.y() - inner_lo.y()));
   const double heading = 2 * std::numbers::pi * u01(rng);
@@ -136,7 +147,8 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
   sim::NeckHeadConfig hc = c.head;
   // The trial starts with the ball found: the left camera looks at it (not the neck axis: the
   // camera is 5 cm off it, 60 px at 0.6 m).
-  hc.start = robot::aim_left_camera_at(sim::NeckHead(hc), ball.center_world(), aim_at(hc, ball.center_world()));
+  hc.start = robot::aim_left_camera_at(sim::NeckHead(hc), ball.center_world(),
+                                       aim_at(hc, ball.center_world()));
   sim::NeckHead head(hc);
   sim::GraspingArm arm(c.arm, c.hand_start_m);
   arm.open_gripper();
@@ -144,7 +156,8 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
   ball::GraspControllerOptions co = c.controller;
   co.use_prediction = prediction == GraspPrediction::on;
   co.gripper_close_time_s = c.arm.gripper_time_s;
-  if (c.controller_knows_table) co.ball_region = ball::GraspControllerOptions::Region{c.table_min_xy, c.table_max_xy};
+  if (c.controller_knows_table)
+    co.ball_region = ball::GraspControllerOptions::Region{c.table_min_xy, c.table_max_xy};
   ball::GraspController controller(head, arm, co);
 
   const StereoRig rig = grasp_rig();
@@ -174,9 +187,11 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
         const Eigen::Vector3d v = ball.velocity_world();
         const Eigen::Vector3d& v0 = o.close->ball_velocity_true;
         for (int k = 0; k < 2; ++k)
-          if (v(k) * v0(k) < 0 && std::abs(v(k)) > 0.02 && std::abs(v0(k)) > 0.02) o.close->ball_bounced = true;
+          if (v(k) * v0(k) < 0 && std::abs(v(k)) > 0.02 && std::abs(v0(k)) > 0.02)
+            o.close->ball_bounced = true;
       }
-      if (controller.phase() == ball::GraspPhase::closing && arm.gripper() == robot::GripperState::closed) {
+      if (controller.phase() == ball::GraspPhase::closing &&
+          arm.gripper() == robot::GripperState::closed) {
         done = true;
         const double d = (arm.reported_position() - ball.center_world()).norm();
         o.time_to_grasp_s = t;
@@ -226,7 +241,8 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
       ro.roi = roi_r.area() > 0 ? roi_r : cv::Rect(0, 0, 1, 1);
       ro.seed += 1;
       const cv::Mat right = sim::render_view(scene, rig.right, T_world_right, ro);
-      const Eigen::Isometry3d T_cur_prev = T_world_left.inverse() * T_world_left_prev.value_or(T_world_left);
+      const Eigen::Isometry3d T_cur_prev =
+          T_world_left.inverse() * T_world_left_prev.value_or(T_world_left);
       const double w1 = thread_cpu_ms();  // perception latency: the tracker only, not the renderer
       const ball::BallFrame f = tracker->process(left, right, t_capture, T_cur_prev);
       latencies_ms.push_back(thread_cpu_ms() - w1);
@@ -242,7 +258,8 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
       const double r_px = p_left_true.z() > 0 ? rig.left.fx * c.ball_radius_m / p_left_true.z() : 0;
       if (ql && qr && rig.left.contains(*ql, r_px) && rig.right.contains(*qr, r_px)) {
         const double s = c.synthetic_pixel_sigma_px;
-        const Eigen::Vector2d nl(s * n01(noise), s * n01(noise)), nr(s * n01(noise), s * n01(noise));
+        const Eigen::Vector2d nl(s * n01(noise), s * n01(noise)),
+            nr(s * n01(noise), s * n01(noise));
         if (const auto p = triangulate_linear(rig, *ql + nl, *qr + nr)) {
           sighting.p_left = p->p_left;
           sighting.covariance_left = triangulation_covariance(rig, p->p_left, std::max(s, 0.05));
@@ -309,15 +326,19 @@ GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& c) {
   const std::size_t ns = c.speeds_mps.size(), np = c.predictions.size();
   const std::size_t per_trial = ns * np, jobs = static_cast<std::size_t>(c.trials) * per_trial;
   r.trials.resize(jobs);
-  const int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  r.threads_used = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs))));
+  const int threads = c.threads > 0
+                          ? c.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  r.threads_used =
+      std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs))));
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> pool;
   for (int k = 0; k < r.threads_used; ++k) {
     pool.emplace_back([&] {
       for (std::size_t j = next++; j < jobs; j = next++) {
         const std::size_t in = j % per_trial;
-        r.trials[j] = run_grasp_trial(c, static_cast<int>(j / per_trial), c.speeds_mps[in / np], c.predictions[in % np]);
+        r.trials[j] = run_grasp_trial(c, static_cast<int>(j / per_trial), c.speeds_mps[in / np],
+                                      c.predictions[in % np]);
       }
     });
   }
@@ -365,7 +386,9 @@ GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& c) {
 }
 
 namespace {
-nlohmann::json vec_json(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vec_json(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 nlohmann::json close_json(const std::optional<GraspCloseRecord>& c) {
   if (!c) return nullptr;
   return {{"decided_at_s", c->decided_at_s},
@@ -385,7 +408,9 @@ nlohmann::json close_json(const std::optional<GraspCloseRecord>& c) {
 }  // namespace
 
 nlohmann::json to_json(const GraspExperimentResult& r) {
-  auto opt = [](const std::optional<double>& v) -> nlohmann::json { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  auto opt = [](const std::optional<double>& v) -> nlohmann::json {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
   nlohmann::json trials = nlohmann::json::array();
   for (const GraspTrialOutcome& o : r.trials) {
     trials.push_back({{"trial", o.trial},
@@ -439,26 +464,35 @@ nlohmann::json to_json(const GraspExperimentResult& r) {
                            {"head_max_rate_radps", c.head.limits.max_rate_radps},
                            {"render_supersample", c.render.supersample},
                            {"synthetic_pixel_sigma_px", c.synthetic_pixel_sigma_px}};
-  return {{"config", config}, {"trials", trials}, {"summary", summary}, {"seconds", r.seconds}, {"threads", r.threads_used}};
+  return {{"config", config},
+          {"trials", trials},
+          {"summary", summary},
+          {"seconds", r.seconds},
+          {"threads", r.threads_used}};
 }
 
 std::string to_markdown(const GraspExperimentResult& r, const std::string& command) {
   const GraspExperimentConfig& c = r.config;
   std::ostringstream md;
   md << std::fixed << std::setprecision(2);
-  md << "Moving-ball grasp (issue 5, METHODS A7): " << c.trials << " trials per speed and mode, seed " << c.seed
-     << ", perception `" << to_string(c.perception) << "`"
+  md << "Moving-ball grasp (issue 5, METHODS A7): " << c.trials
+     << " trials per speed and mode, seed " << c.seed << ", perception `" << to_string(c.perception)
+     << "`"
      << (c.perception == GraspPerception::rendered
-             ? " (ray-cast 640×480 stereo, 1×1 supersampling, noise σ 2, blur 0.5 px → `ball` tracker)"
-             : " (SyntheticBallSensor: true centre through the lens model + pixel noise, no images — not the tracker)")
-     << ". Ball r = " << std::setprecision(0) << c.ball_radius_m * 100 << " cm on a table, random pushes σ "
-     << std::setprecision(1) << c.accel_sigma_mps2 << " m/s² every 0.2 s, bounces at the edges; head "
-     << std::setprecision(0) << c.frame_rate_hz << " Hz, ≤ " << std::setprecision(1) << c.head.limits.max_rate_radps
-     << " rad/s; arm ≤ " << c.arm.limits.max_speed_mps << " m/s, " << c.arm.limits.max_accel_mps2 << " m/s², latency "
-     << std::setprecision(0) << c.arm.limits.latency_s * 1000 << " ms, gripper " << c.arm.gripper_time_s * 1000
-     << " ms, processing latency " << c.processing_latency_s * 1000 << " ms. Success: true hand–ball distance ≤ "
-     << c.capture_radius_m * 1000 << " mm when the gripper has closed, within " << c.max_time_s
-     << " s. Run time " << std::setprecision(1) << r.seconds << " s on " << r.threads_used << " threads.\n\n";
+             ? " (ray-cast 640×480 stereo, 1×1 supersampling, noise σ 2, blur 0.5 px → `ball` "
+               "tracker)"
+             : " (SyntheticBallSensor: true centre through the lens model + pixel noise, no images "
+               "— not the tracker)")
+     << ". Ball r = " << std::setprecision(0) << c.ball_radius_m * 100
+     << " cm on a table, random pushes σ " << std::setprecision(1) << c.accel_sigma_mps2
+     << " m/s² every 0.2 s, bounces at the edges; head " << std::setprecision(0) << c.frame_rate_hz
+     << " Hz, ≤ " << std::setprecision(1) << c.head.limits.max_rate_radps << " rad/s; arm ≤ "
+     << c.arm.limits.max_speed_mps << " m/s, " << c.arm.limits.max_accel_mps2 << " m/s², latency "
+     << std::setprecision(0) << c.arm.limits.latency_s * 1000 << " ms, gripper "
+     << c.arm.gripper_time_s * 1000 << " ms, processing latency " << c.processing_latency_s * 1000
+     << " ms. Success: true hand–ball distance ≤ " << c.capture_radius_m * 1000
+     << " mm when the gripper has closed, within " << c.max_time_s << " s. Run time "
+     << std::setprecision(1) << r.seconds << " s on " << r.threads_used << " threads.\n\n";
   md << "    " << command << "\n\n";
   // Success rate against speed, the modes side by side (the table behind the plot).
   md << "| speed (m/s) |";
@@ -470,12 +504,15 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
     md << "| " << std::setprecision(1) << speed << " |";
     for (GraspPrediction p : c.predictions) {
       for (const GraspSummary& s : r.summary)
-        if (s.speed_mps == speed && s.prediction == p) md << " " << std::setprecision(0) << s.success_rate * 100 << " % |";
+        if (s.speed_mps == speed && s.prediction == p)
+          md << " " << std::setprecision(0) << s.success_rate * 100 << " % |";
     }
     md << "\n";
   }
-  md << "\nAll metrics (time to grasp: successful trials; distance at close: trials that closed; head error: "
-        "true ball centre's distance from the image centre, frames after the first 0.5 s; perception: CPU time "
+  md << "\nAll metrics (time to grasp: successful trials; distance at close: trials that closed; "
+        "head error: "
+        "true ball centre's distance from the image centre, frames after the first 0.5 s; "
+        "perception: CPU time "
         "of one tracking step per frame, not the rendering):\n\n";
   auto or_dash = [](double v, bool have, int precision, double scale) {
     std::ostringstream o;
@@ -487,16 +524,21 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
     }
     return o.str();
   };
-  md << "| speed (m/s) | prediction | success | median time to grasp (s) | median \\|hand − ball\\| at close (mm) | head "
-        "RMS error (px) | frames found | perception (ms/frame) |\n|---|---|---|---|---|---|---|---|\n";
+  md << "| speed (m/s) | prediction | success | median time to grasp (s) | median \\|hand − "
+        "ball\\| at close (mm) | head "
+        "RMS error (px) | frames found | perception (ms/frame) "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   for (const GraspSummary& s : r.summary) {
     bool closed = false;
     for (const auto& t : r.trials)
-      if (t.speed_mps == s.speed_mps && t.prediction == s.prediction && t.distance_at_close_m) closed = true;
-    md << "| " << std::setprecision(1) << s.speed_mps << " | " << to_string(s.prediction) << " | " << std::setprecision(0)
-       << s.success_rate * 100 << " % | " << or_dash(s.median_time_to_grasp_s, s.success_rate > 0, 2, 1) << " | "
-       << or_dash(s.median_distance_at_close_m, closed, 1, 1000) << " | " << std::setprecision(1) << s.head_rms_error_px << " | "
-       << std::setprecision(1) << s.found_rate * 100 << " % | " << std::setprecision(2) << s.mean_latency_ms << " |\n";
+      if (t.speed_mps == s.speed_mps && t.prediction == s.prediction && t.distance_at_close_m)
+        closed = true;
+    md << "| " << std::setprecision(1) << s.speed_mps << " | " << to_string(s.prediction) << " | "
+       << std::setprecision(0) << s.success_rate * 100 << " % | "
+       << or_dash(s.median_time_to_grasp_s, s.success_rate > 0, 2, 1) << " | "
+       << or_dash(s.median_distance_at_close_m, closed, 1, 1000) << " | " << std::setprecision(1)
+       << s.head_rms_error_px << " | " << std::setprecision(1) << s.found_rate * 100 << " % | "
+       << std::setprecision(2) << s.mean_latency_ms << " |\n";
   }
   // Target check (issue 5): ≥ 95 % up to 0.5 m/s with prediction.
   double worst = 1.0;
@@ -508,8 +550,8 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
     }
   }
   if (any) {
-    md << "\nTarget (≥ 95 % up to 0.5 m/s, with prediction): lowest " << std::setprecision(0) << worst * 100 << " % — "
-       << (worst >= 0.95 ? "met" : "not met") << ".\n";
+    md << "\nTarget (≥ 95 % up to 0.5 m/s, with prediction): lowest " << std::setprecision(0)
+       << worst * 100 << " % — " << (worst >= 0.95 ? "met" : "not met") << ".\n";
   }
   return md.str();
 }
@@ -528,27 +570,33 @@ cv::Mat success_rate_plot(const GraspExperimentResult& r, int width_px, int heig
                      height_px - bottom - static_cast<int>(rate * (height_px - top - bottom)));
   };
   cv::rectangle(img, to_px(x0, 1), to_px(x1, 0), cv::Scalar(0, 0, 0), 1);
-  for (double g : {0.25, 0.5, 0.75, 0.95}) cv::line(img, to_px(x0, g), to_px(x1, g), cv::Scalar(220, 220, 220), 1);
-  cv::putText(img, "95%", to_px(x0, 0.95) + cv::Point(-40, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(100, 100, 100));
-  cv::putText(img, "100%", to_px(x0, 1) + cv::Point(-45, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
-  cv::putText(img, "0", to_px(x0, 0) + cv::Point(-15, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+  for (double g : {0.25, 0.5, 0.75, 0.95})
+    cv::line(img, to_px(x0, g), to_px(x1, g), cv::Scalar(220, 220, 220), 1);
+  cv::putText(img, "95%", to_px(x0, 0.95) + cv::Point(-40, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(100, 100, 100));
+  cv::putText(img, "100%", to_px(x0, 1) + cv::Point(-45, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(0, 0, 0));
+  cv::putText(img, "0", to_px(x0, 0) + cv::Point(-15, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(0, 0, 0));
   for (double s = 0; s <= x1 + 1e-9; s += 0.2) {
     std::ostringstream l;
     l << std::fixed << std::setprecision(1) << s;
-    cv::putText(img, l.str(), to_px(s, 0) + cv::Point(-8, 16), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+    cv::putText(img, l.str(), to_px(s, 0) + cv::Point(-8, 16), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 0, 0));
   }
-  cv::putText(img, "ball speed (m/s)  vs  grasp success rate", {left, height_px - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              cv::Scalar(0, 0, 0));
+  cv::putText(img, "ball speed (m/s)  vs  grasp success rate", {left, height_px - 10},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   int lx = width_px - 220;
   for (GraspPrediction p : r.config.predictions) {
     const cv::Scalar col = kModeColour[p == GraspPrediction::on ? 0 : 1];
     std::vector<cv::Point> pts;
     for (const GraspSummary& s : r.summary)
       if (s.prediction == p) pts.push_back(to_px(s.speed_mps, s.success_rate));
-    for (std::size_t i = 1; i < pts.size(); ++i) cv::line(img, pts[i - 1], pts[i], col, 2, cv::LINE_AA);
+    for (std::size_t i = 1; i < pts.size(); ++i)
+      cv::line(img, pts[i - 1], pts[i], col, 2, cv::LINE_AA);
     for (const auto& q : pts) cv::circle(img, q, 4, col, cv::FILLED, cv::LINE_AA);
-    cv::putText(img, std::string("prediction ") + to_string(p), {lx, top + 30}, cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1,
-                cv::LINE_AA);
+    cv::putText(img, std::string("prediction ") + to_string(p), {lx, top + 30},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1, cv::LINE_AA);
     lx += 110;
   }
   return img;
@@ -561,7 +609,8 @@ cv::Mat grasp_track_overlay(const GraspExperimentResult& r, std::size_t index) {
   const StereoRig rig = grasp_rig();
   sim::Scene scene = grasp_scene(c);
   cv::Mat img;
-  if (o.track.empty()) return cv::Mat(rig.left.height, rig.left.width, CV_8UC3, cv::Scalar(0, 0, 0));
+  if (o.track.empty())
+    return cv::Mat(rig.left.height, rig.left.width, CV_8UC3, cv::Scalar(0, 0, 0));
   const GraspFrameRecord& last = o.track.back();
   sim::NeckHeadConfig hc = c.head;
   const sim::NeckHead head(hc);
@@ -573,7 +622,8 @@ cv::Mat grasp_track_overlay(const GraspExperimentResult& r, std::size_t index) {
   const Eigen::Isometry3d T_left_world = T_world_left.inverse();
   auto px = [&](const Eigen::Vector3d& p_world) -> std::optional<cv::Point> {
     const auto q = rig.left.project_if_in_front(T_left_world * p_world);
-    if (!q || !q->allFinite() || std::abs(q->x()) > 1e4 || std::abs(q->y()) > 1e4) return std::nullopt;
+    if (!q || !q->allFinite() || std::abs(q->x()) > 1e4 || std::abs(q->y()) > 1e4)
+      return std::nullopt;
     return cv::Point(static_cast<int>(std::lround(q->x())), static_cast<int>(std::lround(q->y())));
   };
   auto polyline = [&](auto get, const cv::Scalar& col, int thick) {
@@ -585,24 +635,31 @@ cv::Mat grasp_track_overlay(const GraspExperimentResult& r, std::size_t index) {
       prev = q;
     }
   };
-  polyline([](const GraspFrameRecord& f) { return std::optional<Eigen::Vector3d>(f.ball_world); }, cv::Scalar(40, 200, 40), 2);
-  polyline([](const GraspFrameRecord& f) { return std::optional<Eigen::Vector3d>(f.hand_world); }, cv::Scalar(220, 120, 30), 2);
+  polyline([](const GraspFrameRecord& f) { return std::optional<Eigen::Vector3d>(f.ball_world); },
+           cv::Scalar(40, 200, 40), 2);
+  polyline([](const GraspFrameRecord& f) { return std::optional<Eigen::Vector3d>(f.hand_world); },
+           cv::Scalar(220, 120, 30), 2);
   for (const auto& f : o.track) {
     if (f.ball_estimate)
-      if (const auto q = px(*f.ball_estimate)) cv::circle(img, *q, 2, cv::Scalar(30, 30, 230), cv::FILLED, cv::LINE_AA);
+      if (const auto q = px(*f.ball_estimate))
+        cv::circle(img, *q, 2, cv::Scalar(30, 30, 230), cv::FILLED, cv::LINE_AA);
     if (f.arm_target)
-      if (const auto q = px(*f.arm_target)) cv::circle(img, *q, 1, cv::Scalar(0, 220, 240), cv::FILLED, cv::LINE_AA);
+      if (const auto q = px(*f.arm_target))
+        cv::circle(img, *q, 1, cv::Scalar(0, 220, 240), cv::FILLED, cv::LINE_AA);
   }
-  cv::drawMarker(img, cv::Point(static_cast<int>(rig.left.cx), static_cast<int>(rig.left.cy)), cv::Scalar(255, 255, 255),
-                 cv::MARKER_CROSS, 14, 1);
+  cv::drawMarker(img, cv::Point(static_cast<int>(rig.left.cx), static_cast<int>(rig.left.cy)),
+                 cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 14, 1);
   std::ostringstream label;
-  label << std::fixed << std::setprecision(1) << "trial " << o.trial << ", " << o.speed_mps << " m/s, prediction "
-        << to_string(o.prediction) << ": " << to_string(o.status);
+  label << std::fixed << std::setprecision(1) << "trial " << o.trial << ", " << o.speed_mps
+        << " m/s, prediction " << to_string(o.prediction) << ": " << to_string(o.status);
   if (o.distance_at_close_m) label << " (" << *o.distance_at_close_m * 1000 << " mm)";
-  cv::putText(img, label.str(), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
-  cv::putText(img, label.str(), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
-  cv::putText(img, "green: ball (truth)  red: estimate  yellow: arm target  blue: hand", {10, rig.left.height - 12},
-              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  cv::putText(img, label.str(), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255),
+              2, cv::LINE_AA);
+  cv::putText(img, label.str(), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(20, 20, 20), 1,
+              cv::LINE_AA);
+  cv::putText(img, "green: ball (truth)  red: estimate  yellow: arm target  blue: hand",
+              {10, rig.left.height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255),
+              1, cv::LINE_AA);
   return img;
 }
 

@@ -1,5 +1,6 @@
 #include "stereoguide/experiments/handeye_experiment.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -8,8 +9,6 @@
 #include <random>
 #include <sstream>
 #include <thread>
-
-#include <Eigen/LU>
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
@@ -35,7 +34,9 @@ std::uint64_t splitmix(std::uint64_t x) {
 // The target depth the world's offsets and the servo's coarse probe are sized for (the paper's
 // setting, METHODS B3); nearer targets scale both down (make_world, run_trial).
 constexpr double kPaperDepthM = 2.05;
-double near_target_scale(const HandeyeExperimentConfig& cfg) { return std::min(1.0, cfg.depth_m / kPaperDepthM); }
+double near_target_scale(const HandeyeExperimentConfig& cfg) {
+  return std::min(1.0, cfg.depth_m / kPaperDepthM);
+}
 
 // Corner ids: reference plate 0 BL (= F), 3 TL; target plate 12 TR (= T), 11 BR.
 constexpr int kF = 0, kRefTL = 3, kT = 12, kTgtBR = 11;
@@ -47,11 +48,11 @@ Eigen::Vector3d plate_corner(const sim::Plate& p, int corner) {
 }
 
 struct World {
-  sim::Scene base;           // without the reference plate
-  sim::Plate reference;      // pose relative to the arm point: T_world_plate = translate(F) · R
+  sim::Scene base;       // without the reference plate
+  sim::Plate reference;  // pose relative to the arm point: T_world_plate = translate(F) · R
   Eigen::Matrix3d R_world_ref;
   sim::Plate target;
-  Eigen::Vector3d T_world;   // target corner
+  Eigen::Vector3d T_world;  // target corner
   Eigen::Vector3d F_start;
   Eigen::Isometry3d T_world_head;
   Eigen::Vector3d fixation_world;
@@ -71,11 +72,14 @@ Eigen::Matrix3d plate_rotation(const Eigen::Isometry3d& T_world_head, double yaw
   R_head_plate.col(0) = Eigen::Vector3d(0, -1, 0);
   R_head_plate.col(1) = Eigen::Vector3d(0, 0, 1);
   R_head_plate.col(2) = Eigen::Vector3d(-1, 0, 0);
-  return T_world_head.linear() * Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_head_plate;
+  return T_world_head.linear() *
+         Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_head_plate;
 }
 
 // Head frame (x fwd, y left, z up) → report axes X right, Y up, Z depth.
-Eigen::Vector3d to_report(const Eigen::Vector3d& v_head) { return {-v_head.y(), v_head.z(), v_head.x()}; }
+Eigen::Vector3d to_report(const Eigen::Vector3d& v_head) {
+  return {-v_head.y(), v_head.z(), v_head.x()};
+}
 
 World make_world(const HandeyeExperimentConfig& cfg, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -104,12 +108,15 @@ World make_world(const HandeyeExperimentConfig& cfg, std::mt19937_64& rng) {
   w.target.material.albedo_rgb = {0.10, 0.10, 0.12};
   w.reference = w.target;
   w.reference.material.albedo_rgb = {0.14, 0.12, 0.10};
-  const Eigen::Matrix3d R_tgt = plate_rotation(w.T_world_head, cfg.max_plate_yaw_deg * kDeg * U(rng));
+  const Eigen::Matrix3d R_tgt =
+      plate_rotation(w.T_world_head, cfg.max_plate_yaw_deg * kDeg * U(rng));
   w.target.T_world_plate = Eigen::Isometry3d::Identity();
   w.target.T_world_plate.linear() = R_tgt;
-  w.target.T_world_plate.translation() = w.T_world - R_tgt * Eigen::Vector3d(w.target.width_m, w.target.height_m, 0);
+  w.target.T_world_plate.translation() =
+      w.T_world - R_tgt * Eigen::Vector3d(w.target.width_m, w.target.height_m, 0);
   w.R_world_ref = plate_rotation(w.T_world_head, cfg.max_plate_yaw_deg * kDeg * U(rng));
-  // Start: above the target (paper: the reference approaches with a vertical offset), anywhere around.
+  // Start: above the target (paper: the reference approaches with a vertical offset), anywhere
+  // around.
   const Eigen::Vector3d f_off_paper(0.12 * U(rng), 0.12 * U(rng), 0.10 + 0.05 * U(rng));
   const Eigen::Vector3d f_off_head = near * f_off_paper;
   w.F_start = w.T_world + R * f_off_head;
@@ -119,7 +126,8 @@ World make_world(const HandeyeExperimentConfig& cfg, std::mt19937_64& rng) {
   return w;
 }
 
-sim::ActiveHeadConfig make_head_config(const HandeyeExperimentConfig& cfg, const World& w, std::mt19937_64& rng) {
+sim::ActiveHeadConfig make_head_config(const HandeyeExperimentConfig& cfg, const World& w,
+                                       std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   sim::ActiveHeadConfig h;
   h.T_world_head = w.T_world_head;
@@ -142,7 +150,8 @@ sim::ActiveHeadConfig make_head_config(const HandeyeExperimentConfig& cfg, const
 // True projections + Gaussian noise (CornerMode::analytic).
 class AnalyticCorners final : public handeye::StereoCornerSource {
  public:
-  AnalyticCorners(const sim::ActiveHead& head, std::function<std::vector<std::pair<int, Eigen::Vector3d>>()> points,
+  AnalyticCorners(const sim::ActiveHead& head,
+                  std::function<std::vector<std::pair<int, Eigen::Vector3d>>()> points,
                   double sigma_px, std::uint64_t seed)
       : head_(head), points_(std::move(points)), sigma_(sigma_px), rng_(seed) {}
   handeye::MeasurementOutcome measure(handeye::PointSet /*points: all are free here*/) override {
@@ -160,7 +169,8 @@ class AnalyticCorners final : public handeye::StereoCornerSource {
         ok_r &= in_r;
       }
       if (!in_l || !in_r) continue;
-      const handeye::StereoPixel sp{*ql + Eigen::Vector2d(n(rng_), n(rng_)), *qr + Eigen::Vector2d(n(rng_), n(rng_))};
+      const handeye::StereoPixel sp{*ql + Eigen::Vector2d(n(rng_), n(rng_)),
+                                    *qr + Eigen::Vector2d(n(rng_), n(rng_))};
       if (id == kF) {
         m.reference = sp;
       } else if (id == kT) {
@@ -204,7 +214,8 @@ class AuditedCorners final : public handeye::StereoCornerSource {
     }
     return o;
   }
-  void expect_motion(handeye::PointGroup g, const handeye::ImageMotion& l, const handeye::ImageMotion& r) override {
+  void expect_motion(handeye::PointGroup g, const handeye::ImageMotion& l,
+                     const handeye::ImageMotion& r) override {
     inner_.expect_motion(g, l, r);
   }
   double sum = 0, sum2 = 0;
@@ -216,7 +227,8 @@ class AuditedCorners final : public handeye::StereoCornerSource {
     const auto ql = head_.project(HeadCamera::left, p);
     const auto qr = head_.project(HeadCamera::right, p);
     if (!ql || !qr) return;
-    for (const Eigen::Vector2d& d : {Eigen::Vector2d(q.left_px - *ql), Eigen::Vector2d(q.right_px - *qr)}) {
+    for (const Eigen::Vector2d& d :
+         {Eigen::Vector2d(q.left_px - *ql), Eigen::Vector2d(q.right_px - *qr)}) {
       for (int k = 0; k < 2; ++k) {
         sum += d[k];
         sum2 += d[k] * d[k];
@@ -232,8 +244,12 @@ class AuditedCorners final : public handeye::StereoCornerSource {
 
 }  // namespace
 
-const char* to_string(HeadMode mode) { return mode == HeadMode::static_cameras ? "static" : "fixating"; }
-const char* to_string(CornerMode mode) { return mode == CornerMode::rendered ? "rendered" : "analytic"; }
+const char* to_string(HeadMode mode) {
+  return mode == HeadMode::static_cameras ? "static" : "fixating";
+}
+const char* to_string(CornerMode mode) {
+  return mode == CornerMode::rendered ? "rendered" : "analytic";
+}
 
 std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, double depth_m) {
   sim::ActiveHeadConfig h;
@@ -268,11 +284,14 @@ std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, dou
   // Eigen's closed-form 3×3 inverse for the values (the published bounds), the LU only to refuse
   // a singular J.
   const bool invertible = Eigen::FullPivLU<Eigen::Matrix3d>(J).isInvertible();
-  const Eigen::Matrix3d Ji = invertible ? Eigen::Matrix3d(J.inverse()) : Eigen::Matrix3d::Constant(NAN);
+  const Eigen::Matrix3d Ji =
+      invertible ? Eigen::Matrix3d(J.inverse()) : Eigen::Matrix3d::Constant(NAN);
   if (!Ji.allFinite()) {
-    throw Error("the one-pixel bound is undefined: the image coordinates do not determine depth at baseline " +
-                    std::to_string(baseline_m) + " m, depth " + std::to_string(depth_m) + " m",
-                "baseline_m");
+    throw Error(
+        "the one-pixel bound is undefined: the image coordinates do not determine depth at "
+        "baseline " +
+            std::to_string(baseline_m) + " m, depth " + std::to_string(depth_m) + " m",
+        "baseline_m");
   }
   std::array<double, 3> out{};
   for (int i = 0; i < 3; ++i) out[i] = 1e3 * Ji.row(i).cwiseAbs().sum();
@@ -289,12 +308,14 @@ sim::ActiveHeadConfig perturbed(sim::ActiveHeadConfig h, const CalibrationPertur
   h.pan_difference_rad += p.vergence_deg * kDeg;
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
   moved.translation() = p.head_shift_m;
-  moved.linear() = Eigen::AngleAxisd(p.head_yaw_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  moved.linear() =
+      Eigen::AngleAxisd(p.head_yaw_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   h.T_world_head = h.T_world_head * moved;
   return h;
 }
 
-std::vector<std::pair<int, Eigen::Vector3d>> trial_points(const World& world, const sim::CartesianArm& arm) {
+std::vector<std::pair<int, Eigen::Vector3d>> trial_points(const World& world,
+                                                          const sim::CartesianArm& arm) {
   const sim::Plate ref = reference_at(world, arm.true_position());
   return {{kF, plate_corner(ref, 0)},
           {kRefTL, plate_corner(ref, 3)},
@@ -305,11 +326,14 @@ std::vector<std::pair<int, Eigen::Vector3d>> trial_points(const World& world, co
 // The corner source of a trial: analytic projections or the tracker on rendered patches, acquired
 // around the true projections ± 1.5 px (acquisition is a detection step, not modelled). nullptr
 // when F or T is not in view.
-std::unique_ptr<handeye::StereoCornerSource> make_source(const HandeyeExperimentConfig& cfg, sim::ActiveHead& head,
-                                                         const World& world, const sim::CartesianArm& arm,
-                                                         std::uint64_t noise_seed, std::mt19937_64& rng) {
+std::unique_ptr<handeye::StereoCornerSource> make_source(const HandeyeExperimentConfig& cfg,
+                                                         sim::ActiveHead& head, const World& world,
+                                                         const sim::CartesianArm& arm,
+                                                         std::uint64_t noise_seed,
+                                                         std::mt19937_64& rng) {
   auto points = [&world, &arm] { return trial_points(world, arm); };
-  if (cfg.corners == CornerMode::analytic) return std::make_unique<AnalyticCorners>(head, points, cfg.analytic_noise_px, noise_seed);
+  if (cfg.corners == CornerMode::analytic)
+    return std::make_unique<AnalyticCorners>(head, points, cfg.analytic_noise_px, noise_seed);
   std::uniform_real_distribution<double> U(-1.5, 1.5);
   std::vector<handeye::TrackedCorner> corners;
   bool has_f = false, has_t = false;
@@ -317,7 +341,8 @@ std::unique_ptr<handeye::StereoCornerSource> make_source(const HandeyeExperiment
     const auto ql = head.project(HeadCamera::left, p);
     const auto qr = head.project(HeadCamera::right, p);
     if (!ql || !qr) continue;
-    corners.push_back({id, id < 10, *ql + Eigen::Vector2d(U(rng), U(rng)), *qr + Eigen::Vector2d(U(rng), U(rng))});
+    corners.push_back({id, id < 10, *ql + Eigen::Vector2d(U(rng), U(rng)),
+                       *qr + Eigen::Vector2d(U(rng), U(rng))});
     has_f |= id == kF;
     has_t |= id == kT;
   }
@@ -339,11 +364,12 @@ Eigen::Vector3d report_error_mm(const World& world, const Eigen::Vector3d& p_wor
 // The corner is the intersection of the two projected edge lines (the refiner extrapolates the
 // straight edges past the rounded tip the same way), each taken through points 0 and 8 mm along the
 // edge (locally straight under the lens distortion).
-std::optional<Eigen::Vector2d> silhouette_corner(const sim::ActiveHead& head, HeadCamera cam, const sim::Plate& p,
-                                                 int corner) {
+std::optional<Eigen::Vector2d> silhouette_corner(const sim::ActiveHead& head, HeadCamera cam,
+                                                 const sim::Plate& p, int corner) {
   const double xe = (corner == 1 || corner == 2) ? p.width_m : 0.0;
   const double ye = (corner == 2 || corner == 3) ? p.height_m : 0.0;
-  const double sx = xe > 0 ? -1.0 : 1.0, sy = ye > 0 ? -1.0 : 1.0;  // along the edges, into the plate
+  const double sx = xe > 0 ? -1.0 : 1.0,
+               sy = ye > 0 ? -1.0 : 1.0;  // along the edges, into the plate
   const Eigen::Vector3d c = p.T_world_plate.inverse() * head.T_world_camera(cam).translation();
   const bool sees_x_face = xe > 0 ? c.x() > xe : c.x() < xe;  // the side face of the vertical edge
   const bool sees_y_face = ye > 0 ? c.y() > ye : c.y() < ye;  // ... of the horizontal edge
@@ -368,13 +394,15 @@ std::optional<Eigen::Vector2d> silhouette_corner(const sim::ActiveHead& head, He
 // final move used): the final move is d = M⁻¹ e_measured, so a feature error δe = e(silhouette
 // corners) − e(true front-face corners) at the last measurement lands as M⁻¹ δe. Report frame, mm,
 // not yet overshoot-signed; nullopt if it cannot be formed.
-std::optional<Eigen::Vector3d> side_face_error_mm(const HandeyeExperimentConfig& cfg, const World& world,
-                                                  const sim::ActiveHead& head, const Eigen::Vector3d& F_before,
+std::optional<Eigen::Vector3d> side_face_error_mm(const HandeyeExperimentConfig& cfg,
+                                                  const World& world, const sim::ActiveHead& head,
+                                                  const Eigen::Vector3d& F_before,
                                                   const Eigen::Matrix3d& M) {
   const sim::Plate ref = reference_at(world, F_before);
   handeye::StereoPixel f_sil, t_sil, f_true, t_true;
   for (HeadCamera cam : {HeadCamera::left, HeadCamera::right}) {
-    const auto fs = silhouette_corner(head, cam, ref, 0), ts = silhouette_corner(head, cam, world.target, 2);
+    const auto fs = silhouette_corner(head, cam, ref, 0),
+               ts = silhouette_corner(head, cam, world.target, 2);
     const auto ft = head.project(cam, plate_corner(ref, 0)), tt = head.project(cam, world.T_world);
     if (!fs || !ts || !ft || !tt) return std::nullopt;
     (cam == HeadCamera::left ? f_sil.left_px : f_sil.right_px) = *fs;
@@ -386,7 +414,8 @@ std::optional<Eigen::Vector3d> side_face_error_mm(const HandeyeExperimentConfig&
   const Eigen::Vector2d c(sn.centre_u_px(), sn.centre_v_px());
   const handeye::ImageCentres centres{c, c};
   handeye::RsdOptions rsd = cfg.servo.rsd;
-  if (rsd.ratio == handeye::RatioMode::common_fit) rsd.ratio = handeye::RatioMode::unity;  // no auxiliary points here
+  if (rsd.ratio == handeye::RatioMode::common_fit)
+    rsd.ratio = handeye::RatioMode::unity;  // no auxiliary points here
   const auto e_sil = handeye::pseudo_image_error(t_sil, f_sil, {}, centres, rsd);
   const auto e_true = handeye::pseudo_image_error(t_true, f_true, {}, centres, rsd);
   const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
@@ -400,9 +429,10 @@ std::optional<Eigen::Vector3d> side_face_error_mm(const HandeyeExperimentConfig&
 // focal F may start outside the static view), triangulate with the calibrated stereo model
 // (intrinsics, extrinsics and head-to-robot pose as they were at calibration), then either command
 // the reference point onto T (absolute) or move it by T − F (relative), open loop.
-void run_calibrated(const HandeyeExperimentConfig& cfg, const World& world, const sim::ActiveHeadConfig& hc_nominal,
-                    const sim::ActiveHeadConfig& hc_world, const sim::CartesianArmConfig& ac,
-                    std::uint64_t noise_seed, std::uint64_t acquisition_seed, TrialOutcome& out) {
+void run_calibrated(const HandeyeExperimentConfig& cfg, const World& world,
+                    const sim::ActiveHeadConfig& hc_nominal, const sim::ActiveHeadConfig& hc_world,
+                    const sim::CartesianArmConfig& ac, std::uint64_t noise_seed,
+                    std::uint64_t acquisition_seed, TrialOutcome& out) {
   sim::CartesianArm arm(ac, world.F_start);
   sim::ActiveHead head(hc_world, [&world, &arm] {
     sim::Scene s = world.base;
@@ -448,14 +478,15 @@ void run_calibrated(const HandeyeExperimentConfig& cfg, const World& world, cons
   out.calibrated_relative_error_mm = report_error_mm(world, arm_rel.true_position());
 }
 
-TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode, int trial,
-                       const CalibrationPerturbation* perturbation) {
+TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode,
+                       int trial, const CalibrationPerturbation* perturbation) {
   std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
   const World world = make_world(cfg, rng);
   sim::ActiveHeadConfig hc = make_head_config(cfg, world, rng);
   // The servo loop only zooms in (toward the final focal length): a final focal length below the
   // start one is the start itself, so the trial would run at start_focal_mm while it is reported
-  // (and its one-pixel bound computed) at focal_mm. Such a setting starts at its final focal length.
+  // (and its one-pixel bound computed) at focal_mm. Such a setting starts at its final focal
+  // length.
   hc.initial_focal_mm = std::min(cfg.start_focal_mm, focal_mm);
   hc.zoom.min_focal_mm = std::min(hc.zoom.min_focal_mm, std::min(focal_mm, cfg.start_focal_mm));
   hc.zoom.max_focal_mm = std::max(hc.zoom.max_focal_mm, focal_mm);
@@ -480,8 +511,10 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
   });
   // Joint commands as at calibration (a moved head keeps its joint angles).
   const sim::ActiveHead nominal(hc, [] { return sim::Scene{}; });
-  head.set_pan_tilt(HeadCamera::left, nominal.pan_tilt_toward(HeadCamera::left, world.fixation_world));
-  head.set_pan_tilt(HeadCamera::right, nominal.pan_tilt_toward(HeadCamera::right, world.fixation_world));
+  head.set_pan_tilt(HeadCamera::left,
+                    nominal.pan_tilt_toward(HeadCamera::left, world.fixation_world));
+  head.set_pan_tilt(HeadCamera::right,
+                    nominal.pan_tilt_toward(HeadCamera::right, world.fixation_world));
 
   handeye::ServoConfig sc = cfg.servo;
   sc.fixate = mode == HeadMode::fixating;
@@ -494,14 +527,17 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
 
   const double k_true_before = head.camera(HeadCamera::left).fx;
   std::mt19937_64 acquisition_rng(acquisition_seed);
-  std::unique_ptr<handeye::StereoCornerSource> source = make_source(cfg, head, world, arm, noise_seed, acquisition_rng);
+  std::unique_ptr<handeye::StereoCornerSource> source =
+      make_source(cfg, head, world, arm, noise_seed, acquisition_rng);
   if (!source) {
     out.status = handeye::ServoStatus::corner_lost;
     out.reason = "corner not in view at the start";
     return out;
   }
-  AuditedCorners audited(*source, head, [&world, &arm] { return plate_corner(reference_at(world, arm.true_position()), 0); },
-                         world.T_world);
+  AuditedCorners audited(
+      *source, head,
+      [&world, &arm] { return plate_corner(reference_at(world, arm.true_position()), 0); },
+      world.T_world);
   const handeye::ServoResult r = handeye::ServoLoop(sc).run(arm, head, audited);
   out.status = r.status;
   out.reason = r.reason;
@@ -516,7 +552,8 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
     out.tracking_samples = audited.n;
   }
   const Eigen::Vector3d err_rep = report_error_mm(world, arm.true_position());
-  const Eigen::Vector3d approach = to_report(world.T_world_head.linear().transpose() * (world.T_world - world.F_start));
+  const Eigen::Vector3d approach =
+      to_report(world.T_world_head.linear().transpose() * (world.T_world - world.F_start));
   out.error_raw_mm = err_rep;
   for (int i = 0; i < 3; ++i) out.error_mm[i] = err_rep[i] * (approach[i] >= 0 ? 1.0 : -1.0);
   if (r.status == handeye::ServoStatus::converged) {
@@ -559,17 +596,19 @@ std::pair<double, double> mean_std(const std::vector<double>& x) {
 }
 
 int thread_count(const HandeyeExperimentConfig& cfg) {
-  return cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return cfg.threads > 0 ? cfg.threads
+                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 }  // namespace
 
-TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode, int trial) {
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode,
+                               int trial) {
   return run_trial(cfg, focal_mm, mode, trial, nullptr);
 }
 
-TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode, int trial,
-                               const CalibrationPerturbation& perturbation) {
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode,
+                               int trial, const CalibrationPerturbation& perturbation) {
   return run_trial(cfg, focal_mm, mode, trial, &perturbation);
 }
 
@@ -581,7 +620,8 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
   const int total = cfg.trials * static_cast<int>(cfg.focal_mm.size() * cfg.modes.size());
   // Before any trial runs: a geometry without a bound fails now, not after the Monte-Carlo run.
   std::vector<std::array<double, 3>> bounds;
-  for (double f : cfg.focal_mm) bounds.push_back(one_pixel_bound_mm(f, cfg.baseline_m, cfg.depth_m));
+  for (double f : cfg.focal_mm)
+    bounds.push_back(one_pixel_bound_mm(f, cfg.baseline_m, cfg.depth_m));
   std::atomic<int> done{0};
   for (std::size_t fi = 0; fi < cfg.focal_mm.size(); ++fi) {
     const double f = cfg.focal_mm[fi];
@@ -712,13 +752,15 @@ ErrorSummary summarise(const std::vector<Eigen::Vector3d>& errors) {
 }
 
 nlohmann::json to_json(const ErrorSummary& s) {
-  return {{"count", s.count}, {"rms_mm", s.rms_mm}, {"max_mm", s.max_mm},
+  return {{"count", s.count},
+          {"rms_mm", s.rms_mm},
+          {"max_mm", s.max_mm},
           {"mean_mm", {s.mean_mm.x(), s.mean_mm.y(), s.mean_mm.z()}}};
 }
 }  // namespace
 
-RobustnessResult run_robustness_experiment(const HandeyeExperimentConfig& cfg,
-                                           const std::vector<CalibrationPerturbation>& perturbations) {
+RobustnessResult run_robustness_experiment(
+    const HandeyeExperimentConfig& cfg, const std::vector<CalibrationPerturbation>& perturbations) {
   SG_EXPECTS(!cfg.focal_mm.empty());
   RobustnessResult result;
   result.config = cfg;
@@ -730,7 +772,8 @@ RobustnessResult run_robustness_experiment(const HandeyeExperimentConfig& cfg,
   for (const CalibrationPerturbation& p : perturbations) {
     std::vector<TrialOutcome> outcomes(static_cast<std::size_t>(cfg.trials));
     parallel_for(cfg.trials, thread_count(cfg), [&](int i) {
-      outcomes[static_cast<std::size_t>(i)] = run_handeye_trial(cfg, result.focal_mm, HeadMode::static_cameras, i, p);
+      outcomes[static_cast<std::size_t>(i)] =
+          run_handeye_trial(cfg, result.focal_mm, HeadMode::static_cameras, i, p);
       if (cfg.progress) cfg.progress(++done, total);
     });
     RobustnessRow row;
@@ -781,23 +824,29 @@ nlohmann::json to_json(const RobustnessResult& r) {
 std::string to_markdown(const RobustnessResult& r, const std::string& command) {
   std::ostringstream md;
   md << std::fixed << std::setprecision(3);
-  md << "### Robustness to calibration error: uncalibrated servoing vs calibrated triangulation\n\n";
+  md << "### Robustness to calibration error: uncalibrated servoing vs calibrated "
+        "triangulation\n\n";
   md << "Reproduce: `" << command << "`\n\n";
   md << "Static cameras at " << focal_text(r.focal_mm) << " mm, corners "
      << to_string(r.config.corners) << ", " << r.config.trials
-     << " trials, the same worlds in every row. The head is calibrated exactly, then the world changes "
-     << "as the row says. *Uncalibrated*: this module's servo loop on the changed head. *Calibrated "
-     << "absolute*: measure at the start focal length (both corners in view), triangulate T with the old calibration, map it into the robot frame with the old "
+     << " trials, the same worlds in every row. The head is calibrated exactly, then the world "
+        "changes "
+     << "as the row says. *Uncalibrated*: this module's servo loop on the changed head. "
+        "*Calibrated "
+     << "absolute*: measure at the start focal length (both corners in view), triangulate T with "
+        "the old calibration, map it into the robot frame with the old "
      << "head-to-robot pose, command the reference point there (look-then-move). *Calibrated "
-     << "relative*: triangulate F and T, move by T − F. Final 3-D |error| in mm (rms / max over trials; "
+     << "relative*: triangulate F and T, move by T − F. Final 3-D |error| in mm (rms / max over "
+        "trials; "
      << "n = trials with a result).\n\n";
-  md << "| after calibration | uncalibrated rms | max | n | calibrated absolute rms | max | calibrated relative rms | max |\n";
+  md << "| after calibration | uncalibrated rms | max | n | calibrated absolute rms | max | "
+        "calibrated relative rms | max |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const RobustnessRow& row : r.rows) {
-    md << "| " << row.perturbation.name << " | " << row.uncalibrated.rms_mm << " | " << row.uncalibrated.max_mm << " | "
-       << row.uncalibrated.count << "/" << row.trials << " | " << row.calibrated_absolute.rms_mm << " | "
-       << row.calibrated_absolute.max_mm << " | " << row.calibrated_relative.rms_mm << " | "
-       << row.calibrated_relative.max_mm << " |\n";
+    md << "| " << row.perturbation.name << " | " << row.uncalibrated.rms_mm << " | "
+       << row.uncalibrated.max_mm << " | " << row.uncalibrated.count << "/" << row.trials << " | "
+       << row.calibrated_absolute.rms_mm << " | " << row.calibrated_absolute.max_mm << " | "
+       << row.calibrated_relative.rms_mm << " | " << row.calibrated_relative.max_mm << " |\n";
   }
   md << "\n" << std::setprecision(1) << r.seconds << " s wall.\n";
   return md.str();
@@ -810,33 +859,39 @@ nlohmann::json to_json(const HandeyeExperimentResult& r) {
     nlohmann::json axes;
     // Error statistics exist only over converged trials: with none they are null, not zeros that
     // read as a perfect result.
-    const auto stat = [&s](double v) { return s.converged > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    const auto stat = [&s](double v) {
+      return s.converged > 0 ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
     for (int i = 0; i < 3; ++i) {
-      axes[names[i]] = {{"max_pos_mm", stat(s.axes[i].max_pos_mm)}, {"max_neg_mm", stat(s.axes[i].max_neg_mm)},
-                        {"mean_mm", stat(s.axes[i].mean_mm)},       {"std_mm", stat(s.axes[i].std_mm)},
+      axes[names[i]] = {{"max_pos_mm", stat(s.axes[i].max_pos_mm)},
+                        {"max_neg_mm", stat(s.axes[i].max_neg_mm)},
+                        {"mean_mm", stat(s.axes[i].mean_mm)},
+                        {"std_mm", stat(s.axes[i].std_mm)},
                         {"expected_max_mm", s.axes[i].expected_max_mm}};
     }
-    settings.push_back({{"focal_mm", s.focal_mm},
-                        {"mode", to_string(s.mode)},
-                        {"trials", s.trials},
-                        {"converged", s.converged},
-                        {"status_counts", s.status_counts},
-                        {"failure_reasons", s.failure_reasons},
-                        {"axes", axes},
-                        {"mean_iterations", stat(s.mean_iterations)},
-                        {"mean_moves", stat(s.mean_moves)},
-                        {"mean_measurements", stat(s.mean_measurements)},
-                        {"zoom_k_lens_model_rel_error_rms", s.k_lens_error_rms},
-                        {"zoom_k_image_size_rel_error_rms", s.k_image_error_rms},
-                        {"tracking_rms_px", s.tracking_rms_px},
-                        {"raw_mean_mm", {s.raw_mean_mm.x(), s.raw_mean_mm.y(), s.raw_mean_mm.z()}},
-                        {"raw_std_mm", {s.raw_std_mm.x(), s.raw_std_mm.y(), s.raw_std_mm.z()}},
-                        {"visual_std_mm", {s.visual_std_mm.x(), s.visual_std_mm.y(), s.visual_std_mm.z()}},
-                        {"side_face_std_mm", {s.side_face_std_mm.x(), s.side_face_std_mm.y(), s.side_face_std_mm.z()}},
-                        {"without_side_face_std_mm",
-                         {s.without_side_face_std_mm.x(), s.without_side_face_std_mm.y(),
-                          s.without_side_face_std_mm.z()}},
-                        {"seconds", s.seconds}});
+    settings.push_back(
+        {{"focal_mm", s.focal_mm},
+         {"mode", to_string(s.mode)},
+         {"trials", s.trials},
+         {"converged", s.converged},
+         {"status_counts", s.status_counts},
+         {"failure_reasons", s.failure_reasons},
+         {"axes", axes},
+         {"mean_iterations", stat(s.mean_iterations)},
+         {"mean_moves", stat(s.mean_moves)},
+         {"mean_measurements", stat(s.mean_measurements)},
+         {"zoom_k_lens_model_rel_error_rms", s.k_lens_error_rms},
+         {"zoom_k_image_size_rel_error_rms", s.k_image_error_rms},
+         {"tracking_rms_px", s.tracking_rms_px},
+         {"raw_mean_mm", {s.raw_mean_mm.x(), s.raw_mean_mm.y(), s.raw_mean_mm.z()}},
+         {"raw_std_mm", {s.raw_std_mm.x(), s.raw_std_mm.y(), s.raw_std_mm.z()}},
+         {"visual_std_mm", {s.visual_std_mm.x(), s.visual_std_mm.y(), s.visual_std_mm.z()}},
+         {"side_face_std_mm",
+          {s.side_face_std_mm.x(), s.side_face_std_mm.y(), s.side_face_std_mm.z()}},
+         {"without_side_face_std_mm",
+          {s.without_side_face_std_mm.x(), s.without_side_face_std_mm.y(),
+           s.without_side_face_std_mm.z()}},
+         {"seconds", s.seconds}});
   }
   const auto& c = r.config;
   return {{"settings", settings},
@@ -863,19 +918,22 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
   md << std::fixed << std::setprecision(3);
   md << "### Hand-eye alignment with an uncalibrated active stereo head (paper B Figs. 2–5)\n\n";
   md << "Reproduce: `" << command << "`\n\n";
-  md << "Corners: " << to_string(r.config.corners) << "; rsd ratio: " << handeye::to_string(r.config.servo.rsd.ratio)
+  md << "Corners: " << to_string(r.config.corners)
+     << "; rsd ratio: " << handeye::to_string(r.config.servo.rsd.ratio)
      << "; map update: " << handeye::to_string(r.config.servo.update)
-     << "; zoom factor: " << handeye::to_string(r.config.servo.zoom_source) << "; baseline " << r.config.baseline_m
-     << " m; targets up to " << r.config.depth_m << " m deep; sensor 2/3\" 768×576. Errors in mm, head frame "
-     << "(X right, Y up, Z depth), positive = overshoot. `1px` = error a one-pixel image error causes.\n\n";
+     << "; zoom factor: " << handeye::to_string(r.config.servo.zoom_source) << "; baseline "
+     << r.config.baseline_m << " m; targets up to " << r.config.depth_m
+     << " m deep; sensor 2/3\" 768×576. Errors in mm, head frame "
+     << "(X right, Y up, Z depth), positive = overshoot. `1px` = error a one-pixel image error "
+        "causes.\n\n";
   md << "| focal | mode | conv. | axis | max + | max − | mean | std | 1px bound |\n";
   md << "|---|---|---|---|---|---|---|---|---|\n";
   const char* names[3] = {"X", "Y", "Z"};
   for (const SettingResult& s : r.settings) {
     for (int i = 0; i < 3; ++i) {
       const AxisStats& a = s.axes[i];
-      md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << " | " << s.converged << "/"
-         << s.trials << std::setprecision(3) << " | " << names[i] << " | ";
+      md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << " | " << s.converged
+         << "/" << s.trials << std::setprecision(3) << " | " << names[i] << " | ";
       if (s.converged > 0) {
         md << a.max_pos_mm << " | " << a.max_neg_mm << " | " << a.mean_mm << " | " << a.std_mm;
       } else {
@@ -884,35 +942,42 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
       md << " | " << a.expected_max_mm << " |\n";
     }
   }
-  md << "\n| focal | mode | moves | measurements | k lens-model err (rms) | k image-size err (rms) | tracking rms px | s |\n";
+  md << "\n| focal | mode | moves | measurements | k lens-model err (rms) | k image-size err (rms) "
+        "| tracking rms px | s |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const SettingResult& s : r.settings) {
-    md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << std::setprecision(1) << " | ";
+    md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << std::setprecision(1)
+       << " | ";
     if (s.converged > 0) {
       md << s.mean_moves << " | " << s.mean_measurements;
     } else {
       md << "— | —";
     }
-    md << std::setprecision(4) << " | " << s.k_lens_error_rms << " | "
-       << s.k_image_error_rms << " | " << std::setprecision(3) << s.tracking_rms_px << " | " << std::setprecision(1)
+    md << std::setprecision(4) << " | " << s.k_lens_error_rms << " | " << s.k_image_error_rms
+       << " | " << std::setprecision(3) << s.tracking_rms_px << " | " << std::setprecision(1)
        << s.seconds << " |\n";
   }
   if (r.config.corners == CornerMode::rendered) {
     // What the error is made of (docs/results/handeye.md, "What limits the depth error").
-    md << "\nWhat limits the error: std (mm) of the error, of the error vision commanded (without the final "
-       << "move's execution error, arm repeatability " << std::setprecision(0) << r.config.arm_repeatability_m * 1e6
-       << " µm), of the part the plates' " << std::setprecision(2) << r.config.plate_thickness_m * 1e3
-       << " mm side faces cause (the two cameras see opposite side faces, so a silhouette corner is "
-       << "not the same 3-D point in both images; fixed in mm, independent of focal length), and of the rest "
+    md << "\nWhat limits the error: std (mm) of the error, of the error vision commanded (without "
+          "the final "
+       << "move's execution error, arm repeatability " << std::setprecision(0)
+       << r.config.arm_repeatability_m * 1e6 << " µm), of the part the plates' "
+       << std::setprecision(2) << r.config.plate_thickness_m * 1e3
+       << " mm side faces cause (the two cameras see opposite side faces, so a silhouette corner "
+          "is "
+       << "not the same 3-D point in both images; fixed in mm, independent of focal length), and "
+          "of the rest "
        << "(error − side-face part: image noise, sampling, map):\n\n";
-    md << "| focal | mode | axis | error | vision only | side faces | rest |\n|---|---|---|---|---|---|---|\n";
+    md << "| focal | mode | axis | error | vision only | side faces | rest "
+          "|\n|---|---|---|---|---|---|---|\n";
     for (const SettingResult& s : r.settings) {
       for (int i = 0; i < 3; ++i) {
         md << "| " << focal_text(s.focal_mm) << " mm | " << to_string(s.mode) << " | " << names[i]
            << std::setprecision(3) << " | ";
         if (s.converged > 0) {
-          md << s.axes[i].std_mm << " | " << s.visual_std_mm[i] << " | " << s.side_face_std_mm[i] << " | "
-             << s.without_side_face_std_mm[i] << " |\n";
+          md << s.axes[i].std_mm << " | " << s.visual_std_mm[i] << " | " << s.side_face_std_mm[i]
+             << " | " << s.without_side_face_std_mm[i] << " |\n";
         } else {
           md << "— | — | — | — |\n";
         }
@@ -929,14 +994,15 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
     for (int i = 0; i < 3; ++i) {
       const AxisStats& a = s.axes[i];
       if (s.converged == 0) {
-        md << std::setw(2) << focal_text(s.focal_mm) << "mm " << std::setw(8) << to_string(s.mode) << " "
-           << names[i] << "  no converged trial\n";
+        md << std::setw(2) << focal_text(s.focal_mm) << "mm " << std::setw(8) << to_string(s.mode)
+           << " " << names[i] << "  no converged trial\n";
         continue;
       }
       const double scale = a.expected_max_mm > 0 ? kHalf / a.expected_max_mm : 0;
       const int neg = std::min(kHalf + kOver, static_cast<int>(std::lround(-a.max_neg_mm * scale)));
       const int pos = std::min(kHalf + kOver, static_cast<int>(std::lround(a.max_pos_mm * scale)));
-      const int mean = std::clamp(static_cast<int>(std::lround(a.mean_mm * scale)), -kHalf - kOver, kHalf + kOver);
+      const int mean = std::clamp(static_cast<int>(std::lround(a.mean_mm * scale)), -kHalf - kOver,
+                                  kHalf + kOver);
       std::string line;
       for (int k = -kHalf - kOver; k <= kHalf + kOver; ++k) {
         const bool bar = (k < 0 && -k <= neg) || (k > 0 && k <= pos);
@@ -946,9 +1012,9 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
         if (k == 0) c = "|";
         line.append(c);
       }
-      md << std::setw(2) << focal_text(s.focal_mm) << "mm " << std::setw(8) << to_string(s.mode) << " "
-         << names[i] << " " << std::setprecision(2) << std::setw(6) << a.max_neg_mm << " " << line << " "
-         << a.max_pos_mm << "  (bound " << a.expected_max_mm << ")\n";
+      md << std::setw(2) << focal_text(s.focal_mm) << "mm " << std::setw(8) << to_string(s.mode)
+         << " " << names[i] << " " << std::setprecision(2) << std::setw(6) << a.max_neg_mm << " "
+         << line << " " << a.max_pos_mm << "  (bound " << a.expected_max_mm << ")\n";
     }
   }
   md << "```\n";

@@ -396,7 +396,8 @@ std::optional<double> min_separation(const std::vector<SeparationPoint>& pts,
 
 // The peak-detector study and timing totals over all trials, as JSON and markdown both report them.
 struct PeakStudyTotals {
-  int edges = 0, missed_enhanced = 0, doubled_enhanced = 0, missed_nms = 0, doubled_nms = 0, found_nms = 0;
+  int edges = 0, missed_enhanced = 0, doubled_enhanced = 0, missed_nms = 0, doubled_nms = 0,
+      found_nms = 0;
   double mean_pipeline_ms = 0, mean_sgbm_ms = 0;  // per trial with the baseline in view
 };
 
@@ -512,8 +513,8 @@ nlohmann::json to_json(const StairAccuracyResult& r) {
     j["rows"].push_back(jr);
   }
   const PeakStudyTotals totals = peak_study_totals(r);
-  const int edges = totals.edges, me = totals.missed_enhanced, de = totals.doubled_enhanced, mn = totals.missed_nms,
-            dn = totals.doubled_nms, fn = totals.found_nms;
+  const int edges = totals.edges, me = totals.missed_enhanced, de = totals.doubled_enhanced,
+            mn = totals.missed_nms, dn = totals.doubled_nms, fn = totals.found_nms;
   j["peak_detectors"] = {{"stair_edges_in_view", edges},
                          {"enhanced", {{"missed", me}, {"doubled", de}}},
                          {"nms", {{"missed", mn}, {"doubled", dn}, {"stairs_found", fn}}}};
@@ -533,7 +534,8 @@ nlohmann::json to_json(const StairAccuracyResult& r) {
                             {"nms", opt(r.min_separation_nms_px)},
                             {"enhanced_full_theta", opt(r.min_separation_enhanced_full_theta_px)},
                             {"nms_full_theta", opt(r.min_separation_nms_full_theta_px)}};
-  j["mean_wall_ms"] = {{"pipeline", totals.mean_pipeline_ms}, {"sgbm_plane_fit", totals.mean_sgbm_ms}};
+  j["mean_wall_ms"] = {{"pipeline", totals.mean_pipeline_ms},
+                       {"sgbm_plane_fit", totals.mean_sgbm_ms}};
   return j;
 }
 
@@ -574,8 +576,8 @@ std::string to_markdown(const StairAccuracyResult& r, const std::string& command
       md << buf;
     }
   const PeakStudyTotals totals = peak_study_totals(r);
-  const int edges = totals.edges, me = totals.missed_enhanced, de = totals.doubled_enhanced, mn = totals.missed_nms,
-            dn = totals.doubled_nms, fn = totals.found_nms;
+  const int edges = totals.edges, me = totals.missed_enhanced, de = totals.doubled_enhanced,
+            mn = totals.missed_nms, dn = totals.doubled_nms, fn = totals.found_nms;
   std::snprintf(buf, sizeof buf,
                 "\nMean wall time per pair in this (parallel, shared-machine) run: pipeline %.1f "
                 "ms, SGBM + plane fit %.1f "

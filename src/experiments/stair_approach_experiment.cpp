@@ -1,5 +1,4 @@
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
-#include "experiments/percentile.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -7,12 +6,12 @@
 #include <cmath>
 #include <iomanip>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include <opencv2/imgproc.hpp>
-
+#include "experiments/percentile.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
@@ -56,8 +55,9 @@ sim::Scene stair_world() {
 // Not found when an end point is outside either image (8 px margin) or behind a camera.
 class SyntheticStairSensor {
  public:
-  SyntheticStairSensor(const sim::SimWalker& walker, const sim::Staircase& stair, const StereoRig& rig,
-                       StairMeasurementSource source, double sigma_px, std::uint64_t seed)
+  SyntheticStairSensor(const sim::SimWalker& walker, const sim::Staircase& stair,
+                       const StereoRig& rig, StairMeasurementSource source, double sigma_px,
+                       std::uint64_t seed)
       : walker_(walker), rig_(rig), source_(source), sigma_px_(sigma_px), rng_(seed) {
     const sim::StairKeyPoints k = sim::stair_key_points(stair);
     ends_world_[0] = k.baseline_left_world;
@@ -75,7 +75,8 @@ class SyntheticStairSensor {
     for (int i = 0; i < 2; ++i) {
       const auto ql = rig_.left.project_if_in_front(T_left_world * ends_world_[i]);
       const auto qr = rig_.right.project_if_in_front(T_right_world * ends_world_[i]);
-      if (!ql || !qr || !rig_.left.contains(*ql, 8) || !rig_.right.contains(*qr, 8)) return std::nullopt;
+      if (!ql || !qr || !rig_.left.contains(*ql, 8) || !rig_.right.contains(*qr, 8))
+        return std::nullopt;
       const Eigen::Vector2d ql_noisy = *ql + Eigen::Vector2d(n(rng_), n(rng_));
       const Eigen::Vector2d qr_noisy = *qr + Eigen::Vector2d(n(rng_), n(rng_));
       if (source_ != StairMeasurementSource::triangulation) {
@@ -106,9 +107,9 @@ class SyntheticStairSensor {
 };
 
 struct RecordedFrame {
-  cv::Mat overlay;          // left image with the detector's evidence drawn
+  cv::Mat overlay;  // left image with the detector's evidence drawn
   bool found = false;
-  double distance_m = 0;    // true floor distance, camera foot point → baseline
+  double distance_m = 0;  // true floor distance, camera foot point → baseline
 };
 
 // --- RenderedStairSensor: the real pipeline -----------------------------------------------------
@@ -121,13 +122,15 @@ struct RecordedFrame {
 class RenderedStairSensor {
  public:
   RenderedStairSensor(const sim::SimWalker& walker, const sim::Scene& scene, const StereoRig& rig,
-                      StairMeasurementSource source, const sim::RenderOptions& render, std::uint64_t seed)
+                      StairMeasurementSource source, const sim::RenderOptions& render,
+                      std::uint64_t seed)
       : walker_(walker), scene_(scene), rig_(rig), source_(source), render_(render), rng_(seed) {
     const sim::Staircase& st = scene.stairs.front();
     const double depth = (st.steps - 1) * st.tread_m + st.top_depth_m;
     for (double x : {0.0, depth}) {
       for (double y : {-0.5 * st.width_m, 0.5 * st.width_m}) {
-        for (double z : {0.0, st.steps * st.rise_m}) corners_world_.push_back(st.T_world_stair * Eigen::Vector3d(x, y, z));
+        for (double z : {0.0, st.steps * st.rise_m})
+          corners_world_.push_back(st.T_world_stair * Eigen::Vector3d(x, y, z));
       }
     }
   }
@@ -157,24 +160,28 @@ class RenderedStairSensor {
       RecordedFrame f;
       f.overlay = stairs::draw_stair_overlay(images.left, obs);
       f.found = obs.found && !obs.partial;
-      const Eigen::Vector3d cam_stair = scene_.stairs.front().T_world_stair.inverse() * T_world_left.translation();
+      const Eigen::Vector3d cam_stair =
+          scene_.stairs.front().T_world_stair.inverse() * T_world_left.translation();
       f.distance_m = -cam_stair.x();
       frames_->push_back(std::move(f));
     }
     if (!obs.found || obs.partial) return std::nullopt;
     const std::optional<stairs::StairEstimate>& e =
         source_ == StairMeasurementSource::floor_constraint ? obs.floor_constraint
-        : source_ == StairMeasurementSource::triangulation  ? obs.triangulation
-                                                           : std::optional<stairs::StairEstimate>(obs.combined);
+        : source_ == StairMeasurementSource::triangulation
+            ? obs.triangulation
+            : std::optional<stairs::StairEstimate>(obs.combined);
     if (!e) return std::nullopt;
-    const stairs::StairUncertainty& sigma = source_ == StairMeasurementSource::floor_constraint ? obs.floor_constraint_sigma
-                                            : source_ == StairMeasurementSource::triangulation ? obs.triangulation_sigma
-                                                                                                 : obs.uncertainty;
+    const stairs::StairUncertainty& sigma =
+        source_ == StairMeasurementSource::floor_constraint ? obs.floor_constraint_sigma
+        : source_ == StairMeasurementSource::triangulation  ? obs.triangulation_sigma
+                                                            : obs.uncertainty;
     navigation::StairMeasurement m;
     m.endpoint_a_left = e->endpoints_left_m[0];
     m.endpoint_b_left = e->endpoints_left_m[1];
     m.step_height_m = e->step_height_m ? e->step_height_m : obs.combined.step_height_m;
-    if (sigma.distance_m > 0 && std::isfinite(sigma.distance_m)) m.sigma_position_m = sigma.distance_m;
+    if (sigma.distance_m > 0 && std::isfinite(sigma.distance_m))
+      m.sigma_position_m = sigma.distance_m;
     return m;
   }
 
@@ -188,8 +195,10 @@ class RenderedStairSensor {
     for (const auto& c : corners_world_) {
       for (int cam = 0; cam < 2; ++cam) {
         const Eigen::Vector3d p = cam == 0 ? T_left_world * c : T_right_world * c;
-        if (p.z() <= 0.05) return std::nullopt;  // part of the stair behind the camera: render it all
-        const Eigen::Vector2d q = (cam == 0 ? rig_.left : rig_.right).without_distortion().project(p);
+        if (p.z() <= 0.05)
+          return std::nullopt;  // part of the stair behind the camera: render it all
+        const Eigen::Vector2d q =
+            (cam == 0 ? rig_.left : rig_.right).without_distortion().project(p);
         u0 = std::min(u0, q.x());
         v0 = std::min(v0, q.y());
         u1 = std::max(u1, q.x());
@@ -198,8 +207,10 @@ class RenderedStairSensor {
     }
     const double margin = 0.15 * std::max(u1 - u0, v1 - v0) + 40;
     const cv::Rect image(0, 0, rig_.left.width, rig_.left.height);
-    const cv::Rect r(static_cast<int>(std::floor(u0 - margin)), static_cast<int>(std::floor(v0 - margin)),
-                     static_cast<int>(std::ceil(u1 - u0 + 2 * margin)), static_cast<int>(std::ceil(v1 - v0 + 2 * margin)));
+    const cv::Rect r(static_cast<int>(std::floor(u0 - margin)),
+                     static_cast<int>(std::floor(v0 - margin)),
+                     static_cast<int>(std::ceil(u1 - u0 + 2 * margin)),
+                     static_cast<int>(std::ceil(v1 - v0 + 2 * margin)));
     return r & image;
   }
 
@@ -218,12 +229,17 @@ using detail::percentile;
 
 }  // namespace
 
-const char* to_string(StairPerception p) { return p == StairPerception::synthetic ? "synthetic" : "rendered"; }
+const char* to_string(StairPerception p) {
+  return p == StairPerception::synthetic ? "synthetic" : "rendered";
+}
 const char* to_string(StairMeasurementSource s) {
   switch (s) {
-    case StairMeasurementSource::floor_constraint: return "floor_constraint";
-    case StairMeasurementSource::triangulation: return "triangulation";
-    case StairMeasurementSource::combined: return "combined";
+    case StairMeasurementSource::floor_constraint:
+      return "floor_constraint";
+    case StairMeasurementSource::triangulation:
+      return "triangulation";
+    case StairMeasurementSource::combined:
+      return "combined";
   }
   return "?";
 }
@@ -233,7 +249,8 @@ std::optional<StairPerception> stair_perception_from_string(const std::string& n
   return std::nullopt;
 }
 std::optional<StairMeasurementSource> stair_source_from_string(const std::string& name) {
-  if (name == "floor_constraint" || name == "floor") return StairMeasurementSource::floor_constraint;
+  if (name == "floor_constraint" || name == "floor")
+    return StairMeasurementSource::floor_constraint;
   if (name == "triangulation") return StairMeasurementSource::triangulation;
   if (name == "combined") return StairMeasurementSource::combined;
   return std::nullopt;
@@ -242,8 +259,8 @@ std::optional<StairMeasurementSource> stair_source_from_string(const std::string
 bool rendered_stair_perception_available() { return true; }
 
 namespace {
-StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial, MeasurementStrategy strategy,
-                            std::vector<RecordedFrame>* frames);
+StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
+                            MeasurementStrategy strategy, std::vector<RecordedFrame>* frames);
 }  // namespace
 
 StairTrialOutcome run_stair_approach_trial(const StairApproachExperimentConfig& cfg, int trial,
@@ -252,13 +269,14 @@ StairTrialOutcome run_stair_approach_trial(const StairApproachExperimentConfig& 
 }
 
 namespace {
-StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial, MeasurementStrategy strategy,
-                            std::vector<RecordedFrame>* frames) {
+StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
+                            MeasurementStrategy strategy, std::vector<RecordedFrame>* frames) {
   // Everything random about the trial comes from (seed, trial), independent of the strategy.
   std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double distance_m =
-      cfg.min_start_distance_m + 0.5 * (u(rng) + 1) * (cfg.max_start_distance_m - cfg.min_start_distance_m);
+      cfg.min_start_distance_m +
+      0.5 * (u(rng) + 1) * (cfg.max_start_distance_m - cfg.min_start_distance_m);
   const double bearing = u(rng) * cfg.max_start_bearing_deg * kDeg;
   const double yaw_offset = u(rng) * cfg.max_start_yaw_deg * kDeg;
   const double scale = 1.0 + u(rng) * cfg.forward_scale_spread;
@@ -274,13 +292,15 @@ StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
   const Eigen::Vector3d mid = stair.T_world_stair.translation();
   const double stair_yaw = yaw_of(stair.T_world_stair);
   const Eigen::Vector3d p_start =
-      mid - distance_m * Eigen::Vector3d(std::cos(stair_yaw + bearing), std::sin(stair_yaw + bearing), 0);
+      mid -
+      distance_m * Eigen::Vector3d(std::cos(stair_yaw + bearing), std::sin(stair_yaw + bearing), 0);
   sim::SimWalkerConfig wc = cfg.walker;
   wc.camera_left_m = 0.5 * rig.baseline_m();
   wc.T_world_body_start = Eigen::Isometry3d::Identity();
   wc.T_world_body_start.translation() = Eigen::Vector3d(p_start.x(), p_start.y(), 0);
   const double start_yaw = stair_yaw + bearing + yaw_offset;
-  wc.T_world_body_start.linear() = Eigen::AngleAxisd(start_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  wc.T_world_body_start.linear() =
+      Eigen::AngleAxisd(start_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   wc.error.forward_scale = scale;
   wc.error.turn_bias_rad = turn_bias;
   wc.seed = walker_seed;
@@ -316,8 +336,9 @@ StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
   // Truth where the robot stopped (before the step-up if it stepped up).
   const Eigen::Isometry3d T_world_body =
       walker.stepped_up() ? walker.T_world_body_before_step_up() : walker.T_world_body_true();
-  const Eigen::Vector3d toe_stair = stair.T_world_stair.inverse() *
-                                    (T_world_body * Eigen::Vector3d(walker.geometry().toe_forward_m, 0, 0));
+  const Eigen::Vector3d toe_stair =
+      stair.T_world_stair.inverse() *
+      (T_world_body * Eigen::Vector3d(walker.geometry().toe_forward_m, 0, 0));
   o.clearance_error_m = -toe_stair.x() - cc.target_clearance_m;
   o.yaw_error_deg = navigation::wrap_angle_rad(yaw_of(T_world_body) - stair_yaw) / kDeg;
   o.lateral_offset_m = toe_stair.y();
@@ -336,7 +357,8 @@ StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
       walked_m += executed[i].forward_m;
     }
     const Eigen::Vector3d n_world = stair.T_world_stair.linear().col(0);
-    const double true_line_m = (stair.T_world_stair.translation() - T_world_look.translation()).dot(n_world);
+    const double true_line_m =
+        (stair.T_world_stair.translation() - T_world_look.translation()).dot(n_world);
     o.last_look_error_m = r.last_look_body->mid_m.dot(r.last_look_body->normal()) - true_line_m;
     o.blind_walk_error_m = walked_m - r.blind_distance_m;
   }
@@ -349,7 +371,8 @@ StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
     o.detect_seconds = rendered->detect_seconds();
   }
   o.success = r.status == navigation::ApproachStatus::stepped_up &&
-              std::abs(o.clearance_error_m) <= cfg.success_clearance_m && std::abs(o.yaw_error_deg) <= cfg.success_yaw_deg;
+              std::abs(o.clearance_error_m) <= cfg.success_clearance_m &&
+              std::abs(o.yaw_error_deg) <= cfg.success_yaw_deg;
   // Paths: truth from the executed steps; odometry anchored at the true start.
   Eigen::Isometry3d T_true = wc.T_world_body_start, T_odom = wc.T_world_body_start;
   o.true_path_world.push_back(T_true.translation().head<2>());
@@ -368,8 +391,8 @@ StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
 
 }  // namespace
 
-cv::Mat overlay_strip(const StairApproachExperimentConfig& config, int trial, MeasurementStrategy strategy, int frames,
-                      int frame_width_px) {
+cv::Mat overlay_strip(const StairApproachExperimentConfig& config, int trial,
+                      MeasurementStrategy strategy, int frames, int frame_width_px) {
   SG_EXPECTS(frames >= 1 && frame_width_px >= 80);
   if (config.perception != StairPerception::rendered) return {};
   std::vector<RecordedFrame> recorded;
@@ -383,15 +406,19 @@ cv::Mat overlay_strip(const StairApproachExperimentConfig& config, int trial, Me
   std::vector<cv::Mat> tiles;
   const int n = std::min<int>(frames, static_cast<int>(found.size()));
   for (int i = 0; i < n; ++i) {
-    const std::size_t k = n == 1 ? found.size() - 1 : (found.size() - 1) * static_cast<std::size_t>(i) / (n - 1);
+    const std::size_t k =
+        n == 1 ? found.size() - 1 : (found.size() - 1) * static_cast<std::size_t>(i) / (n - 1);
     cv::Mat tile;
     const cv::Mat& src = found[k]->overlay;
-    cv::resize(src, tile, {frame_width_px, frame_width_px * src.rows / src.cols}, 0, 0, cv::INTER_AREA);
+    cv::resize(src, tile, {frame_width_px, frame_width_px * src.rows / src.cols}, 0, 0,
+               cv::INTER_AREA);
     std::ostringstream label;
     label << std::fixed << std::setprecision(2) << found[k]->distance_m << " m";
     const cv::Point at(6, tile.rows - 8);  // bottom left: the overlay writes its numbers at the top
-    cv::putText(tile, label.str(), at, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
-    cv::putText(tile, label.str(), at, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(tile, label.str(), at, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 3,
+                cv::LINE_AA);
+    cv::putText(tile, label.str(), at, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
     tiles.push_back(tile);
   }
   cv::Mat strip;
@@ -431,12 +458,15 @@ StairStrategySummary summarize(const std::vector<StairTrialOutcome>& outcomes) {
   return s;
 }
 
-StairApproachExperimentResult run_stair_approach_experiment(const StairApproachExperimentConfig& cfg) {
+StairApproachExperimentResult run_stair_approach_experiment(
+    const StairApproachExperimentConfig& cfg) {
   SG_EXPECTS(cfg.trials >= 0 && !cfg.strategies.empty());
   if (cfg.perception == StairPerception::rendered && !rendered_stair_perception_available()) {
-    throw Error("rendered stair perception needs the `stairs` pipeline (issue 4), which is not built in; use "
-                "--perception synthetic",
-                "--perception");
+    throw Error(
+        "rendered stair perception needs the `stairs` pipeline (issue 4), which is not built in; "
+        "use "
+        "--perception synthetic",
+        "--perception");
   }
   const auto t0 = std::chrono::steady_clock::now();
   StairApproachExperimentResult result;
@@ -445,14 +475,18 @@ StairApproachExperimentResult run_stair_approach_experiment(const StairApproachE
   const std::size_t per_trial = cfg.strategies.size();
   const std::size_t jobs = static_cast<std::size_t>(cfg.trials) * per_trial;
   result.trials.resize(jobs);
-  const int threads = cfg.threads > 0 ? cfg.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = cfg.threads > 0
+                          ? cfg.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
   std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs))); ++t) {
+  for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs)));
+       ++t) {
     pool.emplace_back([&] {
       for (std::size_t j = next++; j < jobs; j = next++) {
-        result.trials[j] = run_stair_approach_trial(cfg, static_cast<int>(j / per_trial), cfg.strategies[j % per_trial]);
+        result.trials[j] = run_stair_approach_trial(cfg, static_cast<int>(j / per_trial),
+                                                    cfg.strategies[j % per_trial]);
         if (cfg.progress) cfg.progress(++done, static_cast<int>(jobs));
       }
     });
@@ -544,24 +578,27 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
   std::ostringstream md;
   md << std::fixed;
   const StairApproachExperimentConfig& c = r.config;
-  md << "Humanoid stair approach (issue 6, METHODS A5–A6): " << c.trials << " trials, seed " << c.seed
-     << ", perception `" << to_string(c.perception) << "`"
-     << (c.perception == StairPerception::synthetic ? " (SyntheticStairSensor: true end points through the lens "
-                                                      "model + pixel noise, no rendering)"
-                                                    : " (ray-cast stereo images → `stairs` pipeline)")
-     << ", source `" << to_string(c.source) << "`, staged K = " << c.controller.stage_steps << ". Starts "
-     << std::setprecision(0) << c.min_start_distance_m << "–" << c.max_start_distance_m << " m from the stair, ±"
-     << c.max_start_yaw_deg << "° yaw; walker forward scale 1 ± " << std::setprecision(2) << c.forward_scale_spread
+  md << "Humanoid stair approach (issue 6, METHODS A5–A6): " << c.trials << " trials, seed "
+     << c.seed << ", perception `" << to_string(c.perception) << "`"
+     << (c.perception == StairPerception::synthetic
+             ? " (SyntheticStairSensor: true end points through the lens "
+               "model + pixel noise, no rendering)"
+             : " (ray-cast stereo images → `stairs` pipeline)")
+     << ", source `" << to_string(c.source) << "`, staged K = " << c.controller.stage_steps
+     << ". Starts " << std::setprecision(0) << c.min_start_distance_m << "–"
+     << c.max_start_distance_m << " m from the stair, ±" << c.max_start_yaw_deg
+     << "° yaw; walker forward scale 1 ± " << std::setprecision(2) << c.forward_scale_spread
      << ", turn bias ± " << c.turn_bias_spread_deg << "°/step, head sway σ "
      << c.walker.sway.rotation_sigma_rad / kDeg << "°. Success: stepped up with |toe clearance − "
-     << std::setprecision(0) << c.controller.target_clearance_m * 100 << " cm| ≤ " << std::setprecision(1)
-     << c.success_clearance_m * 100 << " cm and |yaw| ≤ " << c.success_yaw_deg << "°. Run time "
-     << std::setprecision(1) << r.seconds << " s.\n\n";
+     << std::setprecision(0) << c.controller.target_clearance_m * 100 << " cm| ≤ "
+     << std::setprecision(1) << c.success_clearance_m * 100 << " cm and |yaw| ≤ "
+     << c.success_yaw_deg << "°. Run time " << std::setprecision(1) << r.seconds << " s.\n\n";
   md << "    " << command << "\n\n";
   if (c.perception == StairPerception::rendered) {
-    md << "Rendering: " << c.render.supersample << "×" << c.render.supersample << " samples per pixel (chosen for speed), "
-       << std::setprecision(1) << "noise σ " << c.render.noise_sigma << " grey levels, blur σ "
-       << c.render.blur_sigma_px << " px, only the stair's neighbourhood rendered. ";
+    md << "Rendering: " << c.render.supersample << "×" << c.render.supersample
+       << " samples per pixel (chosen for speed), " << std::setprecision(1) << "noise σ "
+       << c.render.noise_sigma << " grey levels, blur σ " << c.render.blur_sigma_px
+       << " px, only the stair's neighbourhood rendered. ";
     double render_s = 0, detect_s = 0;
     int calls = 0;
     for (const auto& [name, x] : r.summary) {
@@ -569,27 +606,33 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
       detect_s += x.detect_seconds;
       calls += x.sensor_calls;
     }
-    md << "Sensor time summed over threads: render " << render_s << " s, detect " << detect_s << " s for " << calls
-       << " sensor calls (" << std::setprecision(0) << 1000 * render_s / std::max(1, calls) << " + "
-       << 1000 * detect_s / std::max(1, calls) << " ms per call).\n\n";
+    md << "Sensor time summed over threads: render " << render_s << " s, detect " << detect_s
+       << " s for " << calls << " sensor calls (" << std::setprecision(0)
+       << 1000 * render_s / std::max(1, calls) << " + " << 1000 * detect_s / std::max(1, calls)
+       << " ms per call).\n\n";
   }
   md << "Closed loop: the last look is taken with the camera " << std::setprecision(2)
-     << c.controller.min_measure_distance_m << " m from the baseline (" << c.controller.last_look_measurements
+     << c.controller.min_measure_distance_m << " m from the baseline ("
+     << c.controller.last_look_measurements
      << " measurements standing), the rest walked blind with the learnt gait correction"
      << (c.controller.calibrate_gait ? "" : " (off)") << "; see docs/navigation.md.\n\n";
-  md << "| strategy | success | median \\|clearance err\\| (cm) | p95 (cm) | p95 \\|yaw err\\| (°) | mean steps | mean "
-        "measurements | p95 \\|last-look err\\| (cm) | p95 \\|blind-walk err\\| (cm) |\n|---|---|---|---|---|---|---|---|---|\n";
+  md << "| strategy | success | median \\|clearance err\\| (cm) | p95 (cm) | p95 \\|yaw err\\| (°) "
+        "| mean steps | mean "
+        "measurements | p95 \\|last-look err\\| (cm) | p95 \\|blind-walk err\\| (cm) "
+        "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (MeasurementStrategy s : c.strategies) {
     const auto it = r.summary.find(navigation::to_string(s));
     if (it == r.summary.end()) continue;
     const StairStrategySummary& x = it->second;
-    md << "| " << it->first << " | " << std::setprecision(0) << x.success_rate * 100 << " % | " << std::setprecision(2)
-       << x.median_clearance_error_m * 100 << " | " << x.p95_clearance_error_m * 100 << " | " << x.p95_yaw_error_deg
-       << " | " << std::setprecision(1) << x.mean_steps << " | " << x.mean_measurements << " | ";
+    md << "| " << it->first << " | " << std::setprecision(0) << x.success_rate * 100 << " % | "
+       << std::setprecision(2) << x.median_clearance_error_m * 100 << " | "
+       << x.p95_clearance_error_m * 100 << " | " << x.p95_yaw_error_deg << " | "
+       << std::setprecision(1) << x.mean_steps << " | " << x.mean_measurements << " | ";
     if (it->first == "open_loop") {
       md << "– | – |\n";
     } else {
-      md << std::setprecision(2) << x.p95_last_look_error_m * 100 << " | " << x.p95_blind_walk_error_m * 100 << " |\n";
+      md << std::setprecision(2) << x.p95_last_look_error_m * 100 << " | "
+         << x.p95_blind_walk_error_m * 100 << " |\n";
     }
   }
   // Final error by start distance (1 m bins): mean |clearance error| per strategy.
@@ -618,11 +661,12 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
     md << "\n";
   }
   const auto open = r.summary.find("open_loop"), staged = r.summary.find("staged");
-  if (open != r.summary.end() && staged != r.summary.end() && staged->second.median_clearance_error_m > 0) {
+  if (open != r.summary.end() && staged != r.summary.end() &&
+      staged->second.median_clearance_error_m > 0) {
     md << "\nOpen loop vs staged: median error " << std::setprecision(1)
-       << open->second.median_clearance_error_m / staged->second.median_clearance_error_m << "× larger, success "
-       << std::setprecision(0) << open->second.success_rate * 100 << " % vs " << staged->second.success_rate * 100
-       << " %.\n";
+       << open->second.median_clearance_error_m / staged->second.median_clearance_error_m
+       << "× larger, success " << std::setprecision(0) << open->second.success_rate * 100
+       << " % vs " << staged->second.success_rate * 100 << " %.\n";
   }
   return md.str();
 }
@@ -656,10 +700,12 @@ cv::Mat top_down_picture(const StairApproachExperimentResult& r, int trial, int 
   };
   const sim::Staircase stair = stair_world().stairs.front();
   for (int i = 0; i < stair.steps; ++i) {
-    const double x0 = i * stair.tread_m, x1 = (i + 1 == stair.steps) ? x0 + stair.top_depth_m : x0 + stair.tread_m;
+    const double x0 = i * stair.tread_m,
+                 x1 = (i + 1 == stair.steps) ? x0 + stair.top_depth_m : x0 + stair.tread_m;
     std::vector<cv::Point> poly;
-    for (const Eigen::Vector3d& c : {Eigen::Vector3d(x0, -stair.width_m / 2, 0), Eigen::Vector3d(x1, -stair.width_m / 2, 0),
-                                     Eigen::Vector3d(x1, stair.width_m / 2, 0), Eigen::Vector3d(x0, stair.width_m / 2, 0)}) {
+    for (const Eigen::Vector3d& c :
+         {Eigen::Vector3d(x0, -stair.width_m / 2, 0), Eigen::Vector3d(x1, -stair.width_m / 2, 0),
+          Eigen::Vector3d(x1, stair.width_m / 2, 0), Eigen::Vector3d(x0, stair.width_m / 2, 0)}) {
       poly.push_back(to_px((stair.T_world_stair * c).head<2>()));
     }
     cv::fillConvexPoly(img, poly, cv::Scalar(90, 190 - 30 * i, 90), cv::LINE_AA);
@@ -669,55 +715,66 @@ cv::Mat top_down_picture(const StairApproachExperimentResult& r, int trial, int 
   for (const auto* o : runs) {
     const cv::Scalar col = colour_of(o->strategy);
     for (std::size_t i = 1; i < o->odom_path_world.size(); ++i) {
-      cv::line(img, to_px(o->odom_path_world[i - 1]), to_px(o->odom_path_world[i]), col * 0.5 + cv::Scalar(120, 120, 120), 1,
-               cv::LINE_AA);
+      cv::line(img, to_px(o->odom_path_world[i - 1]), to_px(o->odom_path_world[i]),
+               col * 0.5 + cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
     }
     for (std::size_t i = 1; i < o->true_path_world.size(); ++i) {
-      cv::line(img, to_px(o->true_path_world[i - 1]), to_px(o->true_path_world[i]), col, 2, cv::LINE_AA);
+      cv::line(img, to_px(o->true_path_world[i - 1]), to_px(o->true_path_world[i]), col, 2,
+               cv::LINE_AA);
     }
-    for (const auto& p : o->true_path_world) cv::circle(img, to_px(p), 2, col, cv::FILLED, cv::LINE_AA);
+    for (const auto& p : o->true_path_world)
+      cv::circle(img, to_px(p), 2, col, cv::FILLED, cv::LINE_AA);
     std::ostringstream label;
     label << navigation::to_string(o->strategy) << ": " << std::fixed << std::setprecision(1)
-          << o->clearance_error_m * 100 << " cm, " << o->yaw_error_deg << " deg" << (o->success ? "" : " (fail)");
-    cv::putText(img, label.str(), {10, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, col, 1, cv::LINE_AA);
+          << o->clearance_error_m * 100 << " cm, " << o->yaw_error_deg << " deg"
+          << (o->success ? "" : " (fail)");
+    cv::putText(img, label.str(), {10, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, col, 1,
+                cv::LINE_AA);
     legend_y += 20;
   }
-  cv::putText(img, "thick: true path, thin: odometry; stair green; x up", {10, size_px - 12}, cv::FONT_HERSHEY_SIMPLEX,
-              0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  cv::putText(img, "thick: true path, thin: odometry; stair green; x up", {10, size_px - 12},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   return img;
 }
 
-cv::Mat error_vs_distance_plot(const StairApproachExperimentResult& r, int width_px, int height_px) {
+cv::Mat error_vs_distance_plot(const StairApproachExperimentResult& r, int width_px,
+                               int height_px) {
   cv::Mat img(height_px, width_px, CV_8UC3, cv::Scalar(255, 255, 255));
   const int left = 60, right = 20, top = 20, bottom = 45;
   double max_err_cm = 3.0;
-  for (const auto& o : r.trials) max_err_cm = std::max(max_err_cm, std::abs(o.clearance_error_m) * 100);
+  for (const auto& o : r.trials)
+    max_err_cm = std::max(max_err_cm, std::abs(o.clearance_error_m) * 100);
   max_err_cm = std::min(max_err_cm, 50.0);
   const double x0 = r.config.min_start_distance_m, x1 = r.config.max_start_distance_m;
   auto to_px = [&](double d, double e_cm) {
-    const double fx = (d - x0) / std::max(1e-9, x1 - x0), fy = std::min(e_cm, max_err_cm) / max_err_cm;
+    const double fx = (d - x0) / std::max(1e-9, x1 - x0),
+                 fy = std::min(e_cm, max_err_cm) / max_err_cm;
     return cv::Point(left + static_cast<int>(fx * (width_px - left - right)),
                      height_px - bottom - static_cast<int>(fy * (height_px - top - bottom)));
   };
   cv::rectangle(img, to_px(x0, max_err_cm), to_px(x1, 0), cv::Scalar(0, 0, 0), 1);
   const double tol_cm = r.config.success_clearance_m * 100;
   cv::line(img, to_px(x0, tol_cm), to_px(x1, tol_cm), cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
-  cv::putText(img, "1.5 cm", to_px(x0, tol_cm) + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(120, 120, 120));
+  cv::putText(img, "1.5 cm", to_px(x0, tol_cm) + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(120, 120, 120));
   for (const auto& o : r.trials) {
-    cv::circle(img, to_px(o.start_distance_m, std::abs(o.clearance_error_m) * 100), 3, colour_of(o.strategy),
-               o.success ? cv::FILLED : 1, cv::LINE_AA);
+    cv::circle(img, to_px(o.start_distance_m, std::abs(o.clearance_error_m) * 100), 3,
+               colour_of(o.strategy), o.success ? cv::FILLED : 1, cv::LINE_AA);
   }
   std::ostringstream ymax;
   ymax << std::fixed << std::setprecision(1) << max_err_cm << " cm";
   cv::putText(img, ymax.str(), {4, top + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
-  cv::putText(img, "0", {left - 14, height_px - bottom + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+  cv::putText(img, "0", {left - 14, height_px - bottom + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(0, 0, 0));
   std::ostringstream xl;
-  xl << std::fixed << std::setprecision(0) << "start distance " << x0 << " .. " << x1 << " m;  |final clearance error|";
-  cv::putText(img, xl.str(), {left, height_px - 25}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+  xl << std::fixed << std::setprecision(0) << "start distance " << x0 << " .. " << x1
+     << " m;  |final clearance error|";
+  cv::putText(img, xl.str(), {left, height_px - 25}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(0, 0, 0));
   int lx = left;
   for (MeasurementStrategy s : r.config.strategies) {
-    cv::putText(img, navigation::to_string(s), {lx, height_px - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, colour_of(s), 1,
-                cv::LINE_AA);
+    cv::putText(img, navigation::to_string(s), {lx, height_px - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                colour_of(s), 1, cv::LINE_AA);
     lx += 110;
   }
   return img;

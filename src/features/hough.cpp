@@ -11,9 +11,11 @@ namespace stereoguide::features {
 
 Eigen::Vector2d HoughLine::normal() const { return {std::cos(theta_rad), std::sin(theta_rad)}; }
 
-HoughAccumulator::HoughAccumulator(double rho_max_px, const HoughOptions& options) : options_(options) {
+HoughAccumulator::HoughAccumulator(double rho_max_px, const HoughOptions& options)
+    : options_(options) {
   SG_EXPECTS(rho_max_px > 0 && options.rho_resolution_px > 0 && options.theta_resolution_rad > 0);
-  const int n_theta = std::max(4, static_cast<int>(std::lround(std::numbers::pi / options.theta_resolution_rad)));
+  const int n_theta =
+      std::max(4, static_cast<int>(std::lround(std::numbers::pi / options.theta_resolution_rad)));
   theta_step_ = std::numbers::pi / n_theta;
   const int half = static_cast<int>(std::ceil(rho_max_px / options.rho_resolution_px)) + 1;
   votes_ = cv::Mat::zeros(2 * half + 1, n_theta, CV_32S);  // odd row count: symmetric ρ grid
@@ -53,8 +55,8 @@ void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points) {
   }
 }
 
-void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& gradient_dirs,
-                            double window_rad) {
+void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points,
+                            const std::vector<Eigen::Vector2d>& gradient_dirs, double window_rad) {
   SG_EXPECTS(points.size() == gradient_dirs.size() && window_rad > 0);
   const int n_theta = votes_.cols, n_rho = votes_.rows;
   const int w = static_cast<int>(std::ceil(window_rad / theta_step_));
@@ -74,7 +76,7 @@ void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points, const st
   for (std::size_t k = 0; k < points.size(); ++k) {
     const auto& q = points[k];
     double phi = std::atan2(gradient_dirs[k].y(), gradient_dirs[k].x());  // (−π, π]
-    if (phi < 0) phi += std::numbers::pi;                                   // the normal's θ, [0, π]
+    if (phi < 0) phi += std::numbers::pi;  // the normal's θ, [0, π]
     const int j0 = static_cast<int>(std::lround(phi / theta_step_));
     // Columns j0 − w … j0 + w folded into [0, N_θ) (θ ± π is the same line, ρ from cos/sin of
     // θ_j), as up to three contiguous ranges so the inner loop has no wrap test.
@@ -158,7 +160,7 @@ double HoughAccumulator::response_at(int i, int j) const {
 
 cv::Mat HoughAccumulator::enhanced_response(double* max_response) const {
   cv::Mat r(votes_.size(), CV_64F);  // every cell written below (one pass, no separate zeroing)
-  double max_r = 0;  // the responses are ≥ 0
+  double max_r = 0;                  // the responses are ≥ 0
   for (int i = 0; i < votes_.rows; ++i) {
     double* out = r.ptr<double>(i);
     for (int j = 0; j < votes_.cols; ++j) {
@@ -214,7 +216,8 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const Score& score, double
           if (di == 0 && dj == 0) continue;
           const double o = score_at(i + di, j + dj);
           const int jj = j + dj;
-          const bool before = (jj < 0 || jj >= n_theta) ? (jj < 0) : (di < 0 || (di == 0 && dj < 0));
+          const bool before =
+              (jj < 0 || jj >= n_theta) ? (jj < 0) : (di < 0 || (di == 0 && dj < 0));
           if (o > s || (before && o == s)) {
             is_max = false;
             break;
@@ -294,7 +297,8 @@ std::vector<HoughLine> HoughAccumulator::select_peaks(const Score& score, double
       n = nn.dot(n) < 0 ? -nn : nn;
       c = n.dot(mean);
     }
-    if (unclaimed < options_.min_votes || unclaimed < options_.min_unclaimed_fraction * static_cast<double>(near.size()))
+    if (unclaimed < options_.min_votes ||
+        unclaimed < options_.min_unclaimed_fraction * static_cast<double>(near.size()))
       continue;
     for (int m : near) claimed[m] = 1;
     kept.push_back(p);
@@ -345,8 +349,8 @@ std::vector<HoughLine> HoughAccumulator::peaks_enhanced() const {
         if (kBound * row[j] > max_r) max_r = std::max(max_r, response_at(i, j));
     }
   }
-  return select_peaks([this](int i, int j) { return response_at(i, j); }, options_.min_response_ratio * max_r,
-                      candidates);
+  return select_peaks([this](int i, int j) { return response_at(i, j); },
+                      options_.min_response_ratio * max_r, candidates);
 }
 
 std::vector<HoughLine> HoughAccumulator::peaks_nms() const {

@@ -1,10 +1,9 @@
 #include "stereoguide/features/line_fit.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include <Eigen/Eigenvalues>
 
 #include "stereoguide/core/error.hpp"
 
@@ -14,7 +13,8 @@ namespace {
 
 // TLS line through `pts`: the normal is the eigenvector of the scatter matrix with the smallest
 // eigenvalue; the line passes through the centroid.
-void tls(const std::vector<Eigen::Vector2d>& pts, Eigen::Vector2d& centroid, Eigen::Vector2d& normal) {
+void tls(const std::vector<Eigen::Vector2d>& pts, Eigen::Vector2d& centroid,
+         Eigen::Vector2d& normal) {
   centroid.setZero();
   for (const auto& p : pts) centroid += p;
   centroid /= static_cast<double>(pts.size());
@@ -67,8 +67,8 @@ RefinedLine fit_line_tls(const std::vector<Eigen::Vector2d>& points) {
   return L;
 }
 
-std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& points, const HoughLine& line,
-                                       const RefineOptions& options,
+std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& points,
+                                       const HoughLine& line, const RefineOptions& options,
                                        const std::vector<Eigen::Vector2d>* gradient_dirs) {
   SG_EXPECTS(!gradient_dirs || gradient_dirs->size() == points.size());
   Eigen::Vector2d n = line.normal();
@@ -87,11 +87,13 @@ std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& point
       const double nx = n.x(), ny = n.y();
       static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
       const double* p = reinterpret_cast<const double*>(points.data());
-      for (int k = 0; k < n_points; ++k) dist[static_cast<std::size_t>(k)] = std::abs(nx * p[2 * k] + ny * p[2 * k + 1] - c);
+      for (int k = 0; k < n_points; ++k)
+        dist[static_cast<std::size_t>(k)] = std::abs(nx * p[2 * k] + ny * p[2 * k + 1] - c);
     }
     for (int k = 0; k < n_points; ++k) {
       if (dist[static_cast<std::size_t>(k)] > band) continue;
-      if (gradient_dirs && std::abs((*gradient_dirs)[k].dot(n)) < options.min_gradient_alignment) continue;
+      if (gradient_dirs && std::abs((*gradient_dirs)[k].dot(n)) < options.min_gradient_alignment)
+        continue;
       idx.push_back(k);
     }
     if (static_cast<int>(idx.size()) < options.min_inliers) return std::nullopt;
@@ -101,7 +103,8 @@ std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& point
     const Eigen::Vector2d dir(-n.y(), n.x());
     keyed.clear();
     for (int k : idx) keyed.emplace_back(dir.dot(points[k]), k);
-    std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(keyed.begin(), keyed.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     for (std::size_t k = 0; k < keyed.size(); ++k) idx[k] = keyed[k].second;
     std::size_t best_start = 0, best_len = 0, start = 0;
     for (std::size_t k = 1; k <= idx.size(); ++k) {
@@ -113,7 +116,8 @@ std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& point
         start = k;
       }
     }
-    idx = std::vector<int>(idx.begin() + static_cast<long>(best_start), idx.begin() + static_cast<long>(best_start + best_len));
+    idx = std::vector<int>(idx.begin() + static_cast<long>(best_start),
+                           idx.begin() + static_cast<long>(best_start + best_len));
     if (static_cast<int>(idx.size()) < options.min_inliers) return std::nullopt;
     std::vector<Eigen::Vector2d> pts;
     pts.reserve(idx.size());
@@ -131,10 +135,12 @@ std::optional<RefinedLine> refine_line(const std::vector<Eigen::Vector2d>& point
   return L;
 }
 
-std::vector<std::vector<int>> group_line_families(const std::vector<HoughLine>& lines, double angle_tol_rad) {
+std::vector<std::vector<int>> group_line_families(const std::vector<HoughLine>& lines,
+                                                  double angle_tol_rad) {
   std::vector<int> order(lines.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return lines[a].score > lines[b].score; });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return lines[a].score > lines[b].score; });
   std::vector<std::vector<int>> families;
   std::vector<double> seed_theta;
   for (int k : order) {

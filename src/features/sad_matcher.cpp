@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "stereoguide/core/error.hpp"
 
@@ -15,17 +14,19 @@ namespace {
 cv::Mat block(const cv::Mat& gray, const Eigen::Vector2d& q, int h) {
   cv::Mat out;
   // getRectSubPix's centre convention is pixel centres at integer coordinates, as ours.
-  cv::getRectSubPix(gray, cv::Size(2 * h + 1, 2 * h + 1), cv::Point2f(static_cast<float>(q.x()), static_cast<float>(q.y())),
-                    out, CV_32F);
+  cv::getRectSubPix(gray, cv::Size(2 * h + 1, 2 * h + 1),
+                    cv::Point2f(static_cast<float>(q.x()), static_cast<float>(q.y())), out, CV_32F);
   return out;
 }
 
 }  // namespace
 
-std::optional<SadMatch> match_point_sad(const StereoRig& rig, const cv::Mat& left_gray, const cv::Mat& right_gray,
-                                        const Eigen::Vector2d& q_left_px, const SadOptions& options) {
+std::optional<SadMatch> match_point_sad(const StereoRig& rig, const cv::Mat& left_gray,
+                                        const cv::Mat& right_gray, const Eigen::Vector2d& q_left_px,
+                                        const SadOptions& options) {
   SG_EXPECTS(left_gray.type() == CV_8UC1 && right_gray.type() == CV_8UC1);
-  SG_EXPECTS(options.min_depth_m > 0 && options.max_depth_m > options.min_depth_m && options.half_window_px >= 1);
+  SG_EXPECTS(options.min_depth_m > 0 && options.max_depth_m > options.min_depth_m &&
+             options.half_window_px >= 1);
   const int h = options.half_window_px;
   if (!rig.left.contains(q_left_px, h)) return std::nullopt;
   const auto ray = rig.left.unproject(q_left_px);
@@ -49,7 +50,8 @@ std::optional<SadMatch> match_point_sad(const StereoRig& rig, const cv::Mat& lef
       const double w0 = w_lo + (w_hi - w_lo) * (k - 1) / kPre, w1 = w_lo + (w_hi - w_lo) * k / kPre;
       const auto cur = curve(w1);
       if (prev && cur) {
-        const int n = std::max(1, static_cast<int>(std::ceil((*cur - *prev).norm() / options.step_px)));
+        const int n =
+            std::max(1, static_cast<int>(std::ceil((*cur - *prev).norm() / options.step_px)));
         for (int s = 1; s <= n; ++s) ws.push_back(w0 + (w1 - w0) * s / n);
       } else {
         ws.push_back(w1);
@@ -87,7 +89,8 @@ std::optional<SadMatch> match_point_sad(const StereoRig& rig, const cv::Mat& lef
     const double cm = cost[best - 1], c0 = cost[best], cp = cost[best + 1];
     const double den = cm - 2 * c0 + cp;
     const double delta = den > 1e-12 ? std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5) : 0.0;
-    w = delta >= 0 ? ws[best] + delta * (ws[best + 1] - ws[best]) : ws[best] + delta * (ws[best] - ws[best - 1]);
+    w = delta >= 0 ? ws[best] + delta * (ws[best + 1] - ws[best])
+                   : ws[best] + delta * (ws[best] - ws[best - 1]);
   } else {
     m.at_search_limit = true;
   }

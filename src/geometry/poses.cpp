@@ -17,17 +17,19 @@ Eigen::Isometry3d T_world_camera_from_angles(const Eigen::Vector3d& position_wor
                                              double pitch_down_rad, double roll_rad) {
   // yaw about world z, then pitch about the camera's own x (down is positive: optical axis tilts
   // toward the floor), then roll about the optical axis.
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                            R_world_camera_forward() *
-                            Eigen::AngleAxisd(-pitch_down_rad, Eigen::Vector3d::UnitX()).toRotationMatrix() *
-                            Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      R_world_camera_forward() *
+      Eigen::AngleAxisd(-pitch_down_rad, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+      Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R;
   T.translation() = position_world;
   return T;
 }
 
-Eigen::Isometry3d T_world_camera_look_at(const Eigen::Vector3d& eye_world, const Eigen::Vector3d& target_world,
+Eigen::Isometry3d T_world_camera_look_at(const Eigen::Vector3d& eye_world,
+                                         const Eigen::Vector3d& target_world,
                                          const Eigen::Vector3d& up_world) {
   const Eigen::Vector3d z = (target_world - eye_world).normalized();
   SG_EXPECTS(z.allFinite());

@@ -1,9 +1,8 @@
 #include "stereoguide/geometry/rigid_transform.hpp"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/SVD>
 
 namespace stereoguide {
 
@@ -24,7 +23,8 @@ std::optional<RigidFit> fit_rigid_transform(const std::vector<Eigen::Vector3d>& 
   if (!(sv(1) > 1e-9 * std::max(1.0, sv(0)))) return std::nullopt;
   Eigen::Isometry3d T(Eigen::umeyama(src, dst, false));
   double sum_sq = 0;
-  for (Eigen::Index i = 0; i < src.cols(); ++i) sum_sq += (T * src.col(i) - dst.col(i)).squaredNorm();
+  for (Eigen::Index i = 0; i < src.cols(); ++i)
+    sum_sq += (T * src.col(i) - dst.col(i)).squaredNorm();
   return RigidFit{T, std::sqrt(sum_sq / static_cast<double>(n))};
 }
 
@@ -63,7 +63,8 @@ Eigen::Isometry3d se3_exp(const Eigen::Matrix<double, 6, 1>& xi) {
   const Eigen::Vector3d rho = xi.head<3>(), omega = xi.tail<3>();
   const double theta = omega.norm();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = theta > 0 ? Eigen::AngleAxisd(theta, omega / theta).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  T.linear() = theta > 0 ? Eigen::AngleAxisd(theta, omega / theta).toRotationMatrix()
+                         : Eigen::Matrix3d::Identity();
   T.translation() = left_jacobian_so3(omega) * rho;
   return T;
 }

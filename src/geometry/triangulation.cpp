@@ -1,9 +1,8 @@
 #include "stereoguide/geometry/triangulation.hpp"
 
-#include <cmath>
-
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
 
 #include "stereoguide/core/error.hpp"
 
@@ -13,7 +12,8 @@ double StereoPoint::reprojection_rms_px() const {
   return std::sqrt((residual_left_px.squaredNorm() + residual_right_px.squaredNorm()) / 4.0);
 }
 
-std::optional<StereoPoint> reproject(const StereoRig& rig, const Eigen::Vector3d& p_left, const Eigen::Vector2d& q_left_px,
+std::optional<StereoPoint> reproject(const StereoRig& rig, const Eigen::Vector3d& p_left,
+                                     const Eigen::Vector2d& q_left_px,
                                      const Eigen::Vector2d& q_right_px) {
   const Eigen::Vector3d p_right = rig.T_right_left * p_left;
   const auto ql = rig.left.project_if_in_front(p_left);
@@ -27,7 +27,8 @@ struct Rays {
   Eigen::Vector3d left;   // (x, y, 1) in the left frame
   Eigen::Vector3d right;  // (x, y, 1) in the right frame
 };
-std::optional<Rays> undistorted_rays(const StereoRig& rig, const Eigen::Vector2d& ql, const Eigen::Vector2d& qr) {
+std::optional<Rays> undistorted_rays(const StereoRig& rig, const Eigen::Vector2d& ql,
+                                     const Eigen::Vector2d& qr) {
   const auto rl = rig.left.unproject(ql);
   const auto rr = rig.right.unproject(qr);
   if (!rl || !rr) return std::nullopt;
@@ -35,7 +36,8 @@ std::optional<Rays> undistorted_rays(const StereoRig& rig, const Eigen::Vector2d
 }
 }  // namespace
 
-std::optional<StereoPoint> triangulate_linear(const StereoRig& rig, const Eigen::Vector2d& q_left_px,
+std::optional<StereoPoint> triangulate_linear(const StereoRig& rig,
+                                              const Eigen::Vector2d& q_left_px,
                                               const Eigen::Vector2d& q_right_px) {
   const auto rays = undistorted_rays(rig, q_left_px, q_right_px);
   if (!rays) return std::nullopt;
@@ -56,14 +58,16 @@ std::optional<StereoPoint> triangulate_linear(const StereoRig& rig, const Eigen:
   return reproject(rig, X.hnormalized(), q_left_px, q_right_px);
 }
 
-std::optional<StereoPoint> triangulate_midpoint(const StereoRig& rig, const Eigen::Vector2d& q_left_px,
+std::optional<StereoPoint> triangulate_midpoint(const StereoRig& rig,
+                                                const Eigen::Vector2d& q_left_px,
                                                 const Eigen::Vector2d& q_right_px) {
   const auto rays = undistorted_rays(rig, q_left_px, q_right_px);
   if (!rays) return std::nullopt;
   // Both rays in the left frame: c_l = 0, d_l; c_r = −Rᵀ T, d_r = Rᵀ ray_r.
   const Eigen::Isometry3d T_left_right = rig.T_left_right();
   const Eigen::Vector3d c_l = Eigen::Vector3d::Zero(), d_l = rays->left.normalized();
-  const Eigen::Vector3d c_r = T_left_right.translation(), d_r = (T_left_right.linear() * rays->right).normalized();
+  const Eigen::Vector3d c_r = T_left_right.translation(),
+                        d_r = (T_left_right.linear() * rays->right).normalized();
   // Minimise |c_l + s d_l − (c_r + t d_r)|²: 2×2 normal equations.
   const Eigen::Vector3d w = c_l - c_r;
   const double b = d_l.dot(d_r), d = d_l.dot(w), e = d_r.dot(w);
@@ -75,7 +79,8 @@ std::optional<StereoPoint> triangulate_midpoint(const StereoRig& rig, const Eige
   return reproject(rig, p, q_left_px, q_right_px);
 }
 
-Eigen::Matrix3d triangulation_covariance(const StereoRig& rig, const Eigen::Vector3d& p_left, double sigma_px) {
+Eigen::Matrix3d triangulation_covariance(const StereoRig& rig, const Eigen::Vector3d& p_left,
+                                         double sigma_px) {
   const Eigen::Vector3d p_right = rig.T_right_left * p_left;
   SG_EXPECTS(p_left.z() > 0 && p_right.z() > 0);
   Eigen::Matrix<double, 2, 3> J_l, J_r;

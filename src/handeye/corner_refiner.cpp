@@ -1,11 +1,10 @@
 #include "stereoguide/handeye/corner_refiner.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
-#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace stereoguide::handeye {
 
@@ -23,10 +22,12 @@ float bilinear(const cv::Mat& m, double x, double y) {
   const double ax = x - x0, ay = y - y0;
   const float* r0 = m.ptr<float>(y0);
   const float* r1 = m.ptr<float>(y0 + 1);
-  return static_cast<float>((1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]));
+  return static_cast<float>((1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) +
+                            ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]));
 }
 
-std::vector<EdgePoint> edge_points(const cv::Mat& patch, const cv::Rect& rect, const CornerRefineOptions& o) {
+std::vector<EdgePoint> edge_points(const cv::Mat& patch, const cv::Rect& rect,
+                                   const CornerRefineOptions& o) {
   cv::Mat grey;
   if (patch.channels() == 3) {
     cv::cvtColor(patch, grey, cv::COLOR_BGR2GRAY);
@@ -109,11 +110,12 @@ std::optional<Line> robust_fit(std::vector<const EdgePoint*> pts, int min_points
 
 }  // namespace
 
-CornerOutcome refine_corner(const cv::Mat& patch, const cv::Rect& rect, const Eigen::Vector2d& guess_px,
-                            const CornerRefineOptions& o) {
+CornerOutcome refine_corner(const cv::Mat& patch, const cv::Rect& rect,
+                            const Eigen::Vector2d& guess_px, const CornerRefineOptions& o) {
   if (patch.empty()) return {std::nullopt, CornerFailure::no_edges};
   const std::vector<EdgePoint> pts = edge_points(patch, rect, o);
-  if (static_cast<int>(pts.size()) < 2 * o.min_points_per_edge) return {std::nullopt, CornerFailure::no_edges};
+  if (static_cast<int>(pts.size()) < 2 * o.min_points_per_edge)
+    return {std::nullopt, CornerFailure::no_edges};
   Eigen::Vector2d c = guess_px;
   CornerEstimate est;
   for (int it = 0; it < o.iterations; ++it) {
@@ -122,7 +124,8 @@ CornerOutcome refine_corner(const cv::Mat& patch, const cv::Rect& rect, const Ei
       const double r = (p.q - c).norm();
       if (r >= o.exclusion_radius_px && r <= o.fit_radius_px) sel.push_back(&p);
     }
-    if (static_cast<int>(sel.size()) < 2 * o.min_points_per_edge) return {std::nullopt, CornerFailure::no_edges};
+    if (static_cast<int>(sel.size()) < 2 * o.min_points_per_edge)
+      return {std::nullopt, CornerFailure::no_edges};
     // 2-means on doubled angles a = (cos 2θ, sin 2θ), weighted by magnitude.
     std::vector<Eigen::Vector2d> a(sel.size());
     std::size_t strongest = 0;
@@ -156,17 +159,20 @@ CornerOutcome refine_corner(const cv::Mat& patch, const cv::Rect& rect, const Ei
     const std::optional<Line> l1 = robust_fit(g1, o.min_points_per_edge);
     if (!l0 || !l1) return {std::nullopt, CornerFailure::one_edge_only};
     const double sin_angle = std::abs(l0->n.x() * l1->n.y() - l0->n.y() * l1->n.x());
-    if (sin_angle < std::sin(o.min_edge_angle_rad)) return {std::nullopt, CornerFailure::parallel_edges};
+    if (sin_angle < std::sin(o.min_edge_angle_rad))
+      return {std::nullopt, CornerFailure::parallel_edges};
     Eigen::Matrix2d N;
     N << l0->n.transpose(), l1->n.transpose();
     const Eigen::Vector2d q = N.inverse() * Eigen::Vector2d(l0->c, l1->c);
-    if (!q.allFinite() || (q - guess_px).norm() > o.fit_radius_px) return {std::nullopt, CornerFailure::moved_too_far};
+    if (!q.allFinite() || (q - guess_px).norm() > o.fit_radius_px)
+      return {std::nullopt, CornerFailure::moved_too_far};
     c = q;
     // Formal 1σ: each line's offset uncertainty rms/√N, propagated through the intersection.
     const double s0 = l0->rms / std::sqrt(static_cast<double>(l0->count));
     const double s1 = l1->rms / std::sqrt(static_cast<double>(l1->count));
     const Eigen::Matrix2d Ni = N.inverse();
-    const Eigen::Matrix2d cov = Ni * Eigen::Vector2d(s0 * s0, s1 * s1).asDiagonal() * Ni.transpose();
+    const Eigen::Matrix2d cov =
+        Ni * Eigen::Vector2d(s0 * s0, s1 * s1).asDiagonal() * Ni.transpose();
     est.q_px = q;
     est.sigma_px = std::sqrt(0.5 * cov.trace());
     est.points = l0->count + l1->count;
@@ -178,10 +184,14 @@ CornerOutcome refine_corner(const cv::Mat& patch, const cv::Rect& rect, const Ei
 
 const char* to_string(CornerFailure failure) {
   switch (failure) {
-    case CornerFailure::no_edges: return "no_edges";
-    case CornerFailure::one_edge_only: return "one_edge_only";
-    case CornerFailure::parallel_edges: return "parallel_edges";
-    case CornerFailure::moved_too_far: return "moved_too_far";
+    case CornerFailure::no_edges:
+      return "no_edges";
+    case CornerFailure::one_edge_only:
+      return "one_edge_only";
+    case CornerFailure::parallel_edges:
+      return "parallel_edges";
+    case CornerFailure::moved_too_far:
+      return "moved_too_far";
   }
   return "?";
 }

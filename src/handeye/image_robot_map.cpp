@@ -1,20 +1,22 @@
 #include "stereoguide/handeye/image_robot_map.hpp"
 
-#include <cmath>
-
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
 
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide::handeye {
 
 ImageRobotMap::ImageRobotMap(const Eigen::Matrix3d& M_px_per_m, const MapOptions& options)
-    : M_(M_px_per_m), P_(Eigen::Matrix3d::Identity() * options.initial_covariance_per_m2), options_(options) {
+    : M_(M_px_per_m),
+      P_(Eigen::Matrix3d::Identity() * options.initial_covariance_per_m2),
+      options_(options) {
   SG_EXPECTS(M_px_per_m.allFinite());
 }
 
-std::optional<ImageRobotMap> ImageRobotMap::from_moves(const std::vector<MapMove>& moves, const MapOptions& options) {
+std::optional<ImageRobotMap> ImageRobotMap::from_moves(const std::vector<MapMove>& moves,
+                                                       const MapOptions& options) {
   if (moves.size() < 3) return std::nullopt;
   Eigen::Matrix3d DDt = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d EDt = Eigen::Matrix3d::Zero();
@@ -77,9 +79,12 @@ void ImageRobotMap::apply_zoom(double k) {
 
 const char* to_string(MapUpdate method) {
   switch (method) {
-    case MapUpdate::none: return "none";
-    case MapUpdate::broyden: return "broyden";
-    case MapUpdate::rls: return "rls";
+    case MapUpdate::none:
+      return "none";
+    case MapUpdate::broyden:
+      return "broyden";
+    case MapUpdate::rls:
+      return "rls";
   }
   return "?";
 }

@@ -8,16 +8,24 @@ namespace stereoguide::handeye {
 
 const char* to_string(MeasurementFailure failure) {
   switch (failure) {
-    case MeasurementFailure::lost_in_left: return "corner lost in the left image";
-    case MeasurementFailure::lost_in_right: return "corner lost in the right image";
-    case MeasurementFailure::lost_in_both: return "corner lost in both images";
+    case MeasurementFailure::lost_in_left:
+      return "corner lost in the left image";
+    case MeasurementFailure::lost_in_right:
+      return "corner lost in the right image";
+    case MeasurementFailure::lost_in_both:
+      return "corner lost in both images";
   }
   return "?";
 }
 
-PlateCornerTracker::PlateCornerTracker(robot::ActiveStereoHead& head, std::vector<TrackedCorner> corners,
-                                       int reference_id, int target_id, const PlateTrackerOptions& options)
-    : head_(head), corners_(std::move(corners)), reference_id_(reference_id), target_id_(target_id), options_(options) {
+PlateCornerTracker::PlateCornerTracker(robot::ActiveStereoHead& head,
+                                       std::vector<TrackedCorner> corners, int reference_id,
+                                       int target_id, const PlateTrackerOptions& options)
+    : head_(head),
+      corners_(std::move(corners)),
+      reference_id_(reference_id),
+      target_id_(target_id),
+      options_(options) {
   bool has_f = false, has_t = false;
   for (const auto& c : corners_) {
     has_f |= c.id == reference_id;
@@ -26,7 +34,8 @@ PlateCornerTracker::PlateCornerTracker(robot::ActiveStereoHead& head, std::vecto
   SG_EXPECTS(has_f && has_t);
 }
 
-void PlateCornerTracker::expect_motion(PointGroup group, const ImageMotion& left, const ImageMotion& right) {
+void PlateCornerTracker::expect_motion(PointGroup group, const ImageMotion& left,
+                                       const ImageMotion& right) {
   for (TrackedCorner& c : corners_) {
     if (group == PointGroup::reference && !c.reference_plate) continue;
     c.left_px = left.apply(c.left_px);
@@ -36,8 +45,8 @@ void PlateCornerTracker::expect_motion(PointGroup group, const ImageMotion& left
 
 namespace {
 cv::Rect around(const Eigen::Vector2d& q, int half) {
-  return {static_cast<int>(std::lround(q.x())) - half, static_cast<int>(std::lround(q.y())) - half, 2 * half + 1,
-          2 * half + 1};
+  return {static_cast<int>(std::lround(q.x())) - half, static_cast<int>(std::lround(q.y())) - half,
+          2 * half + 1, 2 * half + 1};
 }
 }  // namespace
 
@@ -60,10 +69,12 @@ MeasurementOutcome PlateCornerTracker::measure(PointSet points) {
     const auto& pl = patches.left[k];
     const auto& pr = patches.right[k];
     if (pl.rect.area() > 0) {
-      if (auto o = refine_corner(pl.image, pl.rect, corners_[i].left_px, options_.refine)) left[i] = o.value;
+      if (auto o = refine_corner(pl.image, pl.rect, corners_[i].left_px, options_.refine))
+        left[i] = o.value;
     }
     if (pr.rect.area() > 0) {
-      if (auto o = refine_corner(pr.image, pr.rect, corners_[i].right_px, options_.refine)) right[i] = o.value;
+      if (auto o = refine_corner(pr.image, pr.rect, corners_[i].right_px, options_.refine))
+        right[i] = o.value;
     }
     const bool key = corners_[i].id == reference_id_ || corners_[i].id == target_id_;
     if (key && !left[i]) retry_l.push_back(i);
@@ -72,20 +83,24 @@ MeasurementOutcome PlateCornerTracker::measure(PointSet points) {
   if (!retry_l.empty() || !retry_r.empty()) {
     // Retry F / T with a larger patch (re-acquisition after an unexpected jump).
     std::vector<cv::Rect> l2, r2;
-    for (std::size_t i : retry_l) l2.push_back(around(corners_[i].left_px, options_.retry_half_size_px));
-    for (std::size_t i : retry_r) r2.push_back(around(corners_[i].right_px, options_.retry_half_size_px));
+    for (std::size_t i : retry_l)
+      l2.push_back(around(corners_[i].left_px, options_.retry_half_size_px));
+    for (std::size_t i : retry_r)
+      r2.push_back(around(corners_[i].right_px, options_.retry_half_size_px));
     const robot::StereoPatches p2 = head_.capture_patches(l2, r2);
     CornerRefineOptions wide = options_.refine;
     wide.fit_radius_px = options_.retry_half_size_px - 1.0;
     for (std::size_t k = 0; k < retry_l.size(); ++k) {
       const auto& p = p2.left[k];
       if (p.rect.area() > 0)
-        if (auto o = refine_corner(p.image, p.rect, corners_[retry_l[k]].left_px, wide)) left[retry_l[k]] = o.value;
+        if (auto o = refine_corner(p.image, p.rect, corners_[retry_l[k]].left_px, wide))
+          left[retry_l[k]] = o.value;
     }
     for (std::size_t k = 0; k < retry_r.size(); ++k) {
       const auto& p = p2.right[k];
       if (p.rect.area() > 0)
-        if (auto o = refine_corner(p.image, p.rect, corners_[retry_r[k]].right_px, wide)) right[retry_r[k]] = o.value;
+        if (auto o = refine_corner(p.image, p.rect, corners_[retry_r[k]].right_px, wide))
+          right[retry_r[k]] = o.value;
     }
   }
   MeasurementOutcome out;
@@ -127,7 +142,8 @@ MeasurementOutcome PlateCornerTracker::measure(PointSet points) {
   }
   if (lost_l || lost_r) {
     out.failure = lost_l && lost_r ? MeasurementFailure::lost_in_both
-                                   : (lost_l ? MeasurementFailure::lost_in_left : MeasurementFailure::lost_in_right);
+                                   : (lost_l ? MeasurementFailure::lost_in_left
+                                             : MeasurementFailure::lost_in_right);
     out.detail = to_string(*out.failure);
     return out;
   }

@@ -9,14 +9,14 @@ struct Centred {
   double ul, vl, ur, vr;
 };
 Centred centred(const StereoPixel& p, const ImageCentres& c) {
-  return {p.left_px.x() - c.left_px.x(), p.left_px.y() - c.left_px.y(), p.right_px.x() - c.right_px.x(),
-          p.right_px.y() - c.right_px.y()};
+  return {p.left_px.x() - c.left_px.x(), p.left_px.y() - c.left_px.y(),
+          p.right_px.x() - c.right_px.x(), p.right_px.y() - c.right_px.y()};
 }
 }  // namespace
 
 Outcome<double> magnification_ratio(const StereoPixel& target, const StereoPixel& reference,
-                                    const std::vector<StereoPixel>& auxiliary, const ImageCentres& centres,
-                                    const RsdOptions& options) {
+                                    const std::vector<StereoPixel>& auxiliary,
+                                    const ImageCentres& centres, const RsdOptions& options) {
   switch (options.ratio) {
     case RatioMode::unity:
       return {1.0, std::nullopt};
@@ -39,13 +39,14 @@ Outcome<double> magnification_ratio(const StereoPixel& target, const StereoPixel
   }
   // per_point has no single ratio; report the target's.
   const Centred t = centred(target, centres);
-  if (std::abs(t.vr) < options.min_abs_v_px) return {std::nullopt, RsdFailure::ratio_ill_conditioned};
+  if (std::abs(t.vr) < options.min_abs_v_px)
+    return {std::nullopt, RsdFailure::ratio_ill_conditioned};
   return {t.vl / t.vr, std::nullopt};
 }
 
 Outcome<double> relative_stereo_disparity(const StereoPixel& target, const StereoPixel& reference,
-                                          const std::vector<StereoPixel>& auxiliary, const ImageCentres& centres,
-                                          const RsdOptions& options) {
+                                          const std::vector<StereoPixel>& auxiliary,
+                                          const ImageCentres& centres, const RsdOptions& options) {
   const Centred t = centred(target, centres);
   const Centred f = centred(reference, centres);
   if (options.ratio == RatioMode::per_point) {
@@ -61,9 +62,11 @@ Outcome<double> relative_stereo_disparity(const StereoPixel& target, const Stere
 }
 
 Outcome<Eigen::Vector3d> pseudo_image_error(const StereoPixel& target, const StereoPixel& reference,
-                                            const std::vector<StereoPixel>& auxiliary, const ImageCentres& centres,
+                                            const std::vector<StereoPixel>& auxiliary,
+                                            const ImageCentres& centres,
                                             const RsdOptions& options) {
-  const Outcome<double> rsd = relative_stereo_disparity(target, reference, auxiliary, centres, options);
+  const Outcome<double> rsd =
+      relative_stereo_disparity(target, reference, auxiliary, centres, options);
   if (!rsd) return {std::nullopt, rsd.failure};
   const Eigen::Vector2d d = target.left_px - reference.left_px;
   return {Eigen::Vector3d(d.x(), d.y(), *rsd.value), std::nullopt};
@@ -71,9 +74,12 @@ Outcome<Eigen::Vector3d> pseudo_image_error(const StereoPixel& target, const Ste
 
 const char* to_string(RatioMode mode) {
   switch (mode) {
-    case RatioMode::per_point: return "per_point";
-    case RatioMode::common_fit: return "common_fit";
-    case RatioMode::unity: return "unity";
+    case RatioMode::per_point:
+      return "per_point";
+    case RatioMode::common_fit:
+      return "common_fit";
+    case RatioMode::unity:
+      return "unity";
   }
   return "?";
 }

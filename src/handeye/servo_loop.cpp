@@ -1,23 +1,30 @@
 #include "stereoguide/handeye/servo_loop.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <map>
-
-#include <Eigen/LU>
 
 namespace stereoguide::handeye {
 
 const char* to_string(ServoStatus status) {
   switch (status) {
-    case ServoStatus::converged: return "converged";
-    case ServoStatus::corner_lost: return "corner_lost";
-    case ServoStatus::ratio_ill_conditioned: return "ratio_ill_conditioned";
-    case ServoStatus::map_singular: return "map_singular";
-    case ServoStatus::diverged: return "diverged";
-    case ServoStatus::outside_workspace: return "outside_workspace";
-    case ServoStatus::iteration_limit: return "iteration_limit";
-    case ServoStatus::arm_timeout: return "arm_timeout";
+    case ServoStatus::converged:
+      return "converged";
+    case ServoStatus::corner_lost:
+      return "corner_lost";
+    case ServoStatus::ratio_ill_conditioned:
+      return "ratio_ill_conditioned";
+    case ServoStatus::map_singular:
+      return "map_singular";
+    case ServoStatus::diverged:
+      return "diverged";
+    case ServoStatus::outside_workspace:
+      return "outside_workspace";
+    case ServoStatus::iteration_limit:
+      return "iteration_limit";
+    case ServoStatus::arm_timeout:
+      return "arm_timeout";
   }
   return "?";
 }
@@ -36,7 +43,8 @@ struct Sample {
 };
 
 Eigen::Vector4d reference_pixels(const StereoMeasurement& m) {
-  return {m.reference.left_px.x(), m.reference.left_px.y(), m.reference.right_px.x(), m.reference.right_px.y()};
+  return {m.reference.left_px.x(), m.reference.left_px.y(), m.reference.right_px.x(),
+          m.reference.right_px.y()};
 }
 
 // Points of a measurement by id: −1 = F, −2 = T, then the auxiliary ids.
@@ -48,7 +56,8 @@ std::map<int, StereoPixel> by_id(const StereoMeasurement& m) {
 
 // Image-size zoom factor: ratio of all pairwise distances between points seen before and after
 // (scene and head static), both images pooled. Translation of the principal point cancels.
-std::optional<double> image_size_ratio(const StereoMeasurement& before, const StereoMeasurement& after) {
+std::optional<double> image_size_ratio(const StereoMeasurement& before,
+                                       const StereoMeasurement& after) {
   const auto a = by_id(before), b = by_id(after);
   std::vector<int> common;
   for (const auto& [id, p] : a)
@@ -68,10 +77,12 @@ std::optional<double> image_size_ratio(const StereoMeasurement& before, const St
 
 class Run {
  public:
-  Run(const ServoConfig& cfg, robot::Arm& arm, robot::ActiveStereoHead& head, StereoCornerSource& src)
+  Run(const ServoConfig& cfg, robot::Arm& arm, robot::ActiveStereoHead& head,
+      StereoCornerSource& src)
       : cfg_(cfg), arm_(arm), head_(head), src_(src) {
     const robot::SensorSpec s = head.sensor();
-    centres_ = {Eigen::Vector2d(s.centre_u_px(), s.centre_v_px()), Eigen::Vector2d(s.centre_u_px(), s.centre_v_px())};
+    centres_ = {Eigen::Vector2d(s.centre_u_px(), s.centre_v_px()),
+                Eigen::Vector2d(s.centre_u_px(), s.centre_v_px())};
     believed_focal_mm_ = head.focal_mm();
   }
 
@@ -139,8 +150,9 @@ bool Run::probe(double delta_m, int frames) {
 }
 
 std::optional<Sample> Run::measure(int frames, bool auxiliary) {
-  const PointSet points =
-      auxiliary || cfg_.rsd.ratio == RatioMode::common_fit ? PointSet::with_auxiliary : PointSet::key;
+  const PointSet points = auxiliary || cfg_.rsd.ratio == RatioMode::common_fit
+                              ? PointSet::with_auxiliary
+                              : PointSet::key;
   StereoMeasurement sum;
   int got = 0;
   for (int f = 0; f < frames; ++f) {
@@ -171,10 +183,13 @@ std::optional<Sample> Run::measure(int frames, bool auxiliary) {
   // Only static auxiliary points for the shared ratio (relative_disparity.hpp).
   std::vector<StereoPixel> static_aux;
   for (std::size_t i = 0; i < sum.auxiliary.size(); ++i)
-    if (i >= sum.auxiliary_moving.size() || !sum.auxiliary_moving[i]) static_aux.push_back(sum.auxiliary[i]);
-  const Outcome<Eigen::Vector3d> e = pseudo_image_error(sum.target, sum.reference, static_aux, centres_, cfg_.rsd);
+    if (i >= sum.auxiliary_moving.size() || !sum.auxiliary_moving[i])
+      static_aux.push_back(sum.auxiliary[i]);
+  const Outcome<Eigen::Vector3d> e =
+      pseudo_image_error(sum.target, sum.reference, static_aux, centres_, cfg_.rsd);
   if (!e) {
-    fail(ServoStatus::ratio_ill_conditioned, "relative disparity ratio ill-conditioned (|v_r| too small)");
+    fail(ServoStatus::ratio_ill_conditioned,
+         "relative disparity ratio ill-conditioned (|v_r| too small)");
     return std::nullopt;
   }
   return Sample{*e.value, std::move(sum)};
@@ -188,7 +203,8 @@ bool Run::move(const Eigen::Vector3d& d, bool hint) {
                                                     : "arm fault");
   }
   ++res_.moves;
-  if (!arm_.wait_until_done(cfg_.settle_timeout_s)) return fail(ServoStatus::arm_timeout, "arm did not settle");
+  if (!arm_.wait_until_done(cfg_.settle_timeout_s))
+    return fail(ServoStatus::arm_timeout, "arm did not settle");
   if (hint) hint_reference(d);
   return true;
 }
@@ -218,7 +234,9 @@ bool Run::probe_once(double delta_m, int frames) {
     prev = std::move(cur);
   }
   map_ = ImageRobotMap::from_moves(moves, cfg_.map);
-  if (!map_) return fail(ServoStatus::map_singular, "image-to-robot map from the probe moves is near-singular");
+  if (!map_)
+    return fail(ServoStatus::map_singular,
+                "image-to-robot map from the probe moves is near-singular");
   // Tracking Jacobian (least squares over the same moves).
   Eigen::Matrix3d DDt = Eigen::Matrix3d::Zero();
   Eigen::Matrix<double, 4, 3> QDt = Eigen::Matrix<double, 4, 3>::Zero();
@@ -270,7 +288,8 @@ bool Run::zoom(double focal_mm, const Sample& before) {
   std::optional<Sample> after = measure(cfg_.frames_fine, /*auxiliary=*/true);
   if (!after) return false;
   z.k_image_size = image_size_ratio(before.m, after->m);
-  z.k_used = cfg_.zoom_source == ZoomFactorSource::image_size && z.k_image_size ? *z.k_image_size : z.k_lens_model;
+  z.k_used = cfg_.zoom_source == ZoomFactorSource::image_size && z.k_image_size ? *z.k_image_size
+                                                                                : z.k_lens_model;
   map_->apply_zoom(z.k_used);  // B Eq. 5: e′ = k M w
   J_ *= z.k_used;
   res_.zoom = z;
@@ -321,7 +340,9 @@ ServoResult Run::go() {
         break;
       }
       reprobed_for_conditioning = true;
-      if (!(stage == Stage::fine ? probe(cfg_.fine_probe_m, cfg_.frames_fine) : probe(cfg_.coarse_probe_m, cfg_.frames_coarse))) break;
+      if (!(stage == Stage::fine ? probe(cfg_.fine_probe_m, cfg_.frames_fine)
+                                 : probe(cfg_.coarse_probe_m, cfg_.frames_coarse)))
+        break;
       prev.reset();
       continue;
     }
@@ -383,7 +404,8 @@ ServoResult Run::go() {
 
 }  // namespace
 
-ServoResult ServoLoop::run(robot::Arm& arm, robot::ActiveStereoHead& head, StereoCornerSource& corners) const {
+ServoResult ServoLoop::run(robot::Arm& arm, robot::ActiveStereoHead& head,
+                           StereoCornerSource& corners) const {
   Run r(config_, arm, head, corners);
   return r.go();
 }

@@ -11,12 +11,15 @@ namespace {
 // Distance from the body origin to the baseline line, along the stair normal (positive ahead).
 double line_distance(const StairBaseline& s) { return s.mid_m.dot(s.normal()); }
 
-bool moves(const robot::StepCommand& c) { return c.forward_m != 0 || c.lateral_m != 0 || c.turn_rad != 0; }
+bool moves(const robot::StepCommand& c) {
+  return c.forward_m != 0 || c.lateral_m != 0 || c.turn_rad != 0;
+}
 
 }  // namespace
 
 GaitCalibration::GaitCalibration(const GaitCalibrationConfig& config) : config_(config) {
-  SG_EXPECTS(config.prior_scale_sigma > 0 && config.prior_turn_bias_sigma_rad > 0 && config.max_range_m > 0);
+  SG_EXPECTS(config.prior_scale_sigma > 0 && config.prior_turn_bias_sigma_rad > 0 &&
+             config.max_range_m > 0);
 }
 
 void GaitCalibration::LineFit::add(double u, double y, double w) {
@@ -28,7 +31,8 @@ void GaitCalibration::LineFit::add(double u, double y, double w) {
   ++n;
 }
 
-double GaitCalibration::LineFit::slope(double prior, double prior_sigma, double* slope_sigma, double* intercept) const {
+double GaitCalibration::LineFit::slope(double prior, double prior_sigma, double* slope_sigma,
+                                       double* intercept) const {
   // Normal equations of  Σ w (y − c − k u)² + (k − prior)²/σ₀²  in (c, k).
   const double l = 1.0 / (prior_sigma * prior_sigma);
   if (n == 0 || sw <= 0) {
@@ -45,7 +49,8 @@ double GaitCalibration::LineFit::slope(double prior, double prior_sigma, double*
   return k;
 }
 
-void GaitCalibration::add(const StairBaseline& measured_body, double range_m, double sigma_m, double sigma_yaw_rad,
+void GaitCalibration::add(const StairBaseline& measured_body, double range_m, double sigma_m,
+                          double sigma_yaw_rad,
                           const std::vector<robot::StepCommand>& commanded_since_previous) {
   SG_EXPECTS(sigma_m > 0 && sigma_yaw_rad > 0 && range_m >= 0);
   for (const robot::StepCommand& c : commanded_since_previous) {

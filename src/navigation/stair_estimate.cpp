@@ -31,8 +31,9 @@ StairBaseline baseline_from_endpoints(const Eigen::Vector3d& a_F, const Eigen::V
 }
 
 StairBaseline baseline_in_body(const StairMeasurement& m, const Eigen::Isometry3d& T_body_camera) {
-  StairBaseline s = baseline_from_endpoints(T_body_camera * m.endpoint_a_left, T_body_camera * m.endpoint_b_left,
-                                            T_body_camera.translation());
+  StairBaseline s =
+      baseline_from_endpoints(T_body_camera * m.endpoint_a_left, T_body_camera * m.endpoint_b_left,
+                              T_body_camera.translation());
   s.step_height_m = m.step_height_m;
   return s;
 }
@@ -47,13 +48,15 @@ StairBaseline transform_baseline(const Eigen::Isometry3d& T_A_B, const StairBase
   return s_A;
 }
 
-StairBaseline compensate_motion(const StairBaseline& s_body_prev, const robot::StepCommand& commanded) {
+StairBaseline compensate_motion(const StairBaseline& s_body_prev,
+                                const robot::StepCommand& commanded) {
   return transform_baseline(robot::step_transform(commanded).inverse(), s_body_prev);
 }
 
 FloorInCamera floor_in_camera(const Eigen::Isometry3d& T_body_camera) {
   // Floor z_body = 0: e_zᵀ (R p_cam + t) = 0  ⇒  n_left = Rᵀ e_z (up), d = t_z (camera height).
-  return {T_body_camera.linear().transpose() * Eigen::Vector3d::UnitZ(), T_body_camera.translation().z()};
+  return {T_body_camera.linear().transpose() * Eigen::Vector3d::UnitZ(),
+          T_body_camera.translation().z()};
 }
 
 void StairFilter::predict(const robot::StepCommand& commanded, double range_m) {
@@ -79,13 +82,13 @@ std::optional<double> StairFilter::sigma_position_m() const {
   return std::sqrt(var_position_m2_);
 }
 
-UpdateOutcome StairFilter::update(const StairBaseline& measured_odom, double range_m, double camera_height_m,
-                                  std::optional<double> sigma_position_m) {
+UpdateOutcome StairFilter::update(const StairBaseline& measured_odom, double range_m,
+                                  double camera_height_m, std::optional<double> sigma_position_m) {
   SG_EXPECTS(camera_height_m > 0 && range_m >= 0);
   const AveragingConfig& c = averaging_;
   const double h = camera_height_m;
-  const double sigma_meas =
-      sigma_position_m.value_or(c.sigma_angle_rad * (h * h + range_m * range_m) / h + c.sigma_floor_m);
+  const double sigma_meas = sigma_position_m.value_or(
+      c.sigma_angle_rad * (h * h + range_m * range_m) / h + c.sigma_floor_m);
   const double var_meas = sigma_meas * sigma_meas;
   const double var_meas_yaw = c.sigma_yaw_rad * c.sigma_yaw_rad;
 
@@ -103,11 +106,14 @@ UpdateOutcome StairFilter::update(const StairBaseline& measured_odom, double ran
   // Gate on the innovation (METHODS A6 assumes measurements of one stair; an outlier would pull the
   // average by a_k of its error).
   const double innovation_m = (measured_odom.mid_m - estimate_->mid_m).norm();
-  const double innovation_yaw = wrap_angle_rad(measured_odom.normal_yaw_rad - estimate_->normal_yaw_rad);
+  const double innovation_yaw =
+      wrap_angle_rad(measured_odom.normal_yaw_rad - estimate_->normal_yaw_rad);
   if (gate_.enabled) {
-    const double sigma_pred =
-        c.rule == FractionRule::variance_weighted ? std::sqrt(var_position_m2_ + var_meas) : sigma_meas;
-    const double gate_m = std::max(gate_.gate_min_m, gate_.gate_relative * range_m) + gate_.gate_sigmas * sigma_pred;
+    const double sigma_pred = c.rule == FractionRule::variance_weighted
+                                  ? std::sqrt(var_position_m2_ + var_meas)
+                                  : sigma_meas;
+    const double gate_m =
+        std::max(gate_.gate_min_m, gate_.gate_relative * range_m) + gate_.gate_sigmas * sigma_pred;
     if (innovation_m > gate_m || std::abs(innovation_yaw) > gate_.gate_yaw_rad) {
       ++gated_total_;
       if (++consecutive_gated_ >= gate_.reset_after) return initialise(UpdateOutcome::reset);
@@ -139,8 +145,9 @@ UpdateOutcome StairFilter::update(const StairBaseline& measured_odom, double ran
   s.normal_yaw_rad = wrap_angle_rad(s.normal_yaw_rad + a_yaw * innovation_yaw);
   s.width_m += a * (measured_odom.width_m - s.width_m);
   if (measured_odom.step_height_m) {
-    s.step_height_m = s.step_height_m ? *s.step_height_m + a * (*measured_odom.step_height_m - *s.step_height_m)
-                                      : *measured_odom.step_height_m;
+    s.step_height_m = s.step_height_m
+                          ? *s.step_height_m + a * (*measured_odom.step_height_m - *s.step_height_m)
+                          : *measured_odom.step_height_m;
   }
   last_fraction_ = a;
   return UpdateOutcome::accepted;

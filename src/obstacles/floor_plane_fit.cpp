@@ -1,11 +1,10 @@
 #include "stereoguide/obstacles/floor_plane_fit.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
-#include <random>
-
-#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/features/sad_matcher.hpp"
@@ -41,8 +40,10 @@ std::pair<Eigen::Vector3d, double> fit_plane(const std::vector<Eigen::Vector3d>&
 
 }  // namespace
 
-std::optional<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, const cv::Mat& left, const cv::Mat& right,
-                                                         const FloorFitOptions& options, FloorFitFailure* failure) {
+std::optional<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, const cv::Mat& left,
+                                                         const cv::Mat& right,
+                                                         const FloorFitOptions& options,
+                                                         FloorFitFailure* failure) {
   auto fail = [&](const std::string& why) -> std::optional<FloorFit> {
     if (failure) failure->reason = why;
     return std::nullopt;
@@ -66,7 +67,8 @@ std::optional<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, c
     if (!m || m->at_search_limit) continue;
     if (const auto sp = triangulate_linear(rig, ql, m->q_right_px)) pts.push_back(sp->p_left);
   }
-  if (pts.size() < 10) return fail("too few matched points on the floor (" + std::to_string(pts.size()) + ")");
+  if (pts.size() < 10)
+    return fail("too few matched points on the floor (" + std::to_string(pts.size()) + ")");
   std::mt19937_64 rng(options.seed);
   std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
   std::vector<int> best_in;
@@ -101,7 +103,8 @@ std::optional<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, c
   fit.rms_m = std::sqrt(ss / inl.size());
   fit.inlier_points_left_m = inl;
   if (rig.ground) {
-    fit.normal_angle_deg = std::acos(std::clamp(n.dot(rig.ground->normal_left), -1.0, 1.0)) * 180 / std::numbers::pi;
+    fit.normal_angle_deg =
+        std::acos(std::clamp(n.dot(rig.ground->normal_left), -1.0, 1.0)) * 180 / std::numbers::pi;
     fit.height_difference_m = d - rig.ground->d_m;
   }
   return fit;

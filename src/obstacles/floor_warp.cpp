@@ -1,10 +1,9 @@
 #include "stereoguide/obstacles/floor_warp.hpp"
 
-#include <algorithm>
-#include <vector>
-
 #include <Eigen/LU>
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
@@ -23,7 +22,8 @@ std::vector<int> grid_nodes(int n, int s) {
 
 }  // namespace
 
-FloorWarpMaps floor_warp_maps_cropped(const StereoRig& rig, const cv::Rect& region, int grid_step_px, int sample_step_px) {
+FloorWarpMaps floor_warp_maps_cropped(const StereoRig& rig, const cv::Rect& region,
+                                      int grid_step_px, int sample_step_px) {
   SG_EXPECTS(rig.ground.has_value());
   SG_EXPECTS(grid_step_px >= 1 && sample_step_px >= 1);
   FloorWarpMaps maps;
@@ -43,8 +43,9 @@ FloorWarpMaps floor_warp_maps_cropped(const StereoRig& rig, const cv::Rect& regi
   // d > 0 (the camera above the floor; rig files and scenes require it) is what makes n·ray < 0
   // mean "in front of the camera" below.
   SG_EXPECTS(ground.d_m > 0);
-  const Eigen::Matrix3d A =
-      rig.T_right_left.linear() - rig.T_right_left.translation() * ground.normal_left.transpose() / ground.d_m;
+  const Eigen::Matrix3d A = rig.T_right_left.linear() - rig.T_right_left.translation() *
+                                                            ground.normal_left.transpose() /
+                                                            ground.d_m;
   auto exact = [&](int u, int v, float& out_u, float& out_v) {
     const auto xy_u = rig.left.undistort(rig.left.pixel_to_normalized({u, v}));
     if (!xy_u) return false;
@@ -80,7 +81,8 @@ FloorWarpMaps floor_warp_maps_cropped(const StereoRig& rig, const cv::Rect& regi
   // corner (a ray that misses the floor) is left at −1, like the exact map there.
   for (int j = 0; j + 1 < ny; ++j)
     for (int i = 0; i + 1 < nx; ++i) {
-      const std::size_t k00 = static_cast<std::size_t>(j * nx + i), k10 = k00 + 1, k01 = k00 + nx, k11 = k01 + 1;
+      const std::size_t k00 = static_cast<std::size_t>(j * nx + i), k10 = k00 + 1, k01 = k00 + nx,
+                        k11 = k01 + 1;
       if (!(ok[k00] && ok[k10] && ok[k01] && ok[k11])) continue;
       const int x0 = gx[i], x1 = gx[i + 1], y0 = gy[j], y1 = gy[j + 1];
       const float iw = 1.0f / static_cast<float>(x1 - x0), ih = 1.0f / static_cast<float>(y1 - y0);
@@ -115,7 +117,8 @@ FloorWarpMaps floor_warp_maps(const StereoRig& rig, const cv::Rect& region, int 
 
 cv::Mat warp_right_to_left(const FloorWarpMaps& maps, const cv::Mat& right, cv::Mat* valid) {
   cv::Mat out;
-  cv::remap(right, out, maps.map_u, maps.map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  cv::remap(right, out, maps.map_u, maps.map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar::all(0));
   if (valid) {
     const cv::Mat inside_u = (maps.map_u >= 0) & (maps.map_u <= right.cols - 1);
     const cv::Mat inside_v = (maps.map_v >= 0) & (maps.map_v <= right.rows - 1);

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/core/error.hpp"
@@ -28,8 +27,8 @@ int histogram_median(const std::vector<int>& hist, long total) {
 
 }  // namespace
 
-OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                                 const OffPlaneOptions& options) {
+OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr,
+                                 const cv::Mat& right_bgr, const OffPlaneOptions& options) {
   SG_EXPECTS(rig.ground.has_value());
   SG_EXPECTS(left_bgr.type() == CV_8UC3 && right_bgr.type() == CV_8UC3);
   SG_EXPECTS(left_bgr.size() == rig.image_size() && right_bgr.size() == rig.image_size());
@@ -51,16 +50,20 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   // Everything below works on the region's crop only.
   const FloorWarpMaps maps = floor_warp_maps_cropped(rig, rf, options.warp_grid_px, t);
   cv::Mat warped, valid;
-  cv::remap(right_bgr, warped, maps.map_u, maps.map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  cv::remap(right_bgr, warped, maps.map_u, maps.map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar::all(0));
   valid.create(r.size(), CV_8U);
   {
-    const float u_max = static_cast<float>(right_bgr.cols - 1), v_max = static_cast<float>(right_bgr.rows - 1);
+    const float u_max = static_cast<float>(right_bgr.cols - 1),
+                v_max = static_cast<float>(right_bgr.rows - 1);
     for (int y = 0; y < r.height; ++y) {
       const float* mu = maps.map_u.ptr<float>(y);
       const float* mv = maps.map_v.ptr<float>(y);
       unsigned char* m = valid.ptr<unsigned char>(y);
       for (int x = 0; x < r.width; ++x)
-        m[x] = ((mu[x] >= 0) & (mu[x] <= u_max) & (mv[x] >= 0) & (mv[x] <= v_max)) ? 255 : 0;  // branch-free
+        m[x] = ((mu[x] >= 0) & (mu[x] <= u_max) & (mv[x] >= 0) & (mv[x] <= v_max))
+                   ? 255
+                   : 0;  // branch-free
     }
   }
   cv::erode(valid, valid, cv::Mat(), cv::Point(-1, -1), 2);
@@ -70,10 +73,11 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   // Photometric normalisation: right' = a·right + b per channel. b from the medians; a, the
   // gain, as the median of (left − median_l) / (right − median_r) over the pixels whose left and
   // right values both differ from their medians by at least kMinSpread levels, on the same side
-  // (symmetric in the two images, so noise pushing one value over the cut biases neither way). A ratio of spreads (MADs) would be robust to the
-  // off-plane part too, but not to a region mostly of uniform paint, whose MAD is the noise: a
-  // solid mat filling the region then gave the floor texture around it a gain off by ±20 %, and
-  // the texture looked off the plane. All from 256-bin histograms and one ratio histogram (O(N)).
+  // (symmetric in the two images, so noise pushing one value over the cut biases neither way). A
+  // ratio of spreads (MADs) would be robust to the off-plane part too, but not to a region mostly
+  // of uniform paint, whose MAD is the noise: a solid mat filling the region then gave the floor
+  // texture around it a gain off by ±20 %, and the texture looked off the plane. All from 256-bin
+  // histograms and one ratio histogram (O(N)).
   cv::Mat left_r = left_bgr(rf);
   if (t > 1) {
     cv::Mat sub(r.size(), CV_8UC3);
@@ -127,8 +131,10 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
       for (int ch = 0; ch < 3; ++ch) {
         const int dr = pr[3 * x + ch] - med_r[ch], dl = pl[3 * x + ch] - med_l[ch];
         if (std::min(std::abs(dl), std::abs(dr)) < kMinSpread || (dl > 0) != (dr > 0)) continue;
-        const float lg = log2_of[static_cast<std::size_t>(std::abs(dl))] - log2_of[static_cast<std::size_t>(std::abs(dr))];
-        ++h_ratio[ch][std::clamp(static_cast<int>((lg + 1.0f) * (kRatioBins / 2)), 0, kRatioBins - 1)];
+        const float lg = log2_of[static_cast<std::size_t>(std::abs(dl))] -
+                         log2_of[static_cast<std::size_t>(std::abs(dr))];
+        ++h_ratio[ch]
+                 [std::clamp(static_cast<int>((lg + 1.0f) * (kRatioBins / 2)), 0, kRatioBins - 1)];
         ++n_ratio[ch];
       }
     }
@@ -136,9 +142,10 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
   std::array<float, 3> gain{1, 1, 1}, bias{0, 0, 0};
   for (int ch = 0; ch < 3; ++ch) {
     // Too few spread pixels (a region of one flat colour): equal gains, the medians' offset only.
-    const double a = n_ratio[ch] >= std::max(50L, n_valid / 50)
-                         ? std::exp2((histogram_median(h_ratio[ch], n_ratio[ch]) + 0.5) / (kRatioBins / 2) - 1.0)
-                         : 1.0;
+    const double a =
+        n_ratio[ch] >= std::max(50L, n_valid / 50)
+            ? std::exp2((histogram_median(h_ratio[ch], n_ratio[ch]) + 0.5) / (kRatioBins / 2) - 1.0)
+            : 1.0;
     gain[ch] = static_cast<float>(a);
     bias[ch] = static_cast<float>(med_l[ch] - a * med_r[ch]);
   }
@@ -155,7 +162,8 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
       d[x] = m[x] ? s * (1.0f / 3.0f) : 0.0f;
     }
   }
-  if (options.smoothing_px > 0) cv::GaussianBlur(diff, diff, cv::Size(0, 0), options.smoothing_px / t);
+  if (options.smoothing_px > 0)
+    cv::GaussianBlur(diff, diff, cv::Size(0, 0), options.smoothing_px / t);
   diff.copyTo(res.difference(out_r));
   // Most pixels of a region agree with the floor warp (on the floor, or inside uniform paint whose
   // displaced copy has the same colour), so the median difference is the noise level. Median
@@ -166,7 +174,9 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
     const float* d = diff.ptr<float>(y);
     const unsigned char* m = valid.ptr<unsigned char>(y);
     for (int x = 0; x < r.width; ++x)
-      if (m[x]) ++hd[static_cast<std::size_t>(std::clamp(static_cast<int>(d[x] * kBinsPerLevel), 0, 256 * kBinsPerLevel))];
+      if (m[x])
+        ++hd[static_cast<std::size_t>(
+            std::clamp(static_cast<int>(d[x] * kBinsPerLevel), 0, 256 * kBinsPerLevel))];
   }
   const double med = (histogram_median(hd, n_valid) + 0.5) / kBinsPerLevel;
   res.threshold = std::max(options.min_threshold, options.threshold_factor * med);
@@ -176,20 +186,23 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(close_px, close_px));
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k);
     if (t == 1)
-      cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+      cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
+                       cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   }
   mask.copyTo(res.mask(out_r));
   if (!options.find_regions) return res;
 
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
+  const int n =
+      cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
   const Eigen::Vector3d foot = -rig.ground->d_m * rig.ground->normal_left;
   // Where the measurement stops short of the image border: the band the right camera does not
   // see, the horizon, the crop. The valid mask is eroded twice by 3×3 and then closed, so a region
   // cut there stops a few pixels before it.
   constexpr int kBorder = 4;
   cv::Mat near_invalid;
-  cv::dilate(valid == 0, near_invalid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * kBorder + 1, 2 * kBorder + 1)));
+  cv::dilate(valid == 0, near_invalid,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * kBorder + 1, 2 * kBorder + 1)));
   for (int l = 1; l < n; ++l) {
     const int area = stats.at<int>(l, cv::CC_STAT_AREA);
     if (area < options.min_area_px) continue;
@@ -200,7 +213,8 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
     reg.area_px = area;
     {
       const cv::Rect& b = reg.bbox_px;
-      bool cut = b.x <= r.x + kBorder || b.y <= r.y + kBorder || b.x + b.width >= r.x + r.width - kBorder ||
+      bool cut = b.x <= r.x + kBorder || b.y <= r.y + kBorder ||
+                 b.x + b.width >= r.x + r.width - kBorder ||
                  b.y + b.height >= r.y + r.height - kBorder;  // the region (crop) or image border
       for (int v = box.y; v < box.y + box.height && !cut; ++v) {
         const int* lab = labels.ptr<int>(v);
@@ -228,7 +242,8 @@ OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr, 
     reg.nearest_distance_m = best;
     res.regions.push_back(std::move(reg));
   }
-  std::sort(res.regions.begin(), res.regions.end(), [](const auto& a, const auto& b) { return a.area_px > b.area_px; });
+  std::sort(res.regions.begin(), res.regions.end(),
+            [](const auto& a, const auto& b) { return a.area_px > b.area_px; });
   return res;
 }
 
@@ -239,14 +254,15 @@ cv::Mat draw_off_plane_overlay(const cv::Mat& left_bgr, const OffPlaneResult& re
   cv::addWeighted(out, 0.6, tint, 0.4, 0, blended);
   if (result.mask.size() == out.size())
     blended.copyTo(out, result.mask);
-  else if (result.mask.size() == result.region.size())  // region-sized result (full_size_outputs = false)
+  else if (result.mask.size() ==
+           result.region.size())  // region-sized result (full_size_outputs = false)
     blended(result.region).copyTo(out(result.region), result.mask);
   for (const auto& r : result.regions) {
     cv::rectangle(out, r.bbox_px, cv::Scalar(0, 255, 255), 2);
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.2f m", r.nearest_distance_m);
-    cv::putText(out, buf, {r.bbox_px.x, std::max(12, r.bbox_px.y - 4)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+    cv::putText(out, buf, {r.bbox_px.x, std::max(12, r.bbox_px.y - 4)}, cv::FONT_HERSHEY_SIMPLEX,
+                0.5, cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
   }
   return out;
 }

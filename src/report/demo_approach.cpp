@@ -16,9 +16,12 @@ StageOutput run_approach_stage(const StageContext& context) {
   experiments::StairApproachExperimentConfig config;
   config.trials = context.quick ? 3 : 20;
   config.seed = context.seed;
-  config.perception = experiments::rendered_stair_perception_available() ? experiments::StairPerception::rendered
-                                                                         : experiments::StairPerception::synthetic;
-  ProgressBar bar("  stair approach runs", config.trials * static_cast<int>(config.strategies.size()), context.show_progress);
+  config.perception = experiments::rendered_stair_perception_available()
+                          ? experiments::StairPerception::rendered
+                          : experiments::StairPerception::synthetic;
+  ProgressBar bar("  stair approach runs",
+                  config.trials * static_cast<int>(config.strategies.size()),
+                  context.show_progress);
   config.progress = bar.callback();
   const auto result = experiments::run_stair_approach_experiment(config);
   bar.finish();
@@ -26,17 +29,20 @@ StageOutput run_approach_stage(const StageContext& context) {
   write_image_atomically(dir / "top_down.png", experiments::top_down_picture(result, 0));
 
   Table table;
-  table.header = {"strategy", "success", "median |clearance err| cm", "p95 cm", "p95 |yaw err| deg", "measurements"};
+  table.header = {"strategy", "success",           "median |clearance err| cm",
+                  "p95 cm",   "p95 |yaw err| deg", "measurements"};
   for (const auto strategy : config.strategies) {
     const auto& s = result.summary.at(navigation::to_string(strategy));
     table.rows.push_back({navigation::to_string(strategy), fixed(s.success_rate * 100, 0) + " %",
-                          fixed(s.median_clearance_error_m * 100, 2), fixed(s.p95_clearance_error_m * 100, 2),
-                          fixed(s.p95_yaw_error_deg, 2), fixed(s.mean_measurements, 1)});
+                          fixed(s.median_clearance_error_m * 100, 2),
+                          fixed(s.p95_clearance_error_m * 100, 2), fixed(s.p95_yaw_error_deg, 2),
+                          fixed(s.mean_measurements, 1)});
   }
   std::vector<XYPoint> points;
   for (const auto& t : result.trials) {
     // Log scale: open-loop errors are tens of centimetres, staged ones millimetres.
-    points.push_back({navigation::to_string(t.strategy), t.start_distance_m, std::max(1e-4, std::abs(t.clearance_error_m)) * 100});
+    points.push_back({navigation::to_string(t.strategy), t.start_distance_m,
+                      std::max(1e-4, std::abs(t.clearance_error_m)) * 100});
   }
 
   std::string command = "stereoguide sim stairs --trials ";
@@ -50,10 +56,12 @@ StageOutput run_approach_stage(const StageContext& context) {
   Panel errors;
   errors.title = "Final toe-clearance error against start distance";
   errors.text =
-      "Each trial starts 2–6 m from the stair, up to 30° off facing it, with a gait that drifts (scale and turn "
-      "bias, per-step noise, head sway). Success: clearance within ±1.5 cm of the target and yaw within ±2°.";
-  errors.chart = Chart{xy_chart("|clearance error| at the step-up", {"start distance (m)", "|error| (cm, log)"}, points,
-                                false, true)};
+      "Each trial starts 2–6 m from the stair, up to 30° off facing it, with a gait that drifts "
+      "(scale and turn "
+      "bias, per-step noise, head sway). Success: clearance within ±1.5 cm of the target and yaw "
+      "within ±2°.";
+  errors.chart = Chart{xy_chart("|clearance error| at the step-up",
+                                {"start distance (m)", "|error| (cm, log)"}, points, false, true)};
   errors.table = table;
   errors.commands = {command};
 
@@ -63,8 +71,9 @@ StageOutput run_approach_stage(const StageContext& context) {
   path.image = Image{"approach/top_down.png", "top-down trajectories of one trial"};
 
   StageOutput out;
-  std::string intro = "A humanoid walks to a stair whose pose it does not know exactly; vision corrects its drift "
-                      "stage by stage. Perception: ";
+  std::string intro =
+      "A humanoid walks to a stair whose pose it does not know exactly; vision corrects its drift "
+      "stage by stage. Perception: ";
   intro += experiments::to_string(config.perception);
   intro += ".";
   out.section = {"approach", "Stair approach", intro, {errors, path}};
@@ -81,8 +90,9 @@ StageOutput run_approach_stage(const StageContext& context) {
   measured += " cm), ";
   measured += std::to_string(config.trials);
   measured += " trials";
-  out.summary_rows.push_back({"staged stair approach", measured, "≥ 95 %, p95 ≤ 1.5 cm",
-                              verdict(staged.success_rate >= 0.95 && staged.p95_clearance_error_m <= 0.015)});
+  out.summary_rows.push_back(
+      {"staged stair approach", measured, "≥ 95 %, p95 ≤ 1.5 cm",
+       verdict(staged.success_rate >= 0.95 && staged.p95_clearance_error_m <= 0.015)});
   out.headline = "approach: " + measured;
   return out;
 }

@@ -2,7 +2,6 @@
 // by OpenCV's recipe and by the paper's EKF (METHODS A1) through `stereoguide calibrate`'s own
 // library path, compared with the rig that rendered them.
 #include <cstdio>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -33,7 +32,8 @@ std::string with_sigma(const calib::ParameterEstimate& p, int decimals) {
   return s;
 }
 
-const calib::ParameterEstimate& parameter(const calib::CameraCalibration& c, const std::string& name) {
+const calib::ParameterEstimate& parameter(const calib::CameraCalibration& c,
+                                          const std::string& name) {
   for (const auto& p : c.parameters) {
     if (p.name == name) return p;
   }
@@ -55,8 +55,8 @@ StageOutput run_calibration_stage(const StageContext& context) {
     ProgressBar bar("  rendering chessboard views", count, context.show_progress);
     for (int i = 0; i < count; ++i) {
       const auto& view = views[static_cast<std::size_t>(i)];
-      const auto images =
-          sim::render_stereo(view.scene, truth, view.T_world_left, sim::default_render_options(context.seed + 17 * i));
+      const auto images = sim::render_stereo(view.scene, truth, view.T_world_left,
+                                             sim::default_render_options(context.seed + 17 * i));
       left_paths.push_back(dir / numbered("left", i));
       right_paths.push_back(dir / numbered("right", i));
       write_image_atomically(left_paths.back(), images.left);
@@ -67,13 +67,15 @@ StageOutput run_calibration_stage(const StageContext& context) {
   const calib::BoardSpec board{board_model.cols, board_model.rows, board_model.square_m};
   // Adaptive refinement window: OpenCV's fixed 11 px one reaches neighbouring corners on these
   // small boards (docs/calibration.md).
-  const auto corners = calib::detect_stereo_corners(left_paths, right_paths, board, 3, calib::SubpixWindow::adaptive);
+  const auto corners = calib::detect_stereo_corners(left_paths, right_paths, board, 3,
+                                                    calib::SubpixWindow::adaptive);
   const auto opencv = calib::calibrate_stereo(corners, board, calib::CalibrationMethod::opencv);
   const auto ekf = calib::calibrate_stereo(corners, board, calib::CalibrationMethod::ekf);
 
   // One view with its detected corners, so a reader sees what the calibration was fed.
   {
-    const auto& pair = corners.pairs.front();  // skipped pairs are not in `pairs`: read this pair's own file
+    const auto& pair =
+        corners.pairs.front();  // skipped pairs are not in `pairs`: read this pair's own file
     cv::Mat view = read_image(pair.left_name);
     cv::drawChessboardCorners(view, {board.cols, board.rows}, pair.q_left, true);
     write_image_atomically(dir / "corners.png", view);
@@ -90,12 +92,15 @@ StageOutput run_calibration_stage(const StageContext& context) {
                           fixed(parameter(opencv.left, names[i]).value, decimals[i]),
                           with_sigma(parameter(ekf.left, names[i]), decimals[i])});
   }
-  table.rows.push_back({"baseline mm", fixed(truth.baseline_m() * 1000, 2), fixed(opencv.rig.baseline_m() * 1000, 2),
+  table.rows.push_back({"baseline mm", fixed(truth.baseline_m() * 1000, 2),
+                        fixed(opencv.rig.baseline_m() * 1000, 2),
                         fixed(ekf.rig.baseline_m() * 1000, 2)});
-  table.rows.push_back({"RMS left px", "", fixed(opencv.left.rms_px, 3), fixed(ekf.left.rms_px, 3)});
-  table.rows.push_back({"RMS stereo px", "", fixed(opencv.rms_stereo_px, 3), fixed(ekf.rms_stereo_px, 3)});
-  table.rows.push_back({"pairs used (of " + std::to_string(count) + ")", "", std::to_string(opencv.views.size()),
-                        std::to_string(ekf.views.size())});
+  table.rows.push_back(
+      {"RMS left px", "", fixed(opencv.left.rms_px, 3), fixed(ekf.left.rms_px, 3)});
+  table.rows.push_back(
+      {"RMS stereo px", "", fixed(opencv.rms_stereo_px, 3), fixed(ekf.rms_stereo_px, 3)});
+  table.rows.push_back({"pairs used (of " + std::to_string(count) + ")", "",
+                        std::to_string(opencv.views.size()), std::to_string(ekf.views.size())});
 
   std::vector<XYPoint> per_view;
   for (const auto* cal : {&opencv, &ekf}) {
@@ -122,10 +127,13 @@ StageOutput run_calibration_stage(const StageContext& context) {
   Panel accuracy;
   accuracy.title = "Calibrated against the rig that rendered the views";
   accuracy.text =
-      "Same corners for both methods (findChessboardCorners + cornerSubPix with a window sized to the squares). The EKF estimates the paper's "
-      "state (fx, fy, cx, cy, k1, k2, k3; tangential held at 0), so its k1/k2 absorb the lens's small "
+      "Same corners for both methods (findChessboardCorners + cornerSubPix with a window sized to "
+      "the squares). The EKF estimates the paper's "
+      "state (fx, fy, cx, cy, k1, k2, k3; tangential held at 0), so its k1/k2 absorb the lens's "
+      "small "
       "tangential terms; σ comes from the filter covariance.";
-  accuracy.chart = Chart{xy_chart("Re-projection RMS per view", {"view", "RMS (px)"}, per_view, true)};
+  accuracy.chart =
+      Chart{xy_chart("Re-projection RMS per view", {"view", "RMS (px)"}, per_view, true)};
   accuracy.table = table;
   accuracy.commands = {calibrate + "opencv -o rig_opencv.yaml", calibrate + "ekf -o rig_ekf.yaml"};
 
@@ -134,17 +142,25 @@ StageOutput run_calibration_stage(const StageContext& context) {
   corners_panel.text = "One of the rendered views with its detected inner corners.";
   corners_panel.image = Image{"calibration/corners.png", "detected chessboard corners"};
 
-  write_stage_json(dir / "summary.json",
-                   {{"views", count},
-                    {"pairs_used", opencv.views.size()},
-                    {"opencv", {{"fx", opencv.left.camera.fx}, {"rms_stereo_px", opencv.rms_stereo_px}, {"baseline_m", opencv.rig.baseline_m()}}},
-                    {"ekf", {{"fx", ekf.left.camera.fx}, {"rms_stereo_px", ekf.rms_stereo_px}, {"baseline_m", ekf.rig.baseline_m()}}}});
+  write_stage_json(dir / "summary.json", {{"views", count},
+                                          {"pairs_used", opencv.views.size()},
+                                          {"opencv",
+                                           {{"fx", opencv.left.camera.fx},
+                                            {"rms_stereo_px", opencv.rms_stereo_px},
+                                            {"baseline_m", opencv.rig.baseline_m()}}},
+                                          {"ekf",
+                                           {{"fx", ekf.left.camera.fx},
+                                            {"rms_stereo_px", ekf.rms_stereo_px},
+                                            {"baseline_m", ekf.rig.baseline_m()}}}});
 
   const double fx_error = std::abs(ekf.left.camera.fx - L.fx) / L.fx;
-  const double baseline_error = std::abs(ekf.rig.baseline_m() - truth.baseline_m()) / truth.baseline_m();
+  const double baseline_error =
+      std::abs(ekf.rig.baseline_m() - truth.baseline_m()) / truth.baseline_m();
   StageOutput out;
-  out.section = {"calibration", "Calibration",
-                 "Paper A calibrates its cameras with an extended Kalman filter (METHODS A1). Here both it and "
+  out.section = {"calibration",
+                 "Calibration",
+                 "Paper A calibrates its cameras with an extended Kalman filter (METHODS A1). Here "
+                 "both it and "
                  "OpenCV's stereoCalibrate run on chessboards rendered through a known lens.",
                  {accuracy, corners_panel}};
   std::string measured = "fx ";
@@ -154,7 +170,8 @@ StageOutput run_calibration_stage(const StageContext& context) {
   measured += " %, RMS ";
   measured += fixed(ekf.rms_stereo_px, 3);
   measured += " px";
-  out.summary_rows.push_back({"EKF calibration (rendered boards)", measured, "fx ≤ 0.3 %, baseline ≤ 0.5 %",
+  out.summary_rows.push_back({"EKF calibration (rendered boards)", measured,
+                              "fx ≤ 0.3 %, baseline ≤ 0.5 %",
                               verdict(fx_error <= 0.003 && baseline_error <= 0.005)});
   out.headline = "calibration: " + measured;
   return out;

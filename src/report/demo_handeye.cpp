@@ -21,7 +21,8 @@ StageOutput run_handeye_stage(const StageContext& context) {
   experiments::HandeyeExperimentConfig config;
   config.trials = context.quick ? 3 : 20;
   config.seed = context.seed;
-  ProgressBar bar("  hand-eye trials", config.trials * static_cast<int>(config.focal_mm.size() * config.modes.size()),
+  ProgressBar bar("  hand-eye trials",
+                  config.trials * static_cast<int>(config.focal_mm.size() * config.modes.size()),
                   context.show_progress);
   config.progress = bar.callback();
   const auto result = experiments::run_handeye_experiment(config);
@@ -29,7 +30,8 @@ StageOutput run_handeye_stage(const StageContext& context) {
   write_stage_json(dir / "handeye.json", experiments::to_json(result));
 
   Table table;
-  table.header = {"focal", "mode", "converged", "X max|e| mm", "X bound", "Y max|e| mm", "Y bound", "Z max|e| mm", "Z bound"};
+  table.header = {"focal",       "mode",    "converged",   "X max|e| mm", "X bound",
+                  "Y max|e| mm", "Y bound", "Z max|e| mm", "Z bound"};
   bool within_bound = true;
   double worst_45 = 0, worst_mean_45 = 0;
   std::vector<Panel> panels;
@@ -67,8 +69,10 @@ StageOutput run_handeye_stage(const StageContext& context) {
     Panel panel;
     panel.title = std::string("Positioning error, ") + experiments::to_string(mode) + " cameras";
     panel.text =
-        "Per axis in the head's frame (overshoot positive), per focal length; the dashed red ticks are the error "
-        "a one-pixel image error would cause at that focal length, baseline and depth (the paper's comparison).";
+        "Per axis in the head's frame (overshoot positive), per focal length; the dashed red ticks "
+        "are the error "
+        "a one-pixel image error would cause at that focal length, baseline and depth (the paper's "
+        "comparison).";
     std::string title = "Final error per axis (";
     title += experiments::to_string(mode);
     title += ")";
@@ -87,21 +91,27 @@ StageOutput run_handeye_stage(const StageContext& context) {
       for (int a = 0; a < 3; ++a) {
         const std::string axis = std::string(1, "XYZ"[a]);
         if (a != 1) {  // Y: its side-face part is ~0.03 mm, the chart would only repeat the table
-          points.push_back({axis + " error", s.focal_mm, s.axes[static_cast<std::size_t>(a)].std_mm});
+          points.push_back(
+              {axis + " error", s.focal_mm, s.axes[static_cast<std::size_t>(a)].std_mm});
           points.push_back({axis + " side-face part", s.focal_mm, s.side_face_std_mm[a]});
           points.push_back({axis + " rest", s.focal_mm, s.without_side_face_std_mm[a]});
         }
-        limits.rows.push_back({focal_label(s.focal_mm), axis, fixed(s.axes[static_cast<std::size_t>(a)].std_mm, 3),
-                               fixed(s.side_face_std_mm[a], 3), fixed(s.without_side_face_std_mm[a], 3)});
+        limits.rows.push_back(
+            {focal_label(s.focal_mm), axis, fixed(s.axes[static_cast<std::size_t>(a)].std_mm, 3),
+             fixed(s.side_face_std_mm[a], 3), fixed(s.without_side_face_std_mm[a], 3)});
       }
     }
     Panel panel;
-    panel.title = std::string("What limits the error (") + experiments::to_string(config.modes.front()) + " cameras)";
+    panel.title = std::string("What limits the error (") +
+                  experiments::to_string(config.modes.front()) + " cameras)";
     panel.text =
-        "Spread of the final error per axis, split into the part the plates' side faces cause (each camera sees the "
-        "opposite 1 mm edge, so a silhouette corner is not the same 3-D point in both images: fixed in mm) and the "
+        "Spread of the final error per axis, split into the part the plates' side faces cause "
+        "(each camera sees the "
+        "opposite 1 mm edge, so a silhouette corner is not the same 3-D point in both images: "
+        "fixed in mm) and the "
         "rest (image noise, sampling, the map), which shrinks with focal length.";
-    panel.chart = Chart{xy_chart("Error spread against focal length", {"focal length (mm)", "std (mm)"}, points, true)};
+    panel.chart = Chart{xy_chart("Error spread against focal length",
+                                 {"focal length (mm)", "std (mm)"}, points, true)};
     panel.table = limits;
     panels.push_back(std::move(panel));
   }
@@ -116,8 +126,10 @@ StageOutput run_handeye_stage(const StageContext& context) {
 
   StageOutput out;
   std::string intro =
-      "No camera calibration: relative stereo disparity makes a pseudo-3D image error, a 3×3 image-to-robot map "
-      "learned from three moves and kept current by Broyden updates drives the arm (METHODS B1–B3). ";
+      "No camera calibration: relative stereo disparity makes a pseudo-3D image error, a 3×3 "
+      "image-to-robot map "
+      "learned from three moves and kept current by Broyden updates drives the arm (METHODS "
+      "B1–B3). ";
   intro += std::to_string(config.trials);
   intro += " trials per setting, ";
   intro += experiments::to_string(config.corners);
@@ -130,7 +142,8 @@ StageOutput run_handeye_stage(const StageContext& context) {
   measured += " mm; ";
   measured += within_bound ? "all within" : "NOT all within";
   measured += " the 1-px bound";
-  out.summary_rows.push_back({"hand-eye (uncalibrated)", measured, "≤ 1 px bound; 45 mm max ≤ 1 mm, |mean| ≤ 0.3 mm",
+  out.summary_rows.push_back({"hand-eye (uncalibrated)", measured,
+                              "≤ 1 px bound; 45 mm max ≤ 1 mm, |mean| ≤ 0.3 mm",
                               verdict(within_bound && worst_45 <= 1.0 && worst_mean_45 <= 0.3)});
   out.headline = "handeye: " + measured;
   return out;

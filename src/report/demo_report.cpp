@@ -18,13 +18,16 @@ std::string verdict(bool met) { return met ? "ok" : "MISSED"; }
 std::string shell_path(const std::filesystem::path& path) {
   const std::string text = path.string();
   const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_./+,:=@%-").find(c) != std::string_view::npos;
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string_view("_./+,:=@%-").find(c) != std::string_view::npos;
   });
   if (plain) return text;
   std::string quoted = "'";
   for (char c : text) {
-    if (c == '\'') quoted += "'\\''";
-    else quoted += c;
+    if (c == '\'')
+      quoted += "'\\''";
+    else
+      quoted += c;
   }
   quoted += "'";
   return quoted;
@@ -62,7 +65,8 @@ DemoResult run_demo(const DemoOptions& options) {
 
   const sim::SceneFile scene = sim::default_scene_file(options.seed);
   const sim::RenderedScene rendered = sim::render_scene_file(scene);
-  StageContext context{options.out_dir, options.quick, options.seed, options.show_progress, &scene, &rendered};
+  StageContext context{options.out_dir,       options.quick, options.seed,
+                       options.show_progress, &scene,        &rendered};
 
   Report report;
   report.title = "stereoguide demo report";
@@ -76,8 +80,9 @@ DemoResult run_demo(const DemoOptions& options) {
 
   using StageFn = StageOutput (*)(const StageContext&);
   const std::vector<std::pair<const char*, StageFn>> stages = {
-      {"scene", run_scene_stage},       {"calibration", run_calibration_stage}, {"stairs", run_stairs_stage},
-      {"approach", run_approach_stage}, {"grasp", run_grasp_stage},             {"handeye", run_handeye_stage}};
+      {"scene", run_scene_stage},   {"calibration", run_calibration_stage},
+      {"stairs", run_stairs_stage}, {"approach", run_approach_stage},
+      {"grasp", run_grasp_stage},   {"handeye", run_handeye_stage}};
 
   DemoResult result;
   std::vector<std::string> failed;
@@ -95,11 +100,13 @@ DemoResult run_demo(const DemoOptions& options) {
       // One failed stage must not hide the others: its section says what went wrong, the
       // summary marks it, and the command still exits non-zero after writing the page.
       output.section = {name, name, std::string("This stage failed: ") + e.what(), {}};
-      output.summary_rows.push_back({name, std::string("stage failed: ") + e.what(), "runs", verdict(false)});
+      output.summary_rows.push_back(
+          {name, std::string("stage failed: ") + e.what(), "runs", verdict(false)});
       output.headline = std::string(name) + ": FAILED (" + e.what() + ")";
       failed.push_back(name);
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
     for (auto& row : output.summary_rows) report.summary.rows.push_back(std::move(row));
     output.section.text += output.section.text.empty() ? "" : " ";
     output.section.text += "(stage time ";

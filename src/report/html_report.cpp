@@ -98,7 +98,9 @@ void append_table(std::string& html, const Table& table) {
     html += "<tr>";
     for (const auto& cell : row) {
       // Verdict cells of the summary are coloured so a missed target stands out.
-      html += cell == "ok" ? "<td class=\"ok\">" : cell == "MISSED" ? "<td class=\"missed\">" : "<td>";
+      html += cell == "ok"       ? "<td class=\"ok\">"
+              : cell == "MISSED" ? "<td class=\"missed\">"
+                                 : "<td>";
       html += escape_html(cell);
       html += "</td>";
     }
@@ -137,12 +139,23 @@ std::string escape_html(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -168,8 +181,12 @@ std::string render_html(const Report& report) {
   html += "</title>\n<style>";
   html += kStyle;
   html += "</style>\n";
-  html += "<script src=\"vega/vega.min.js\"></script>\n<script src=\"vega/vega-lite.min.js\"></script>\n";
-  html += "<script src=\"vega/vega-embed.min.js\"></script>\n</head>\n<body data-report-status=\"pending\">\n";
+  html +=
+      "<script src=\"vega/vega.min.js\"></script>\n<script "
+      "src=\"vega/vega-lite.min.js\"></script>\n";
+  html +=
+      "<script src=\"vega/vega-embed.min.js\"></script>\n</head>\n<body "
+      "data-report-status=\"pending\">\n";
   html += "<header><h1>";
   html += escape_html(report.title);
   html += "</h1><p>";
@@ -248,8 +265,10 @@ std::string render_html(const Report& report) {
     }
     html += "</section>\n";
   }
-  html += "</main>\n<footer>Plots: Vega-Lite (vendored in vega/, BSD-3-Clause). Every number on this page was "
-          "measured by the run that wrote it; the commands beside each panel reproduce it.</footer>\n";
+  html +=
+      "</main>\n<footer>Plots: Vega-Lite (vendored in vega/, BSD-3-Clause). Every number on this "
+      "page was "
+      "measured by the run that wrote it; the commands beside each panel reproduce it.</footer>\n";
   html += "<script>\nconst reportCharts = ";
   html += script_safe_json(charts);
   html += ";\n";

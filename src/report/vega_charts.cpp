@@ -27,8 +27,8 @@ json ordered_unique(const Rows& rows, Key key) {
 
 }  // namespace
 
-json xy_chart(const std::string& title, const AxisTitles& axes, const std::vector<XYPoint>& points, bool connect,
-              bool log_y, int width_px, int height_px) {
+json xy_chart(const std::string& title, const AxisTitles& axes, const std::vector<XYPoint>& points,
+              bool connect, bool log_y, int width_px, int height_px) {
   json values = json::array();
   for (const auto& p : points) values.push_back({{"series", p.series}, {"x", p.x}, {"y", p.y}});
   json spec = base_spec(title);
@@ -38,12 +38,14 @@ json xy_chart(const std::string& title, const AxisTitles& axes, const std::vecto
   if (connect) {
     spec["mark"] = {{"type", "line"}, {"point", true}, {"tooltip", true}};
   } else {
-    spec["mark"] = {{"type", "point"}, {"filled", true}, {"size", 55}, {"opacity", 0.8}, {"tooltip", true}};
+    spec["mark"] = {
+        {"type", "point"}, {"filled", true}, {"size", 55}, {"opacity", 0.8}, {"tooltip", true}};
   }
   // A log scale has no zero; Vega-Lite warns when asked to include it.
   const json y_scale = log_y ? json{{"type", "log"}} : json{{"zero", true}};
   spec["encoding"] = {
-      {"x", {{"field", "x"}, {"type", "quantitative"}, {"title", axes.x}, {"scale", {{"zero", false}}}}},
+      {"x",
+       {{"field", "x"}, {"type", "quantitative"}, {"title", axes.x}, {"scale", {{"zero", false}}}}},
       {"y", {{"field", "y"}, {"type", "quantitative"}, {"title", axes.y}, {"scale", y_scale}}},
       {"color",
        {{"field", "series"},
@@ -53,22 +55,31 @@ json xy_chart(const std::string& title, const AxisTitles& axes, const std::vecto
   return spec;
 }
 
-json grouped_bar_chart(const std::string& title, const std::string& category_title, const std::string& value_title,
-                       const std::vector<BarValue>& values, const std::vector<BarLimit>& limits, int facet_width_px,
-                       int height_px) {
+json grouped_bar_chart(const std::string& title, const std::string& category_title,
+                       const std::string& value_title, const std::vector<BarValue>& values,
+                       const std::vector<BarLimit>& limits, int facet_width_px, int height_px) {
   json rows = json::array();
   for (const auto& v : values) {
-    rows.push_back({{"kind", "bar"}, {"facet", v.facet}, {"category", v.category}, {"series", v.series}, {"value", v.value}});
+    rows.push_back({{"kind", "bar"},
+                    {"facet", v.facet},
+                    {"category", v.category},
+                    {"series", v.series},
+                    {"value", v.value}});
   }
   // A bound is symmetric: a tick above and one below zero.
   for (const auto& l : limits) {
     for (double sign : {1.0, -1.0}) {
-      rows.push_back({{"kind", "limit"}, {"facet", l.facet}, {"category", l.category}, {"series", "bound"}, {"value", sign * l.limit}});
+      rows.push_back({{"kind", "limit"},
+                      {"facet", l.facet},
+                      {"category", l.category},
+                      {"series", "bound"},
+                      {"value", sign * l.limit}});
     }
   }
   const json categories = ordered_unique(values, [](const BarValue& v) { return v.category; });
   const json series = ordered_unique(values, [](const BarValue& v) { return v.series; });
-  const json x = {{"field", "category"}, {"type", "nominal"}, {"sort", categories}, {"title", category_title}};
+  const json x = {
+      {"field", "category"}, {"type", "nominal"}, {"sort", categories}, {"title", category_title}};
   json bars = {
       {"transform", json::array({{{"filter", "datum.kind === 'bar'"}}})},
       {"mark", {{"type", "bar"}, {"tooltip", true}}},
@@ -76,12 +87,19 @@ json grouped_bar_chart(const std::string& title, const std::string& category_tit
        {{"x", x},
         {"xOffset", {{"field", "series"}, {"sort", series}}},
         {"y", {{"field", "value"}, {"type", "quantitative"}, {"title", value_title}}},
-        {"color", {{"field", "series"}, {"type", "nominal"}, {"sort", series}, {"title", nullptr}}}}}};
+        {"color",
+         {{"field", "series"}, {"type", "nominal"}, {"sort", series}, {"title", nullptr}}}}}};
   json layer = json::array({bars});
   if (!limits.empty()) {
-    layer.push_back({{"transform", json::array({{{"filter", "datum.kind === 'limit'"}}})},
-                     {"mark", {{"type", "tick"}, {"color", "#c0392b"}, {"thickness", 2}, {"strokeDash", {4, 3}}, {"tooltip", true}}},
-                     {"encoding", {{"x", x}, {"y", {{"field", "value"}, {"type", "quantitative"}}}}}});
+    layer.push_back(
+        {{"transform", json::array({{{"filter", "datum.kind === 'limit'"}}})},
+         {"mark",
+          {{"type", "tick"},
+           {"color", "#c0392b"},
+           {"thickness", 2},
+           {"strokeDash", {4, 3}},
+           {"tooltip", true}}},
+         {"encoding", {{"x", x}, {"y", {{"field", "value"}, {"type", "quantitative"}}}}}});
   }
   json spec = base_spec(title);
   spec["data"] = {{"values", rows}};

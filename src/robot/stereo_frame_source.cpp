@@ -31,18 +31,21 @@ bool wildcard_match(const std::string& pattern, const std::string& name) {
 
 }  // namespace
 
-std::vector<std::filesystem::path> glob_files(const std::string& pattern, const std::string& where) {
+std::vector<std::filesystem::path> glob_files(const std::string& pattern,
+                                              const std::string& where) {
   namespace fs = std::filesystem;
   const fs::path path(pattern);
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   const std::string name = path.filename().string();
   if (dir.string().find_first_of("*?") != std::string::npos)
-    throw Error("wildcards are only supported in the file name, not in directories: " + pattern, where);
+    throw Error("wildcards are only supported in the file name, not in directories: " + pattern,
+                where);
   std::vector<fs::path> out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw Error("directory does not exist: " + dir.string(), where);
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (entry.is_regular_file() && wildcard_match(name, entry.path().filename().string())) out.push_back(entry.path());
+    if (entry.is_regular_file() && wildcard_match(name, entry.path().filename().string()))
+      out.push_back(entry.path());
   }
   if (out.empty()) throw Error("no file matches " + pattern, where);
   std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) {
@@ -59,13 +62,15 @@ void check_stereo_frame(const StereoFrame& f) {
                 f.left_name + " / " + f.right_name + " (frame " + std::to_string(f.index) + ")");
 }
 
-ImageSequenceStereoSource::ImageSequenceStereoSource(const std::string& left_pattern, const std::string& right_pattern,
-                                                     double fps)
-    : left_(glob_files(left_pattern, "--left")), right_(glob_files(right_pattern, "--right")), fps_(fps) {
+ImageSequenceStereoSource::ImageSequenceStereoSource(const std::string& left_pattern,
+                                                     const std::string& right_pattern, double fps)
+    : left_(glob_files(left_pattern, "--left")),
+      right_(glob_files(right_pattern, "--right")),
+      fps_(fps) {
   if (!(fps > 0)) throw Error("frame rate must be positive", "--fps");
   if (left_.size() != right_.size())
-    throw Error("left and right patterns match different numbers of files (" + std::to_string(left_.size()) + " vs " +
-                    std::to_string(right_.size()) + ")",
+    throw Error("left and right patterns match different numbers of files (" +
+                    std::to_string(left_.size()) + " vs " + std::to_string(right_.size()) + ")",
                 left_pattern + " / " + right_pattern);
 }
 

@@ -13,8 +13,12 @@ int index(robot::HeadCamera c) { return c == robot::HeadCamera::left ? 0 : 1; }
 }  // namespace
 
 ActiveHead::ActiveHead(const ActiveHeadConfig& config, std::function<Scene()> scene_now)
-    : config_(config), scene_now_(std::move(scene_now)), rng_(config.seed), focal_mm_(config.initial_focal_mm) {
-  SG_EXPECTS(config.baseline_m > 0 && config.zoom.min_focal_mm > 0 && config.zoom.max_focal_mm >= config.zoom.min_focal_mm);
+    : config_(config),
+      scene_now_(std::move(scene_now)),
+      rng_(config.seed),
+      focal_mm_(config.initial_focal_mm) {
+  SG_EXPECTS(config.baseline_m > 0 && config.zoom.min_focal_mm > 0 &&
+             config.zoom.max_focal_mm >= config.zoom.min_focal_mm);
   focal_mm_ = std::clamp(focal_mm_, config.zoom.min_focal_mm, config.zoom.max_focal_mm);
 }
 
@@ -27,13 +31,15 @@ BrownCamera ActiveHead::camera(robot::HeadCamera which) const {
   const auto& s = config_.sensor;
   const double span = std::max(1e-9, config_.zoom.max_focal_mm - config_.zoom.min_focal_mm);
   const double zoom_frac = (focal_mm_ - config_.zoom.min_focal_mm) / span;
-  const double scale_err = which == robot::HeadCamera::left ? config_.focal_scale_error_left : config_.focal_scale_error_right;
+  const double scale_err = which == robot::HeadCamera::left ? config_.focal_scale_error_left
+                                                            : config_.focal_scale_error_right;
   const double f_true_mm = focal_mm_ * (1.0 + scale_err + config_.focal_zoom_error * zoom_frac);
   BrownCamera cam;
   cam.fx = f_true_mm / s.pixel_pitch_x_mm();
   cam.fy = f_true_mm / s.pixel_pitch_y_mm();
-  const Eigen::Vector2d pp = Eigen::Vector2d(s.centre_u_px(), s.centre_v_px()) + config_.principal_offset_px +
-                             (focal_mm_ - config_.zoom.min_focal_mm) * config_.principal_drift_px_per_mm;
+  const Eigen::Vector2d pp =
+      Eigen::Vector2d(s.centre_u_px(), s.centre_v_px()) + config_.principal_offset_px +
+      (focal_mm_ - config_.zoom.min_focal_mm) * config_.principal_drift_px_per_mm;
   cam.cx = pp.x();
   cam.cy = pp.y();
   cam.dist = {config_.k1, 0, 0, 0, 0, 0, 0, 0};
@@ -61,12 +67,14 @@ Eigen::Isometry3d ActiveHead::T_world_camera(robot::HeadCamera which) const {
   return config_.T_world_head * T_head_camera;
 }
 
-robot::PanTilt ActiveHead::pan_tilt_toward(robot::HeadCamera which, const Eigen::Vector3d& p_world) const {
+robot::PanTilt ActiveHead::pan_tilt_toward(robot::HeadCamera which,
+                                           const Eigen::Vector3d& p_world) const {
   const Eigen::Vector3d d = config_.T_world_head.inverse() * p_world - mount_head(which);
   return {std::atan2(d.y(), d.x()), std::atan2(d.z(), std::hypot(d.x(), d.y()))};
 }
 
-std::optional<Eigen::Vector2d> ActiveHead::project(robot::HeadCamera which, const Eigen::Vector3d& p_world) const {
+std::optional<Eigen::Vector2d> ActiveHead::project(robot::HeadCamera which,
+                                                   const Eigen::Vector3d& p_world) const {
   const Eigen::Vector3d p_cam = T_world_camera(which).inverse() * p_world;
   return camera(which).project_if_in_front(p_cam);
 }
@@ -77,7 +85,9 @@ void ActiveHead::set_pan_tilt(robot::HeadCamera camera, const robot::PanTilt& co
   actual_[index(camera)] = {command.pan_rad + n(rng_), command.tilt_rad + n(rng_)};
 }
 
-robot::PanTilt ActiveHead::pan_tilt(robot::HeadCamera camera) const { return commanded_[index(camera)]; }
+robot::PanTilt ActiveHead::pan_tilt(robot::HeadCamera camera) const {
+  return commanded_[index(camera)];
+}
 
 void ActiveHead::set_focal_mm(double focal_mm) {
   focal_mm_ = std::clamp(focal_mm, config_.zoom.min_focal_mm, config_.zoom.max_focal_mm);
@@ -88,9 +98,11 @@ std::pair<cv::Mat, cv::Mat> ActiveHead::capture() {
   RenderOptions opt = config_.render;
   opt.roi.reset();
   opt.seed = config_.seed * 1000003ULL + 2 * (frame_++);
-  cv::Mat left = render_view(scene, camera(robot::HeadCamera::left), T_world_camera(robot::HeadCamera::left), opt);
+  cv::Mat left = render_view(scene, camera(robot::HeadCamera::left),
+                             T_world_camera(robot::HeadCamera::left), opt);
   opt.seed += 1;
-  cv::Mat right = render_view(scene, camera(robot::HeadCamera::right), T_world_camera(robot::HeadCamera::right), opt);
+  cv::Mat right = render_view(scene, camera(robot::HeadCamera::right),
+                              T_world_camera(robot::HeadCamera::right), opt);
   return {left, right};
 }
 
@@ -113,7 +125,9 @@ robot::StereoPatches ActiveHead::capture_patches(const std::vector<cv::Rect>& le
         opt.roi = clipped;
         opt.seed = base_seed + (k++);
         const cv::Mat img = render_view(scene, cam, T, opt);
-        patch.image = img.rows == clipped.height && img.cols == clipped.width ? img.clone() : img(clipped).clone();
+        patch.image = img.rows == clipped.height && img.cols == clipped.width
+                          ? img.clone()
+                          : img(clipped).clone();
       }
       (c == 0 ? out.left : out.right).push_back(std::move(patch));
     }

@@ -8,7 +8,8 @@
 namespace stereoguide::sim {
 
 BallMotion::BallMotion(const BallMotionOptions& o) : options_(o), rng_(o.seed) {
-  SG_EXPECTS(o.radius_m > 0 && o.change_interval_s > 0 && (o.max_xy.array() > o.min_xy.array()).all());
+  SG_EXPECTS(o.radius_m > 0 && o.change_interval_s > 0 &&
+             (o.max_xy.array() > o.min_xy.array()).all());
   p_ = o.start_xy;
   v_ = o.speed_mps * Eigen::Vector2d(std::cos(o.heading_rad), std::sin(o.heading_rad));
   a_rand_.setZero();

@@ -8,8 +8,13 @@
 namespace stereoguide::sim {
 
 CartesianArm::CartesianArm(const CartesianArmConfig& config, const Eigen::Vector3d& start_base)
-    : config_(config), rng_(config.seed), commanded_(start_base), active_target_(start_base), position_(start_base) {
-  SG_EXPECTS(config.limits.max_speed_mps > 0 && config.limits.max_accel_mps2 > 0 && config.limits.latency_s >= 0);
+    : config_(config),
+      rng_(config.seed),
+      commanded_(start_base),
+      active_target_(start_base),
+      position_(start_base) {
+  SG_EXPECTS(config.limits.max_speed_mps > 0 && config.limits.max_accel_mps2 > 0 &&
+             config.limits.latency_s >= 0);
 }
 
 void CartesianArm::teleport(const Eigen::Vector3d& p_base) {
@@ -22,7 +27,8 @@ void CartesianArm::teleport(const Eigen::Vector3d& p_base) {
 }
 
 std::optional<robot::ArmRefusal> CartesianArm::move_to(const Eigen::Vector3d& p_base) {
-  if (!p_base.allFinite() || !config_.workspace.contains(p_base)) return robot::ArmRefusal::outside_workspace;
+  if (!p_base.allFinite() || !config_.workspace.contains(p_base))
+    return robot::ArmRefusal::outside_workspace;
   commanded_ = p_base;
   pending_.push_back({time_s_ + config_.limits.latency_s, p_base});
   if (config_.limits.latency_s == 0) step(0);
@@ -70,9 +76,10 @@ void CartesianArm::step(double dt_s) {
   } else {
     position_ += step;
   }
-  const double progress = move_length_m_ > 1e-12
-                              ? std::clamp(1.0 - (active_target_ - position_).norm() / move_length_m_, 0.0, 1.0)
-                              : 1.0;
+  const double progress =
+      move_length_m_ > 1e-12
+          ? std::clamp(1.0 - (active_target_ - position_).norm() / move_length_m_, 0.0, 1.0)
+          : 1.0;
   settle_error_ = settle_error_start_ + progress * (settle_error_goal_ - settle_error_start_);
 }
 

@@ -42,7 +42,8 @@ StereoRig humanoid_head_rig() {
   return rig;
 }
 
-StereoRig humanoid_head_rig(double focal_px, double k1_scale_left, double k1_scale_right, double baseline_m) {
+StereoRig humanoid_head_rig(double focal_px, double k1_scale_left, double k1_scale_right,
+                            double baseline_m) {
   StereoRig rig = humanoid_head_rig();
   const double scale = focal_px / rig.left.fx;
   for (BrownCamera* c : {&rig.left, &rig.right}) {
@@ -56,7 +57,8 @@ StereoRig humanoid_head_rig(double focal_px, double k1_scale_left, double k1_sca
 }
 
 Eigen::Isometry3d humanoid_head_pose(double height_m, double pitch_down_deg) {
-  return T_world_camera_from_angles(Eigen::Vector3d(0, 0.5 * kBaseline_m, height_m), 0.0, pitch_down_deg * kDeg);
+  return T_world_camera_from_angles(Eigen::Vector3d(0, 0.5 * kBaseline_m, height_m), 0.0,
+                                    pitch_down_deg * kDeg);
 }
 
 GroundPlane ground_plane_in_camera(const Eigen::Isometry3d& T_world_left) {
@@ -79,7 +81,8 @@ Scene default_stair_scene(double distance_m, double yaw_deg, int steps) {
   stair.top_depth_m = 0.40;
   stair.T_world_stair = Eigen::Isometry3d::Identity();
   stair.T_world_stair.translation() = Eigen::Vector3d(distance_m, 0, 0);
-  stair.T_world_stair.linear() = Eigen::AngleAxisd(yaw_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  stair.T_world_stair.linear() =
+      Eigen::AngleAxisd(yaw_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   scene.stairs.push_back(stair);
   Sphere ball;
   ball.radius_m = 0.10;
@@ -100,14 +103,16 @@ RenderOptions default_render_options(std::uint64_t seed) {
 std::vector<CalibrationView> default_chessboard_views(const Chessboard& board, int count) {
   const StereoRig rig = humanoid_head_rig();
   const Eigen::Isometry3d T_world_left = humanoid_head_pose();
-  const Eigen::Vector3d center_board((board.cols - 1) * board.square_m / 2, (board.rows - 1) * board.square_m / 2, 0);
+  const Eigen::Vector3d center_board((board.cols - 1) * board.square_m / 2,
+                                     (board.rows - 1) * board.square_m / 2, 0);
   std::vector<CalibrationView> views;
   // A deterministic sweep over distance, tilt and image position; candidates whose corners leave
   // either image (with a 12 px margin for the corner search window) are skipped.
   for (int k = 0; static_cast<int>(views.size()) < count && k < 40 * count; ++k) {
     const double phase = 2.399963 * k;  // golden angle: spreads the samples evenly
     const double distance_m = 0.55 + 0.40 * std::fmod(0.5 + 0.618034 * k, 1.0);
-    const double tilt_x = 30.0 * std::sin(phase) * kDeg, tilt_y = 30.0 * std::cos(1.3 * phase) * kDeg;
+    const double tilt_x = 30.0 * std::sin(phase) * kDeg,
+                 tilt_y = 30.0 * std::cos(1.3 * phase) * kDeg;
     const double spin = 8.0 * std::sin(0.7 * phase) * kDeg;
     const double shift = 0.12 * distance_m;
     Eigen::Isometry3d T_left_board = Eigen::Isometry3d::Identity();
@@ -115,8 +120,8 @@ std::vector<CalibrationView> default_chessboard_views(const Chessboard& board, i
                              Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ()))
                                 .toRotationMatrix();
-    const Eigen::Vector3d center_left(shift * std::cos(1.7 * phase) + 0.045, 0.8 * shift * std::sin(1.1 * phase),
-                                      distance_m);
+    const Eigen::Vector3d center_left(shift * std::cos(1.7 * phase) + 0.045,
+                                      0.8 * shift * std::sin(1.1 * phase), distance_m);
     T_left_board.translation() = center_left - T_left_board.linear() * center_board;
     bool inside = true;
     const Eigen::Isometry3d T_right_board = rig.T_right_left * T_left_board;
@@ -125,7 +130,8 @@ std::vector<CalibrationView> default_chessboard_views(const Chessboard& board, i
         const Eigen::Vector3d p_board(c * board.square_m, r * board.square_m, 0);
         const auto q_left = rig.left.project_if_in_front(T_left_board * p_board);
         const auto q_right = rig.right.project_if_in_front(T_right_board * p_board);
-        if (!q_left || !rig.left.contains(*q_left, 12.0) || !q_right || !rig.right.contains(*q_right, 12.0))
+        if (!q_left || !rig.left.contains(*q_left, 12.0) || !q_right ||
+            !rig.right.contains(*q_right, 12.0))
           inside = false;
       }
     }

@@ -9,13 +9,15 @@ namespace stereoguide::sim {
 
 GraspingArm::GraspingArm(const GraspingArmConfig& config, const Eigen::Vector3d& start_base)
     : config_(config), commanded_(start_base), active_target_(start_base), position_(start_base) {
-  SG_EXPECTS(config.limits.max_speed_mps > 0 && config.limits.max_accel_mps2 > 0 && config.limits.latency_s >= 0 &&
-             config.max_reach_m > config.min_reach_m && config.gripper_time_s >= 0);
+  SG_EXPECTS(config.limits.max_speed_mps > 0 && config.limits.max_accel_mps2 > 0 &&
+             config.limits.latency_s >= 0 && config.max_reach_m > config.min_reach_m &&
+             config.gripper_time_s >= 0);
 }
 
 bool GraspingArm::reachable(const Eigen::Vector3d& p) const {
   const double r = (p - config_.shoulder_m).norm();
-  return p.allFinite() && config_.workspace.contains(p) && r >= config_.min_reach_m && r <= config_.max_reach_m;
+  return p.allFinite() && config_.workspace.contains(p) && r >= config_.min_reach_m &&
+         r <= config_.max_reach_m;
 }
 
 Eigen::Vector3d GraspingArm::nearest_reachable(const Eigen::Vector3d& p) const {
@@ -28,7 +30,8 @@ Eigen::Vector3d GraspingArm::nearest_reachable(const Eigen::Vector3d& p) const {
   // Clamping into the box can only move q toward the shoulder's side of a convex box; if that left
   // the reach shell (a corner of the box beyond max reach), pull it back along the shoulder ray.
   const double rq = (q - config_.shoulder_m).norm();
-  if (rq > config_.max_reach_m) q = config_.shoulder_m + (q - config_.shoulder_m) * ((config_.max_reach_m - 1e-6) / rq);
+  if (rq > config_.max_reach_m)
+    q = config_.shoulder_m + (q - config_.shoulder_m) * ((config_.max_reach_m - 1e-6) / rq);
   return q;
 }
 

@@ -11,7 +11,8 @@ namespace {
 
 // One joint over h seconds: accelerate (≤ a_max) toward the desired rate, integrate, stop at the
 // position limits.
-void step_joint(double& q, double& qd, double qd_des, double h, double q_min, double q_max, double a_max) {
+void step_joint(double& q, double& qd, double qd_des, double h, double q_min, double q_max,
+                double a_max) {
   const double dv = std::clamp(qd_des - qd, -a_max * h, a_max * h);
   qd += dv;
   q += qd * h;
@@ -24,14 +25,16 @@ void step_joint(double& q, double& qd, double qd_des, double h, double q_min, do
   }
 }
 
-// Rate that still stops at the target under the acceleration limit: sign(e) · min(v_max, √(2 a |e|)).
+// Rate that still stops at the target under the acceleration limit: sign(e) · min(v_max, √(2 a
+// |e|)).
 double rate_toward(double error, double v_max, double a_max) {
   return std::copysign(std::min(v_max, std::sqrt(2 * a_max * std::abs(error))), error);
 }
 
 }  // namespace
 
-NeckHead::NeckHead(const NeckHeadConfig& config) : config_(config), q_(config.limits.clamp(config.start)) {
+NeckHead::NeckHead(const NeckHeadConfig& config)
+    : config_(config), q_(config.limits.clamp(config.start)) {
   const auto& l = config.limits;
   SG_EXPECTS(l.max_rate_radps > 0 && l.max_accel_radps2 > 0 && l.min_pan_rad < l.max_pan_rad &&
              l.min_tilt_rad < l.max_tilt_rad);
@@ -73,7 +76,8 @@ void NeckHead::advance(double dt_s) {
       tilt_des = rate_toward(target_.tilt_rad - q_.tilt_rad, l.max_rate_radps, l.max_accel_radps2);
     }
     step_joint(q_.pan_rad, qd_pan_, pan_des, h, l.min_pan_rad, l.max_pan_rad, l.max_accel_radps2);
-    step_joint(q_.tilt_rad, qd_tilt_, tilt_des, h, l.min_tilt_rad, l.max_tilt_rad, l.max_accel_radps2);
+    step_joint(q_.tilt_rad, qd_tilt_, tilt_des, h, l.min_tilt_rad, l.max_tilt_rad,
+               l.max_accel_radps2);
   }
 }
 

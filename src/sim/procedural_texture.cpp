@@ -15,7 +15,8 @@ double fractal_noise(const Eigen::Vector2d& p_m, double scale_m) {
   return detail::fractal_noise(p_m.x(), p_m.y(), scale_m, nullptr);
 }
 
-Eigen::Vector2d texture_coordinates(const Eigen::Vector3d& p_local, const Eigen::Vector3d& n_local) {
+Eigen::Vector2d texture_coordinates(const Eigen::Vector3d& p_local,
+                                    const Eigen::Vector3d& n_local) {
   return detail::texture_coordinates(p_local, n_local);
 }
 

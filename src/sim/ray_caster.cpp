@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace stereoguide::sim::detail {
 
 namespace {
@@ -60,12 +59,13 @@ bool slab_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen:
 
 // 1/d_i for the slab tests (0 where d_i = 0: those axes are handled by a containment test).
 inline Eigen::Vector3d inverse_direction(const Eigen::Vector3d& d) {
-  return {d.x() != 0.0 ? 1.0 / d.x() : 0.0, d.y() != 0.0 ? 1.0 / d.y() : 0.0, d.z() != 0.0 ? 1.0 / d.z() : 0.0};
+  return {d.x() != 0.0 ? 1.0 / d.x() : 0.0, d.y() != 0.0 ? 1.0 / d.y() : 0.0,
+          d.z() != 0.0 ? 1.0 / d.z() : 0.0};
 }
 
 // Can the ray enter the box [lo, hi] at some t in (kEps, t_max)? The same slab arithmetic as
-// slab_entry, so for a box inside [lo, hi] a miss here implies a miss there (rounding is monotonic):
-// a staircase tests its bounding box once before its blocks.
+// slab_entry, so for a box inside [lo, hi] a miss here implies a miss there (rounding is
+// monotonic): a staircase tests its bounding box once before its blocks.
 bool slab_overlaps(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& inv_d,
                    const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double t_max) {
   double t0 = -kInf, t1 = kInf;
@@ -85,13 +85,14 @@ bool slab_overlaps(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eig
 
 // The parameter interval where the 2-D line o + s d lies inside the rounded rectangle
 // [0, w] × [0, h] with corner radius r (the set of points within r of the inner rectangle
-// [r, w−r] × [r, h−r]). First clip to the outer rectangle; if the entry (exit) point lies in a corner
-// square outside the quarter disc, the true entry (exit) is on that corner's circle
-// |o + s d − c|² = r²: every path from the corner square into the rest of the shape crosses the
-// arc, because the disc covers the square's inner sides. `edge` receives the entry side
-// (0: x=0, 1: x=w, 2: y=0, 3: y=h) or 4 + corner when the entry is on an arc.
-bool rounded_rect_interval(const Eigen::Vector2d& o, const Eigen::Vector2d& d, double w, double h, double r,
-                           double& s0, double& s1, int& edge, Eigen::Vector2d& corner_center) {
+// [r, w−r] × [r, h−r]). First clip to the outer rectangle; if the entry (exit) point lies in a
+// corner square outside the quarter disc, the true entry (exit) is on that corner's circle |o + s d
+// − c|² = r²: every path from the corner square into the rest of the shape crosses the arc, because
+// the disc covers the square's inner sides. `edge` receives the entry side (0: x=0, 1: x=w, 2: y=0,
+// 3: y=h) or 4 + corner when the entry is on an arc.
+bool rounded_rect_interval(const Eigen::Vector2d& o, const Eigen::Vector2d& d, double w, double h,
+                           double r, double& s0, double& s1, int& edge,
+                           Eigen::Vector2d& corner_center) {
   s0 = -kInf;
   s1 = kInf;
   edge = -1;
@@ -158,7 +159,8 @@ bool rounded_rect_interval(const Eigen::Vector2d& o, const Eigen::Vector2d& d, d
 
 // Ray–sphere: |o + t d − c|² = r² with |d| = 1 → t = −b ∓ √(b² − (|o−c|² − r²)), b = d·(o − c);
 // oc = o − c and cc = |o−c|² − r² depend on the origin only and are computed once per scene.
-bool sphere_entry(const Eigen::Vector3d& d, const Eigen::Vector3d& oc, double cc, double t_max, double& t_hit) {
+bool sphere_entry(const Eigen::Vector3d& d, const Eigen::Vector3d& oc, double cc, double t_max,
+                  double& t_hit) {
   const double b = d.dot(oc);
   const double disc = b * b - cc;
   if (!(disc >= 0)) return false;
@@ -169,8 +171,8 @@ bool sphere_entry(const Eigen::Vector3d& d, const Eigen::Vector3d& oc, double cc
 }
 
 // Cheap reject: can the ray reach the bounding sphere before t_max?
-inline bool may_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c, double r2,
-                    bool origin_inside, double t_max) {
+inline bool may_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c,
+                    double r2, bool origin_inside, double t_max) {
   if (origin_inside) return true;
   const Eigen::Vector3d oc = c - o;
   const double tca = oc.dot(d);
@@ -195,8 +197,10 @@ PreparedScene::PreparedScene(const Scene& scene, const Eigen::Vector3d& origin_w
     : scene_(scene), origin_world_(origin_world) {
   light_world_ = scene.lighting.direction_to_light_world.normalized();
   for (int side = 0; side < 2; ++side) {
-    const Eigen::Vector3d n = side == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
-    floor_light_[side] = scene.lighting.ambient + scene.lighting.diffuse * std::max(0.0, n.dot(light_world_));
+    const Eigen::Vector3d n =
+        side == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+    floor_light_[side] =
+        scene.lighting.ambient + scene.lighting.diffuse * std::max(0.0, n.dot(light_world_));
   }
   if (scene.wall) {
     const Eigen::Vector3d n = scene.wall->normal_world.normalized();
@@ -246,7 +250,8 @@ PreparedScene::PreparedScene(const Scene& scene, const Eigen::Vector3d& origin_w
   }
   object_bounds_ = box_bounds_;
   object_bounds_.insert(object_bounds_.end(), stair_bounds_.begin(), stair_bounds_.end());
-  for (const Sphere& s : scene.spheres) object_bounds_.push_back(bound(s.center_world, s.radius_m * (1 + 1e-9)));
+  for (const Sphere& s : scene.spheres)
+    object_bounds_.push_back(bound(s.center_world, s.radius_m * (1 + 1e-9)));
   object_bounds_.insert(object_bounds_.end(), plate_bounds_.begin(), plate_bounds_.end());
   object_bounds_.insert(object_bounds_.end(), board_bounds_.begin(), board_bounds_.end());
 }
@@ -304,8 +309,9 @@ PreparedScene::NearestHit PreparedScene::nearest(const Eigen::Vector3d& d, doubl
     if (slab_entry(f.origin_local, dl, inverse_direction(dl), -half, half, t_best, t, n))
       take(t, PrimitiveKind::box, static_cast<int>(i), n);
   }
-  // Staircase: the union of the step blocks x ∈ [i·tread, depth], |y| ≤ w/2, z ∈ [i·rise, (i+1)·rise]
-  // (scene.hpp); they do not overlap, so the nearest block entry is the staircase's entry.
+  // Staircase: the union of the step blocks x ∈ [i·tread, depth], |y| ≤ w/2, z ∈ [i·rise,
+  // (i+1)·rise] (scene.hpp); they do not overlap, so the nearest block entry is the staircase's
+  // entry.
   for (std::size_t i = 0; i < stairs_.size(); ++i) {
     if (stair_active && !stair_active[i]) continue;
     const Bound& b = stair_bounds_[i];
@@ -332,10 +338,12 @@ PreparedScene::NearestHit PreparedScene::nearest(const Eigen::Vector3d& d, doubl
     const Sphere& s = scene_.spheres[i];
     double t = 0;
     if (sphere_entry(d, sphere_oc_[i], sphere_cc_[i], t_best, t)) {
-      take(t, PrimitiveKind::sphere, static_cast<int>(i), (o + t * d - s.center_world) / s.radius_m);
+      take(t, PrimitiveKind::sphere, static_cast<int>(i),
+           (o + t * d - s.center_world) / s.radius_m);
     }
   }
-  // Plate: the rounded rectangle [0, w] × [0, h] (corner radius r) extruded over z ∈ [−thickness, 0].
+  // Plate: the rounded rectangle [0, w] × [0, h] (corner radius r) extruded over z ∈ [−thickness,
+  // 0].
   for (std::size_t i = 0; i < plates_.size(); ++i) {
     if (plate_active && !plate_active[i]) continue;
     const Bound& b = plate_bounds_[i];
@@ -359,7 +367,9 @@ PreparedScene::NearestHit PreparedScene::nearest(const Eigen::Vector3d& d, doubl
     int edge = -1;
     Eigen::Vector2d cc = Eigen::Vector2d::Zero();
     const double r = std::min({p.corner_radius_m, 0.5 * p.width_m, 0.5 * p.height_m});
-    if (!rounded_rect_interval(ol.head<2>(), dl.head<2>(), p.width_m, p.height_m, r, s0, s1, edge, cc)) continue;
+    if (!rounded_rect_interval(ol.head<2>(), dl.head<2>(), p.width_m, p.height_m, r, s0, s1, edge,
+                               cc))
+      continue;
     const double t_in = std::max(tz0, s0), t_out = std::min(tz1, s1);
     if (!(t_in < t_out) || !(t_in > kEps) || !(t_in < t_best)) continue;
     const Eigen::Vector3d pl = ol + t_in * dl;
@@ -369,8 +379,9 @@ PreparedScene::NearestHit PreparedScene::nearest(const Eigen::Vector3d& d, doubl
     } else if (edge >= 4) {
       n << (pl.head<2>() - cc).normalized(), 0;
     } else {
-      static const Eigen::Vector3d edge_normals[4] = {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(),
-                                                      -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY()};
+      static const Eigen::Vector3d edge_normals[4] = {
+          -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(),
+          Eigen::Vector3d::UnitY()};
       n = edge_normals[edge];
     }
     take(t_in, PrimitiveKind::plate, static_cast<int>(i), n);
@@ -395,10 +406,13 @@ PreparedScene::NearestHit PreparedScene::nearest(const Eigen::Vector3d& d, doubl
   return NearestHit{t_best, best_kind, best_index, best_n};
 }
 
-Eigen::Vector3d PreparedScene::local_point(PrimitiveKind kind, int index, double t, const Eigen::Vector3d& d) const {
+Eigen::Vector3d PreparedScene::local_point(PrimitiveKind kind, int index, double t,
+                                           const Eigen::Vector3d& d) const {
   const Eigen::Vector3d p_world = origin_world_ + t * d;
   const auto i = static_cast<std::size_t>(index);
-  auto in_frame = [&](const LocalFrame& f) { return Eigen::Vector3d(f.origin_local + t * (f.R_local_world * d)); };
+  auto in_frame = [&](const LocalFrame& f) {
+    return Eigen::Vector3d(f.origin_local + t * (f.R_local_world * d));
+  };
   switch (kind) {
     case PrimitiveKind::floor:
       return p_world;
@@ -424,32 +438,39 @@ Eigen::Vector3d PreparedScene::local_point(PrimitiveKind kind, int index, double
   return p_world;
 }
 
-void PreparedScene::describe(const Intersection& x, const Eigen::Vector3d& d, Eigen::Vector3d& normal_world,
-                             Eigen::Vector3d& albedo, ShadeCache* cache) const {
+void PreparedScene::describe(const Intersection& x, const Eigen::Vector3d& d,
+                             Eigen::Vector3d& normal_world, Eigen::Vector3d& albedo,
+                             ShadeCache* cache) const {
   switch (x.kind) {
     case PrimitiveKind::floor:
       normal_world = Eigen::Vector3d::UnitZ();
-      albedo = textured_albedo(scene_.floor.material, x.p_local, x.n_local, cache ? &cache->floor : nullptr);
+      albedo = textured_albedo(scene_.floor.material, x.p_local, x.n_local,
+                               cache ? &cache->floor : nullptr);
       break;
     case PrimitiveKind::wall:
       normal_world = R_wall_world_.row(2).transpose();
-      albedo = textured_albedo(scene_.wall->material, x.p_local, x.n_local, cache ? &cache->wall : nullptr);
+      albedo = textured_albedo(scene_.wall->material, x.p_local, x.n_local,
+                               cache ? &cache->wall : nullptr);
       break;
     case PrimitiveKind::box:
       normal_world = boxes_[static_cast<std::size_t>(x.index)].R_world_local * x.n_local;
-      albedo = textured_albedo(scene_.boxes[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
+      albedo = textured_albedo(scene_.boxes[static_cast<std::size_t>(x.index)].material, x.p_local,
+                               x.n_local, nullptr);
       break;
     case PrimitiveKind::stair:
       normal_world = stairs_[static_cast<std::size_t>(x.index)].R_world_local * x.n_local;
-      albedo = textured_albedo(scene_.stairs[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
+      albedo = textured_albedo(scene_.stairs[static_cast<std::size_t>(x.index)].material, x.p_local,
+                               x.n_local, nullptr);
       break;
     case PrimitiveKind::sphere:
       normal_world = x.n_local;
-      albedo = textured_albedo(scene_.spheres[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
+      albedo = textured_albedo(scene_.spheres[static_cast<std::size_t>(x.index)].material,
+                               x.p_local, x.n_local, nullptr);
       break;
     case PrimitiveKind::plate:
       normal_world = plates_[static_cast<std::size_t>(x.index)].R_world_local * x.n_local;
-      albedo = textured_albedo(scene_.plates[static_cast<std::size_t>(x.index)].material, x.p_local, x.n_local, nullptr);
+      albedo = textured_albedo(scene_.plates[static_cast<std::size_t>(x.index)].material, x.p_local,
+                               x.n_local, nullptr);
       break;
     case PrimitiveKind::chessboard: {
       const LocalFrame& f = chessboards_[static_cast<std::size_t>(x.index)];
@@ -459,7 +480,8 @@ void PreparedScene::describe(const Intersection& x, const Eigen::Vector3d& d, Ei
       if (normal_world.dot(d) > 0) {
         a = kBoardBack;  // seen from behind
       } else {
-        const double ix = std::floor(x.p_local.x() / cb.square_m), iy = std::floor(x.p_local.y() / cb.square_m);
+        const double ix = std::floor(x.p_local.x() / cb.square_m),
+                     iy = std::floor(x.p_local.y() / cb.square_m);
         const bool inside = ix >= -1 && ix <= cb.cols - 1 && iy >= -1 && iy <= cb.rows - 1;
         if (inside && (static_cast<long long>(ix + iy) % 2 == 0)) a = kBoardBlack;
       }
@@ -476,7 +498,8 @@ Eigen::Vector3d PreparedScene::shade(const Eigen::Vector3d& d, ShadeCache* cache
   return shade_hit(*x, d, cache);
 }
 
-Eigen::Vector3d PreparedScene::shade_hit(const Intersection& x, const Eigen::Vector3d& d, ShadeCache* cache) const {
+Eigen::Vector3d PreparedScene::shade_hit(const Intersection& x, const Eigen::Vector3d& d,
+                                         ShadeCache* cache) const {
   Eigen::Vector3d n, albedo;
   describe(x, d, n, albedo, cache);
   const double lambert = std::max(0.0, n.dot(light_world_));
@@ -520,7 +543,8 @@ void PreparedScene::shade_batch(const Eigen::Vector3d* d, std::size_t count, Eig
     } else if (h.kind == PrimitiveKind::floor) {
       cache.floor_samples.push_back(static_cast<std::uint32_t>(i));
     } else {
-      const Intersection x{h.t, h.kind, h.index, h.n_local, local_point(h.kind, h.index, h.t, d[i])};
+      const Intersection x{h.t, h.kind, h.index, h.n_local,
+                           local_point(h.kind, h.index, h.t, d[i])};
       rgb[i] = shade_hit(x, d[i], &cache);
     }
   };

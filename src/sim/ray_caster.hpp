@@ -3,11 +3,10 @@
 // primitive's inverse pose and the origin in its frame are computed once; each ray then costs a
 // rotation per primitive plus the analytic intersection (the formulas are next to each one in
 // ray_caster.cpp). Shading (texture lookup) is done only for the nearest hit.
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "stereoguide/sim/renderer.hpp"
 #include "stereoguide/sim/scene.hpp"
@@ -25,11 +24,11 @@ struct LocalFrame {
 };
 
 struct Intersection {
-  double t = 0;                  // distance along the unit ray
+  double t = 0;  // distance along the unit ray
   PrimitiveKind kind = PrimitiveKind::floor;
-  int index = 0;                 // index into the scene's vector of that kind
-  Eigen::Vector3d n_local;       // outward normal in the primitive's frame
-  Eigen::Vector3d p_local;       // hit point in the primitive's frame
+  int index = 0;            // index into the scene's vector of that kind
+  Eigen::Vector3d n_local;  // outward normal in the primitive's frame
+  Eigen::Vector3d p_local;  // hit point in the primitive's frame
 };
 
 class PreparedScene;
@@ -64,7 +63,8 @@ class PreparedScene {
   PreparedScene(const Scene& scene, const Eigen::Vector3d& origin_world);
 
   // Nearest intersection with t in (t_min, t_max) along origin + t·direction (direction unit).
-  std::optional<Intersection> intersect(const Eigen::Vector3d& direction_world, double t_max = 1e30) const;
+  std::optional<Intersection> intersect(const Eigen::Vector3d& direction_world,
+                                        double t_max = 1e30) const;
 
   // Lambert-shaded linear RGB of what the ray sees (background if it hits nothing):
   //   rgb = albedo · (ambient + diffuse · max(0, n·l)), n turned toward the viewer.
@@ -84,11 +84,14 @@ class PreparedScene {
  private:
   // The nearest hit without its local point; `active` (nullptr: all) flags the objects to test, in
   // the order boxes, stairs, spheres, plates, chessboards.
-  NearestHit nearest(const Eigen::Vector3d& direction_world, double t_max, const std::uint8_t* active = nullptr) const;
-  Eigen::Vector3d shade_hit(const Intersection& x, const Eigen::Vector3d& direction_world, ShadeCache* cache) const;
-  Eigen::Vector3d local_point(PrimitiveKind kind, int index, double t, const Eigen::Vector3d& direction_world) const;
-  void describe(const Intersection& x, const Eigen::Vector3d& direction_world, Eigen::Vector3d& normal_world,
-                Eigen::Vector3d& albedo, ShadeCache* cache) const;
+  NearestHit nearest(const Eigen::Vector3d& direction_world, double t_max,
+                     const std::uint8_t* active = nullptr) const;
+  Eigen::Vector3d shade_hit(const Intersection& x, const Eigen::Vector3d& direction_world,
+                            ShadeCache* cache) const;
+  Eigen::Vector3d local_point(PrimitiveKind kind, int index, double t,
+                              const Eigen::Vector3d& direction_world) const;
+  void describe(const Intersection& x, const Eigen::Vector3d& direction_world,
+                Eigen::Vector3d& normal_world, Eigen::Vector3d& albedo, ShadeCache* cache) const;
 
   const Scene& scene_;
   Eigen::Vector3d origin_world_;
@@ -107,7 +110,7 @@ class PreparedScene {
   // Every object's bounding sphere in nearest()'s order, for the culling of a batch's cone.
   std::vector<Bound> object_bounds_;
   Eigen::Vector3d wall_normal_world_ = Eigen::Vector3d::Zero();
-  double wall_numerator_ = 0;  // offset − n·origin
+  double wall_numerator_ = 0;               // offset − n·origin
   std::vector<Eigen::Vector3d> sphere_oc_;  // origin − centre
   std::vector<double> sphere_cc_;           // |origin − centre|² − r²
 };

@@ -18,8 +18,9 @@ struct CameraKey {
   std::array<double, 8> dist;
   int model, width, height, supersample;
   bool operator==(const CameraKey& o) const {
-    return fx == o.fx && fy == o.fy && cx == o.cx && cy == o.cy && dist == o.dist && model == o.model &&
-           width == o.width && height == o.height && supersample == o.supersample;
+    return fx == o.fx && fy == o.fy && cx == o.cx && cy == o.cy && dist == o.dist &&
+           model == o.model && width == o.width && height == o.height &&
+           supersample == o.supersample;
   }
 };
 
@@ -28,7 +29,8 @@ CameraKey key_of(const BrownCamera& c, int n) {
 }
 
 std::size_t bytes_of(const RayTable& t) {
-  return t.direction_camera.size() * (sizeof(Eigen::Vector3f) + 1) + t.cones.size() * sizeof(RayTable::Cone);
+  return t.direction_camera.size() * (sizeof(Eigen::Vector3f) + 1) +
+         t.cones.size() * sizeof(RayTable::Cone);
 }
 
 // The cones of a table's row segments: axis = normalised sum of the rays (as the renderer reads
@@ -37,18 +39,22 @@ std::size_t bytes_of(const RayTable& t) {
 void compute_cones(RayTable& table) {
   const int n = table.supersample, nn = n * n, w = table.region.width;
   table.cones_per_row = (w + RayTable::kConeWidth - 1) / RayTable::kConeWidth;
-  table.cones.assign(static_cast<std::size_t>(table.cones_per_row) * static_cast<std::size_t>(table.region.height), {});
+  table.cones.assign(
+      static_cast<std::size_t>(table.cones_per_row) * static_cast<std::size_t>(table.region.height),
+      {});
   for (int v = 0; v < table.region.height; ++v) {
     for (int c = 0; c < table.cones_per_row; ++c) {
       const int u0 = c * RayTable::kConeWidth, u1 = std::min(w, u0 + RayTable::kConeWidth);
-      const std::size_t k0 = (static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u0)) *
+      const std::size_t k0 = (static_cast<std::size_t>(v) * static_cast<std::size_t>(w) +
+                              static_cast<std::size_t>(u0)) *
                              static_cast<std::size_t>(nn);
       const std::size_t k1 = k0 + static_cast<std::size_t>(u1 - u0) * static_cast<std::size_t>(nn);
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       for (std::size_t k = k0; k < k1; ++k)
         if (table.valid[k]) sum += table.direction_camera[k].cast<double>();
-      RayTable::Cone& cone = table.cones[static_cast<std::size_t>(v) * static_cast<std::size_t>(table.cones_per_row) +
-                                         static_cast<std::size_t>(c)];
+      RayTable::Cone& cone =
+          table.cones[static_cast<std::size_t>(v) * static_cast<std::size_t>(table.cones_per_row) +
+                      static_cast<std::size_t>(c)];
       if (!(sum.norm() > 0)) continue;
       cone.axis_camera = sum.normalized();
       double min_cos = 1.0;
@@ -80,11 +86,13 @@ Cache& cache() {
 
 namespace {
 
-std::shared_ptr<const RayTable> build_ray_table(const BrownCamera& camera, int n, const cv::Rect& region) {
+std::shared_ptr<const RayTable> build_ray_table(const BrownCamera& camera, int n,
+                                                const cv::Rect& region) {
   auto table = std::make_shared<RayTable>();
   table->region = region;
   table->supersample = n;
-  const std::size_t count = static_cast<std::size_t>(region.area()) * static_cast<std::size_t>(n * n);
+  const std::size_t count =
+      static_cast<std::size_t>(region.area()) * static_cast<std::size_t>(n * n);
   table->direction_camera.resize(count);
   table->valid.assign(count, 0);
   std::size_t k = 0;
@@ -92,7 +100,8 @@ std::shared_ptr<const RayTable> build_ray_table(const BrownCamera& camera, int n
     for (int u = region.x; u < region.x + region.width; ++u) {
       for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j, ++k) {
-          const Eigen::Vector2d q(u + (j * n + i + 0.5) / (n * n) - 0.5, v + (i * n + j + 0.5) / (n * n) - 0.5);
+          const Eigen::Vector2d q(u + (j * n + i + 0.5) / (n * n) - 0.5,
+                                  v + (i * n + j + 0.5) / (n * n) - 0.5);
           const auto ray = camera.unproject(q);
           if (!ray) {
             table->direction_camera[k].setZero();
@@ -135,7 +144,8 @@ RoiCache& roi_cache() {
 
 }  // namespace
 
-std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int n, const cv::Rect& region) {
+std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int n,
+                                                  const cv::Rect& region) {
   const RoiKey key{key_of(camera, n), region.x, region.y, region.width, region.height};
   RoiCache& c = roi_cache();
   {

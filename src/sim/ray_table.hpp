@@ -3,12 +3,11 @@
 // the expensive part of a render (Newton iterations per sample), and many frames are rendered
 // from the same camera, so the full-image table is cached, keyed on every camera parameter and
 // the supersampling factor. Thread-safe; least recently used tables are evicted beyond a budget.
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-#include <vector>
-
-#include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "stereoguide/camera/brown_camera.hpp"
 
@@ -39,7 +38,8 @@ struct RayTable {
 // "n-rooks" stratified pattern puts one sample in each of the n × n cells (as a plain grid does)
 // but gives every sample its own column and row, so an edge near the image axes is resolved in
 // n² + 1 coverage levels instead of n + 1 (a plain grid biases sub-pixel corner positions).
-std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int supersample, const cv::Rect& region);
+std::shared_ptr<const RayTable> compute_ray_table(const BrownCamera& camera, int supersample,
+                                                  const cv::Rect& region);
 
 // The cached full-image table (computed on first use).
 std::shared_ptr<const RayTable> cached_ray_table(const BrownCamera& camera, int supersample);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 #include "ray_caster.hpp"
@@ -16,7 +15,8 @@ namespace {
 // Noise seed of image row r: a SplitMix64 step over (seed, r), so every row has its own stream and
 // an ROI render reproduces the full render's noise exactly.
 std::uint64_t row_seed(std::uint64_t seed, int row) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(row) + 0x632BE59BD9B4E019ull;
+  std::uint64_t z =
+      seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(row) + 0x632BE59BD9B4E019ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   z ^= z >> 31;
@@ -24,14 +24,15 @@ std::uint64_t row_seed(std::uint64_t seed, int row) {
 }
 
 // Renders `region` (in image pixels) into a CV_32FC3 BGR image on the 0–255 scale.
-cv::Mat render_region(const Scene& scene, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera,
-                      int n, const cv::Rect& region) {
+cv::Mat render_region(const Scene& scene, const BrownCamera& camera,
+                      const Eigen::Isometry3d& T_world_camera, int n, const cv::Rect& region) {
   // A cached full-image table when there is one, or when most of the image is wanted; a small ROI
   // from an uncached camera (a zoom that changes every frame) gets rays for the ROI alone.
   std::shared_ptr<const detail::RayTable> table = detail::find_cached_ray_table(camera, n);
   if (!table) {
     const bool small = static_cast<double>(region.area()) < 0.25 * camera.width * camera.height;
-    table = small ? detail::compute_ray_table(camera, n, region) : detail::cached_ray_table(camera, n);
+    table =
+        small ? detail::compute_ray_table(camera, n, region) : detail::cached_ray_table(camera, n);
   }
   const detail::PreparedScene prepared(scene, T_world_camera.translation());
   const Eigen::Matrix3d R = T_world_camera.linear();
@@ -56,11 +57,14 @@ cv::Mat render_region(const Scene& scene, const BrownCamera& camera, const Eigen
       const int c = (u0 - tx0) / seg;
       const int u1 = std::min(region.x + region.width, tx0 + (c + 1) * seg);
       const std::size_t first =
-          (static_cast<std::size_t>(tv) * static_cast<std::size_t>(table->region.width) + static_cast<std::size_t>(u0 - tx0)) *
+          (static_cast<std::size_t>(tv) * static_cast<std::size_t>(table->region.width) +
+           static_cast<std::size_t>(u0 - tx0)) *
           static_cast<std::size_t>(nn);
       const std::size_t samples = static_cast<std::size_t>(u1 - u0) * static_cast<std::size_t>(nn);
       const detail::RayTable::Cone& cone_camera =
-          table->cones[static_cast<std::size_t>(tv) * static_cast<std::size_t>(table->cones_per_row) + static_cast<std::size_t>(c)];
+          table->cones[static_cast<std::size_t>(tv) *
+                           static_cast<std::size_t>(table->cones_per_row) +
+                       static_cast<std::size_t>(c)];
       // Gathered sample-major (every pixel's sample 0, then sample 1, …): consecutive rays then
       // run along one sub-row, so they mostly share the texture cell of the previous ray.
       traced.clear();
@@ -77,14 +81,17 @@ cv::Mat render_region(const Scene& scene, const BrownCamera& camera, const Eigen
         const detail::RayCone cone{R * cone_camera.axis_camera, cone_camera.half_angle_rad};
         prepared.shade_batch(directions.data(), traced.size(), rgb.data(), cache, &cone);
       }
-      if (traced.size() < samples) std::fill(segment_rgb.begin(), segment_rgb.begin() + static_cast<std::ptrdiff_t>(samples), background);
+      if (traced.size() < samples)
+        std::fill(segment_rgb.begin(), segment_rgb.begin() + static_cast<std::ptrdiff_t>(samples),
+                  background);
       for (std::size_t j = 0; j < traced.size(); ++j) segment_rgb[traced[j]] = rgb[j];
       for (int u = u0; u < u1; ++u) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         const std::size_t base = static_cast<std::size_t>(u - u0) * static_cast<std::size_t>(nn);
         for (int s = 0; s < nn; ++s) sum += segment_rgb[base + static_cast<std::size_t>(s)];
-        row[u - region.x] = cv::Vec3f(static_cast<float>(sum.z() * inv_nn), static_cast<float>(sum.y() * inv_nn),
-                                      static_cast<float>(sum.x() * inv_nn));
+        row[u - region.x] =
+            cv::Vec3f(static_cast<float>(sum.z() * inv_nn), static_cast<float>(sum.y() * inv_nn),
+                      static_cast<float>(sum.x() * inv_nn));
       }
       u0 = u1;
     }
@@ -101,8 +108,8 @@ std::optional<RayHit> cast_ray(const Scene& scene, const Eigen::Vector3d& origin
   return prepared.hit(direction_world.normalized());
 }
 
-cv::Mat render_view(const Scene& scene, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera,
-                    const RenderOptions& options) {
+cv::Mat render_view(const Scene& scene, const BrownCamera& camera,
+                    const Eigen::Isometry3d& T_world_camera, const RenderOptions& options) {
   SG_EXPECTS(camera.width > 0 && camera.height > 0);
   SG_EXPECTS(options.supersample >= 1);
   SG_EXPECTS(options.noise_sigma >= 0 && options.blur_sigma_px >= 0);
@@ -120,8 +127,11 @@ cv::Mat render_view(const Scene& scene, const BrownCamera& camera, const Eigen::
 
   // The blur needs the neighbourhood of the ROI: render a margin of the kernel radius (OpenCV's
   // float kernel spans ±4σ) so the ROI matches the full render.
-  const int margin = options.blur_sigma_px > 0 ? static_cast<int>(std::ceil(4 * options.blur_sigma_px)) + 2 : 0;
-  const cv::Rect region = cv::Rect(roi.x - margin, roi.y - margin, roi.width + 2 * margin, roi.height + 2 * margin) & full;
+  const int margin =
+      options.blur_sigma_px > 0 ? static_cast<int>(std::ceil(4 * options.blur_sigma_px)) + 2 : 0;
+  const cv::Rect region =
+      cv::Rect(roi.x - margin, roi.y - margin, roi.width + 2 * margin, roi.height + 2 * margin) &
+      full;
   cv::Mat linear = render_region(scene, camera, T_world_camera, options.supersample, region);
   if (options.blur_sigma_px > 0) {
     cv::GaussianBlur(linear, linear, cv::Size(0, 0), options.blur_sigma_px, options.blur_sigma_px,
@@ -142,8 +152,8 @@ cv::Mat render_view(const Scene& scene, const BrownCamera& camera, const Eigen::
   return image;
 }
 
-StereoImages render_stereo(const Scene& scene, const StereoRig& rig, const Eigen::Isometry3d& T_world_left,
-                           const RenderOptions& options) {
+StereoImages render_stereo(const Scene& scene, const StereoRig& rig,
+                           const Eigen::Isometry3d& T_world_left, const RenderOptions& options) {
   StereoImages images;
   images.left = render_view(scene, rig.left, T_world_left, options);
   RenderOptions right_options = options;

@@ -2,13 +2,14 @@
 // ("scene.yaml:stairs[0].rise_m") so a user can find what to fix.
 #include "stereoguide/sim/scene_file.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <numbers>
+#include <opencv2/core.hpp>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/atomic_file.hpp"
@@ -16,8 +17,6 @@
 #include "stereoguide/geometry/poses.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
 #include "stereoguide/sim/truth.hpp"
-
-#include <unistd.h>
 
 namespace stereoguide::sim {
 
@@ -39,11 +38,13 @@ class Reader {
 
   // Refuses keys outside `allowed` (typos would otherwise be silently ignored) and repeated keys
   // (FileStorage keeps both and reads the first, so the second would be silently ignored).
-  void only_keys(const cv::FileNode& map, const std::string& path, const std::set<std::string>& allowed) const {
+  void only_keys(const cv::FileNode& map, const std::string& path,
+                 const std::set<std::string>& allowed) const {
     if (!map.isMap()) fail("must be a map (key: value block)", path);
     std::set<std::string> seen;
     for (const std::string& key : map.keys()) {
-      if (!allowed.count(key)) fail("unknown key '" + key + "'", path.empty() ? key : path + "." + key);
+      if (!allowed.count(key))
+        fail("unknown key '" + key + "'", path.empty() ? key : path + "." + key);
       if (!seen.insert(key).second) fail("key given twice", path.empty() ? key : path + "." + key);
     }
   }
@@ -76,8 +77,8 @@ class Reader {
     if (!(v >= 0)) fail("must be >= 0", join(path, key));
     return v;
   }
-  int integer(const cv::FileNode& map, const std::string& key, const std::string& path, std::optional<int> fallback,
-              int lo, int hi) const {
+  int integer(const cv::FileNode& map, const std::string& key, const std::string& path,
+              std::optional<int> fallback, int lo, int hi) const {
     const cv::FileNode n = map[key];
     if (!present(n)) {
       if (fallback) return *fallback;
@@ -85,7 +86,8 @@ class Reader {
     }
     if (!n.isInt()) fail("must be an integer", join(path, key));
     const int v = static_cast<int>(n);
-    if (v < lo || v > hi) fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", join(path, key));
+    if (v < lo || v > hi)
+      fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", join(path, key));
     return v;
   }
   std::vector<double> numbers(const cv::FileNode& n, const std::string& path, std::size_t count_a,
@@ -96,7 +98,8 @@ class Reader {
     int i = 0;
     for (const auto& e : n) v.push_back(number(e, path + "[" + std::to_string(i++) + "]"));
     if (v.size() != count_a && v.size() != count_b) {
-      std::string want = std::to_string(count_a) + (count_b ? " or " + std::to_string(count_b) : "");
+      std::string want =
+          std::to_string(count_a) + (count_b ? " or " + std::to_string(count_b) : "");
       fail("must have " + want + " numbers, has " + std::to_string(v.size()), path);
     }
     return v;
@@ -141,7 +144,8 @@ Eigen::Isometry3d read_pose(const Reader& r, const cv::FileNode& n, const std::s
   return T;
 }
 
-Material read_material(const Reader& r, const cv::FileNode& parent, const std::string& path, const Material& fallback) {
+Material read_material(const Reader& r, const cv::FileNode& parent, const std::string& path,
+                       const Material& fallback) {
   const cv::FileNode n = parent["material"];
   if (!Reader::present(n)) return fallback;
   const std::string p = Reader::join(path, "material");
@@ -149,15 +153,20 @@ Material read_material(const Reader& r, const cv::FileNode& parent, const std::s
   Material m = fallback;
   m.albedo_rgb = r.vec3(n, "albedo_rgb", p, fallback.albedo_rgb);
   for (int i = 0; i < 3; ++i)
-    if (m.albedo_rgb[i] < 0 || m.albedo_rgb[i] > 1) r.fail("albedo must be in [0, 1]", p + ".albedo_rgb");
+    if (m.albedo_rgb[i] < 0 || m.albedo_rgb[i] > 1)
+      r.fail("albedo must be in [0, 1]", p + ".albedo_rgb");
   const cv::FileNode t = n["texture"];
   if (Reader::present(t)) {
     if (!t.isString()) r.fail("must be one of solid, checker, noise", p + ".texture");
     const std::string name = static_cast<std::string>(t);
-    if (name == "solid") m.texture = Texture::solid;
-    else if (name == "checker") m.texture = Texture::checker;
-    else if (name == "noise") m.texture = Texture::noise;
-    else r.fail("unknown texture '" + name + "' (solid, checker, noise)", p + ".texture");
+    if (name == "solid")
+      m.texture = Texture::solid;
+    else if (name == "checker")
+      m.texture = Texture::checker;
+    else if (name == "noise")
+      m.texture = Texture::noise;
+    else
+      r.fail("unknown texture '" + name + "' (solid, checker, noise)", p + ".texture");
   }
   m.texture_scale_m = r.positive(n, "texture_scale_m", p, fallback.texture_scale_m);
   m.texture_contrast = r.non_negative(n, "texture_contrast", p, fallback.texture_contrast);
@@ -178,8 +187,8 @@ void for_each_item(const Reader& r, const cv::FileNode& root, const std::string&
   }
 }
 
-cv::Mat matrix_node(const Reader& r, const cv::FileNode& n, const std::string& path, int rows, int cols,
-                    int alt_cols = -1, int alt_cols2 = -1) {
+cv::Mat matrix_node(const Reader& r, const cv::FileNode& n, const std::string& path, int rows,
+                    int cols, int alt_cols = -1, int alt_cols2 = -1) {
   if (!Reader::present(n)) r.fail("missing key", path);
   cv::Mat m;
   if (n.isSeq()) {
@@ -205,20 +214,25 @@ cv::Mat matrix_node(const Reader& r, const cv::FileNode& n, const std::string& p
   if (alt_cols > 0 && count == rows * alt_cols) return m.reshape(1, rows);
   if (alt_cols2 > 0 && count == rows * alt_cols2) return m.reshape(1, rows);
   r.fail("has " + std::to_string(count) + " numbers, expected " + std::to_string(rows * cols) +
-             (alt_cols > 0 ? " (or " + std::to_string(rows * alt_cols) + ", " + std::to_string(rows * alt_cols2) + ")" : ""),
+             (alt_cols > 0 ? " (or " + std::to_string(rows * alt_cols) + ", " +
+                                 std::to_string(rows * alt_cols2) + ")"
+                           : ""),
          path);
 }
 
 StereoRig read_rig_block(const Reader& r, const cv::FileNode& n) {
-  r.only_keys(n, "rig", {"image_width", "image_height", "M1", "D1", "M2", "D2", "R", "T", "ground_plane"});
+  r.only_keys(n, "rig",
+              {"image_width", "image_height", "M1", "D1", "M2", "D2", "R", "T", "ground_plane"});
   const int w = r.integer(n, "image_width", "rig", std::nullopt, 1, 100000);
   const int h = r.integer(n, "image_height", "rig", std::nullopt, 1, 100000);
   const cv::Size size(w, h);
   StereoRig rig;
-  rig.left = BrownCamera::from_opencv(matrix_node(r, n["M1"], "rig.M1", 3, 3), matrix_node(r, n["D1"], "rig.D1", 1, 5, 4, 8),
-                                      size, r.file() + ":rig.M1/D1");
-  rig.right = BrownCamera::from_opencv(matrix_node(r, n["M2"], "rig.M2", 3, 3), matrix_node(r, n["D2"], "rig.D2", 1, 5, 4, 8),
-                                       size, r.file() + ":rig.M2/D2");
+  rig.left = BrownCamera::from_opencv(matrix_node(r, n["M1"], "rig.M1", 3, 3),
+                                      matrix_node(r, n["D1"], "rig.D1", 1, 5, 4, 8), size,
+                                      r.file() + ":rig.M1/D1");
+  rig.right = BrownCamera::from_opencv(matrix_node(r, n["M2"], "rig.M2", 3, 3),
+                                       matrix_node(r, n["D2"], "rig.D2", 1, 5, 4, 8), size,
+                                       r.file() + ":rig.M2/D2");
   const cv::Mat R = matrix_node(r, n["R"], "rig.R", 3, 3);
   const cv::Mat T = matrix_node(r, n["T"], "rig.T", 1, 3);
   for (int i = 0; i < 3; ++i) {
@@ -237,7 +251,9 @@ StereoRig read_rig_block(const Reader& r, const cv::FileNode& n) {
 }
 
 Eigen::Isometry3d read_camera_pose(const Reader& r, const cv::FileNode& n) {
-  r.only_keys(n, "camera", {"position_m", "yaw_deg", "pitch_down_deg", "roll_deg", "look_at_m", "R_world_camera"});
+  r.only_keys(
+      n, "camera",
+      {"position_m", "yaw_deg", "pitch_down_deg", "roll_deg", "look_at_m", "R_world_camera"});
   const Eigen::Vector3d position = r.vec3(n, "position_m", "camera");
   const bool has_angles = Reader::present(n["yaw_deg"]) || Reader::present(n["pitch_down_deg"]) ||
                           Reader::present(n["roll_deg"]);
@@ -249,14 +265,16 @@ Eigen::Isometry3d read_camera_pose(const Reader& r, const cv::FileNode& n) {
     const Eigen::Vector3d target = r.vec3(n, "look_at_m", "camera");
     const Eigen::Vector3d z = target - position;
     if (z.norm() < 1e-9 || z.normalized().cross(Eigen::Vector3d::UnitZ()).norm() < 1e-6)
-      r.fail("must differ from position_m and not be straight above or below it", "camera.look_at_m");
+      r.fail("must differ from position_m and not be straight above or below it",
+             "camera.look_at_m");
     return T_world_camera_look_at(position, target);
   }
   if (has_R) {
     const auto v = r.numbers(n["R_world_camera"], "camera.R_world_camera", 9);
     Eigen::Matrix3d R;
     R << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() < 0)
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
+        R.determinant() < 0)
       r.fail("must be a rotation (orthonormal, det +1)", "camera.R_world_camera");
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = R;
@@ -283,8 +301,10 @@ RenderOptions read_render(const Reader& r, const cv::FileNode& n) {
     const auto v = r.numbers(n["roi"], "render.roi", 4);
     for (double x : v)
       if (x != std::floor(x) || x < 0 || x > 1e6)  // bounded before the int cast (and x + width)
-        r.fail("must be 4 non-negative integers [x, y, width, height], at most 1000000", "render.roi");
-    o.roi = cv::Rect(static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3]));
+        r.fail("must be 4 non-negative integers [x, y, width, height], at most 1000000",
+               "render.roi");
+    o.roi = cv::Rect(static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
+                     static_cast<int>(v[3]));
   }
   return o;
 }
@@ -298,18 +318,20 @@ void check_render_size(const Reader& r, const StereoRig& rig, const RenderOption
   const double pixels = static_cast<double>(rig.left.width) * static_cast<double>(rig.left.height);
   const double samples = pixels * o.supersample * o.supersample;
   if (samples > kMaxSamplesPerView) {
-    std::string what = "image " + std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height) +
-                       " with supersample " + std::to_string(o.supersample) + " needs ";
+    std::string what = "image " + std::to_string(rig.left.width) + "x" +
+                       std::to_string(rig.left.height) + " with supersample " +
+                       std::to_string(o.supersample) + " needs ";
     what += std::to_string(static_cast<long long>(samples / 1e6));
-    what += " M ray samples per view, more than the renderer's limit of 67 M (about 1.5 GB); lower "
-            "render.supersample or the image size";
+    what +=
+        " M ray samples per view, more than the renderer's limit of 67 M (about 1.5 GB); lower "
+        "render.supersample or the image size";
     r.fail(what, pixels > kMaxSamplesPerView ? "rig.image_width" : "render.supersample");
   }
   if (o.roi) {
     const cv::Rect full(0, 0, rig.left.width, rig.left.height);
     if (o.roi->width <= 0 || o.roi->height <= 0 || (*o.roi & full) != *o.roi)
-      r.fail("must be a non-empty region [x, y, width, height] inside the " + std::to_string(rig.left.width) + "x" +
-                 std::to_string(rig.left.height) + " image",
+      r.fail("must be a non-empty region [x, y, width, height] inside the " +
+                 std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height) + " image",
              "render.roi");
   }
 }
@@ -323,7 +345,8 @@ Scene read_scene_body(const Reader& r, const cv::FileNode& root) {
   }
   if (const cv::FileNode n = root["lighting"]; Reader::present(n)) {
     r.only_keys(n, "lighting", {"direction_to_light", "ambient", "diffuse"});
-    const Eigen::Vector3d l = r.vec3(n, "direction_to_light", "lighting", s.lighting.direction_to_light_world);
+    const Eigen::Vector3d l =
+        r.vec3(n, "direction_to_light", "lighting", s.lighting.direction_to_light_world);
     if (!(l.norm() >= 1e-9 && std::isfinite(l.norm())))  // an overflowing norm normalises to zero
       r.fail("must not be zero (nor overflow its length)", "lighting.direction_to_light");
     s.lighting.direction_to_light_world = l.normalized();
@@ -356,7 +379,9 @@ Scene read_scene_body(const Reader& r, const cv::FileNode& root) {
     s.boxes.push_back(b);
   });
   for_each_item(r, root, "stairs", [&](const cv::FileNode& n, const std::string& p) {
-    r.only_keys(n, p, {"position_m", "rpy_deg", "steps", "rise_m", "tread_m", "width_m", "top_depth_m", "material"});
+    r.only_keys(n, p,
+                {"position_m", "rpy_deg", "steps", "rise_m", "tread_m", "width_m", "top_depth_m",
+                 "material"});
     Staircase st;
     st.T_world_stair = read_pose(r, n, p);
     st.steps = r.integer(n, "steps", p, st.steps, 1, 100);
@@ -376,7 +401,9 @@ Scene read_scene_body(const Reader& r, const cv::FileNode& root) {
     s.spheres.push_back(sp);
   });
   for_each_item(r, root, "plates", [&](const cv::FileNode& n, const std::string& p) {
-    r.only_keys(n, p, {"position_m", "rpy_deg", "width_m", "height_m", "thickness_m", "corner_radius_m", "material"});
+    r.only_keys(n, p,
+                {"position_m", "rpy_deg", "width_m", "height_m", "thickness_m", "corner_radius_m",
+                 "material"});
     Plate pl;
     pl.T_world_plate = read_pose(r, n, p);
     pl.width_m = r.positive(n, "width_m", p, pl.width_m);
@@ -413,9 +440,13 @@ void write_pose(cv::FileStorage& fs, const Eigen::Isometry3d& T) {
 }
 
 void write_material(cv::FileStorage& fs, const Material& m) {
-  fs << "material" << "{";
+  fs << "material"
+     << "{";
   write_vec(fs, "albedo_rgb", m.albedo_rgb);
-  fs << "texture" << (m.texture == Texture::solid ? "solid" : m.texture == Texture::checker ? "checker" : "noise");
+  fs << "texture"
+     << (m.texture == Texture::solid     ? "solid"
+         : m.texture == Texture::checker ? "checker"
+                                         : "noise");
   fs << "texture_scale_m" << m.texture_scale_m << "texture_contrast" << m.texture_contrast;
   fs << "}";
 }
@@ -435,7 +466,8 @@ SceneFile read_scene_file(const fs::path& path) {
   if (!fs::exists(path, ec)) throw Error("scene file not found", file);
   if (!fs::is_regular_file(path, ec)) throw Error("not a regular file", file);
   // FileStorage's own message for an empty file is "buf".
-  if (fs::file_size(path, ec) == 0) throw Error("empty scene file (see docs/scene-format.md)", file);
+  if (fs::file_size(path, ec) == 0)
+    throw Error("empty scene file (see docs/scene-format.md)", file);
   cv::FileStorage storage;
   try {
     storage.open(file, cv::FileStorage::READ);
@@ -446,12 +478,16 @@ SceneFile read_scene_file(const fs::path& path) {
   const Reader r(file);
   const cv::FileNode root = storage.root();
   if (!root.isMap()) throw Error("the top level must be a map", file);
-  r.only_keys(root, "", {"rig", "rig_file", "camera", "render", "lighting", "background_rgb", "floor", "wall", "boxes",
-                         "stairs", "spheres", "plates", "chessboards"});
-  if (root.keys().empty()) throw Error("empty scene file (no keys; see docs/scene-format.md)", file);
+  r.only_keys(root, "",
+              {"rig", "rig_file", "camera", "render", "lighting", "background_rgb", "floor", "wall",
+               "boxes", "stairs", "spheres", "plates", "chessboards"});
+  if (root.keys().empty())
+    throw Error("empty scene file (no keys; see docs/scene-format.md)", file);
   SceneFile out;
-  const bool has_rig = Reader::present(root["rig"]), has_rig_file = Reader::present(root["rig_file"]);
-  if (has_rig == has_rig_file) r.fail("give exactly one of 'rig' (inline) or 'rig_file' (path)", "rig");
+  const bool has_rig = Reader::present(root["rig"]),
+             has_rig_file = Reader::present(root["rig_file"]);
+  if (has_rig == has_rig_file)
+    r.fail("give exactly one of 'rig' (inline) or 'rig_file' (path)", "rig");
   if (has_rig) {
     out.rig = read_rig_block(r, root["rig"]);
   } else {
@@ -459,18 +495,21 @@ SceneFile read_scene_file(const fs::path& path) {
     fs::path rig_path = static_cast<std::string>(root["rig_file"]);
     if (rig_path.is_relative()) rig_path = path.parent_path() / rig_path;
     if (!fs::is_regular_file(rig_path, ec))
-      r.fail("rig file not found: " + rig_path.string() + " (a relative path is relative to the scene file)",
+      r.fail("rig file not found: " + rig_path.string() +
+                 " (a relative path is relative to the scene file)",
              "rig_file");
     out.rig = read_rig_file(rig_path);
   }
-  if (!Reader::present(root["camera"])) r.fail("missing key (the left camera's pose in the world)", "camera");
+  if (!Reader::present(root["camera"]))
+    r.fail("missing key (the left camera's pose in the world)", "camera");
   out.T_world_left = read_camera_pose(r, root["camera"]);
   out.render = read_render(r, root["render"]);
   check_render_size(r, out.rig, out.render);
   out.scene = read_scene_body(r, root);
   // rig.yaml gets the floor's ground plane, whose d (the camera height) must be positive.
   if (out.scene.floor.enabled && !(out.T_world_left.translation().z() > 0))
-    r.fail("the left camera must be above the floor (z > 0) when the floor is enabled", "camera.position_m");
+    r.fail("the left camera must be above the floor (z > 0) when the floor is enabled",
+           "camera.position_m");
   return out;
 }
 
@@ -480,7 +519,8 @@ void write_scene_file(const fs::path& path, const SceneFile& sf) {
     cv::FileStorage fs(file.temp_path().string(), cv::FileStorage::WRITE);
     if (!fs.isOpened()) throw Error("cannot write file", path.string());
     const StereoRig& rig = sf.rig;
-    fs << "rig" << "{";
+    fs << "rig"
+       << "{";
     fs << "image_width" << rig.left.width << "image_height" << rig.left.height;
     fs << "M1" << rig.left.camera_matrix() << "D1" << rig.left.dist_coeffs();
     fs << "M2" << rig.right.camera_matrix() << "D2" << rig.right.dist_coeffs();
@@ -492,34 +532,42 @@ void write_scene_file(const fs::path& path, const SceneFile& sf) {
       fs << "ground_plane" << std::vector<double>{n.x(), n.y(), n.z(), rig.ground->d_m};
     }
     fs << "}";
-    fs << "camera" << "{";
+    fs << "camera"
+       << "{";
     write_vec(fs, "position_m", sf.T_world_left.translation());
     const Eigen::Matrix3d R = sf.T_world_left.linear();
-    fs << "R_world_camera"
-       << std::vector<double>{R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
+    fs << "R_world_camera" << std::vector<double>{R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),
+                                                  R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
     fs << "}";
     const RenderOptions& o = sf.render;
-    fs << "render" << "{" << "supersample" << o.supersample << "noise_sigma" << o.noise_sigma << "blur_sigma_px"
+    fs << "render"
+       << "{"
+       << "supersample" << o.supersample << "noise_sigma" << o.noise_sigma << "blur_sigma_px"
        << o.blur_sigma_px << "seed" << static_cast<int>(o.seed);
     if (o.roi) fs << "roi" << std::vector<int>{o.roi->x, o.roi->y, o.roi->width, o.roi->height};
     fs << "}";
     const Scene& s = sf.scene;
-    fs << "lighting" << "{";
+    fs << "lighting"
+       << "{";
     write_vec(fs, "direction_to_light", s.lighting.direction_to_light_world);
     fs << "ambient" << s.lighting.ambient << "diffuse" << s.lighting.diffuse << "}";
     write_vec(fs, "background_rgb", s.background_rgb);
-    fs << "floor" << "{" << "enabled" << int(s.floor.enabled);
+    fs << "floor"
+       << "{"
+       << "enabled" << int(s.floor.enabled);
     write_material(fs, s.floor.material);
     fs << "}";
     if (s.wall) {
-      fs << "wall" << "{";
+      fs << "wall"
+         << "{";
       write_vec(fs, "normal", s.wall->normal_world);
       fs << "offset_m" << s.wall->offset_m;
       write_material(fs, s.wall->material);
       fs << "}";
     }
     if (!s.boxes.empty()) {
-      fs << "boxes" << "[";
+      fs << "boxes"
+         << "[";
       for (const Box& b : s.boxes) {
         fs << "{";
         write_pose(fs, b.T_world_box);
@@ -530,19 +578,21 @@ void write_scene_file(const fs::path& path, const SceneFile& sf) {
       fs << "]";
     }
     if (!s.stairs.empty()) {
-      fs << "stairs" << "[";
+      fs << "stairs"
+         << "[";
       for (const Staircase& st : s.stairs) {
         fs << "{";
         write_pose(fs, st.T_world_stair);
-        fs << "steps" << st.steps << "rise_m" << st.rise_m << "tread_m" << st.tread_m << "width_m" << st.width_m
-           << "top_depth_m" << st.top_depth_m;
+        fs << "steps" << st.steps << "rise_m" << st.rise_m << "tread_m" << st.tread_m << "width_m"
+           << st.width_m << "top_depth_m" << st.top_depth_m;
         write_material(fs, st.material);
         fs << "}";
       }
       fs << "]";
     }
     if (!s.spheres.empty()) {
-      fs << "spheres" << "[";
+      fs << "spheres"
+         << "[";
       for (const Sphere& sp : s.spheres) {
         fs << "{";
         write_vec(fs, "center_m", sp.center_world);
@@ -553,7 +603,8 @@ void write_scene_file(const fs::path& path, const SceneFile& sf) {
       fs << "]";
     }
     if (!s.plates.empty()) {
-      fs << "plates" << "[";
+      fs << "plates"
+         << "[";
       for (const Plate& p : s.plates) {
         fs << "{";
         write_pose(fs, p.T_world_plate);
@@ -565,11 +616,13 @@ void write_scene_file(const fs::path& path, const SceneFile& sf) {
       fs << "]";
     }
     if (!s.chessboards.empty()) {
-      fs << "chessboards" << "[";
+      fs << "chessboards"
+         << "[";
       for (const Chessboard& b : s.chessboards) {
         fs << "{";
         write_pose(fs, b.T_world_board);
-        fs << "cols" << b.cols << "rows" << b.rows << "square_m" << b.square_m << "margin_m" << b.margin_m;
+        fs << "cols" << b.cols << "rows" << b.rows << "square_m" << b.square_m << "margin_m"
+           << b.margin_m;
         fs << "}";
       }
       fs << "]";
@@ -592,7 +645,8 @@ RenderedScene render_scene_file(const SceneFile& sf) {
   return out;
 }
 
-std::vector<fs::path> write_rendered_scene(const fs::path& directory, const RenderedScene& rendered) {
+std::vector<fs::path> write_rendered_scene(const fs::path& directory,
+                                           const RenderedScene& rendered) {
   std::error_code ec;
   if (directory.empty()) throw Error("the output directory path is empty", "--out");
   if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
@@ -602,12 +656,14 @@ std::vector<fs::path> write_rendered_scene(const fs::path& directory, const Rend
   validate_rig(rendered.rig, (directory / "rig.yaml").string());
   // The first directory that does not exist yet: removed again if writing fails (nothing left).
   fs::path created;
-  for (fs::path p = fs::absolute(directory, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+  for (fs::path p = fs::absolute(directory, ec); !p.empty() && !fs::exists(p, ec);
+       p = p.parent_path()) {
     created = p;
     if (p == p.parent_path()) break;
   }
   fs::create_directories(directory, ec);
-  if (ec || !fs::is_directory(directory)) throw Error("cannot create output directory: " + ec.message(), directory.string());
+  if (ec || !fs::is_directory(directory))
+    throw Error("cannot create output directory: " + ec.message(), directory.string());
   std::string tag = ".staging";
   tag.append(std::to_string(::getpid()));
   const std::vector<std::string> names = {"left.png", "right.png", "rig.yaml", "truth.json"};

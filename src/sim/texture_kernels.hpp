@@ -4,10 +4,9 @@
 // a call across translation units or a re-hash of the same lattice cell is measurable; issue 2).
 // The arithmetic is the one documented in procedural_texture.hpp, operation for operation, so the
 // cached and the uncached paths return bit-identical values.
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-
-#include <Eigen/Core>
 
 #include "stereoguide/sim/scene.hpp"
 
@@ -15,8 +14,8 @@ namespace stereoguide::sim::detail {
 
 // 32-bit integer hash (a murmur3-style finaliser over the lattice coordinates), mapped to [0, 1).
 inline double lattice_value(std::int64_t ix, std::int64_t iy, unsigned octave) {
-  std::uint32_t h = static_cast<std::uint32_t>(ix) * 0x8da6b343u ^ static_cast<std::uint32_t>(iy) * 0xd8163841u ^
-                    (octave + 1u) * 0xcb1ab31fu;
+  std::uint32_t h = static_cast<std::uint32_t>(ix) * 0x8da6b343u ^
+                    static_cast<std::uint32_t>(iy) * 0xd8163841u ^ (octave + 1u) * 0xcb1ab31fu;
   h ^= h >> 16;
   h *= 0x85ebca6bu;
   h ^= h >> 13;
@@ -69,12 +68,15 @@ struct NoiseCache {
 };
 
 inline double fractal_noise(double x_m, double y_m, double scale_m, NoiseCache* cache) {
-  const double inv = 1.0 / scale_m; const double px = x_m * inv, py = y_m * inv;
+  const double inv = 1.0 / scale_m;
+  const double px = x_m * inv, py = y_m * inv;
   return 0.65 * value_noise(px, py, 0, cache ? &cache->octave[0] : nullptr) +
-         0.35 * value_noise(2.0 * px + 17.31, 2.0 * py + 5.77, 1, cache ? &cache->octave[1] : nullptr);
+         0.35 *
+             value_noise(2.0 * px + 17.31, 2.0 * py + 5.77, 1, cache ? &cache->octave[1] : nullptr);
 }
 
-inline Eigen::Vector2d texture_coordinates(const Eigen::Vector3d& p_local, const Eigen::Vector3d& n_local) {
+inline Eigen::Vector2d texture_coordinates(const Eigen::Vector3d& p_local,
+                                           const Eigen::Vector3d& n_local) {
   const Eigen::Vector3d a = n_local.cwiseAbs();
   if (a.z() >= a.x() && a.z() >= a.y()) return {p_local.x(), p_local.y()};
   if (a.y() >= a.x()) return {p_local.x(), p_local.z()};
@@ -82,13 +84,15 @@ inline Eigen::Vector2d texture_coordinates(const Eigen::Vector3d& p_local, const
 }
 
 // The albedo factor of a material at texture coordinates uv (metres): 1 for solid.
-inline double texture_factor(const Material& material, const Eigen::Vector2d& uv_m, NoiseCache* cache) {
+inline double texture_factor(const Material& material, const Eigen::Vector2d& uv_m,
+                             NoiseCache* cache) {
   switch (material.texture) {
     case Texture::solid:
       return 1.0;
     case Texture::checker: {
       const Eigen::Vector2d uv = uv_m / material.texture_scale_m;
-      const auto parity = static_cast<std::int64_t>(std::floor(uv.x())) + static_cast<std::int64_t>(std::floor(uv.y()));
+      const auto parity = static_cast<std::int64_t>(std::floor(uv.x())) +
+                          static_cast<std::int64_t>(std::floor(uv.y()));
       return (parity & 1) ? 1.0 - material.texture_contrast : 1.0 + material.texture_contrast;
     }
     case Texture::noise: {

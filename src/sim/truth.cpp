@@ -1,9 +1,8 @@
 #include "stereoguide/sim/truth.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Eigenvalues>
 
 #include "ray_caster.hpp"
 #include "stereoguide/core/atomic_file.hpp"
@@ -32,9 +31,12 @@ struct StereoContext {
 };
 
 // `occlusion_tolerance_m`: what may lie in front of the point without hiding it (project_point).
-json stereo_point_json(const StereoContext& s, const Eigen::Vector3d& p_world, double occlusion_tolerance_m = 1e-6) {
-  const ProjectedPoint l = project_point(s.scene, s.rig.left, s.T_world_left, p_world, occlusion_tolerance_m);
-  const ProjectedPoint r = project_point(s.scene, s.rig.right, s.T_world_right, p_world, occlusion_tolerance_m);
+json stereo_point_json(const StereoContext& s, const Eigen::Vector3d& p_world,
+                       double occlusion_tolerance_m = 1e-6) {
+  const ProjectedPoint l =
+      project_point(s.scene, s.rig.left, s.T_world_left, p_world, occlusion_tolerance_m);
+  const ProjectedPoint r =
+      project_point(s.scene, s.rig.right, s.T_world_right, p_world, occlusion_tolerance_m);
   json j;
   j["p_world_m"] = vec_json(p_world);
   j["p_left_m"] = vec_json(l.p_camera);
@@ -50,14 +52,16 @@ json sphere_view_json(const SphereView& v) {
   j["center_px"] = v.center_px ? vec_json(*v.center_px) : json(nullptr);
   j["ellipse_center_px"] = v.ellipse_center_px ? vec_json(*v.ellipse_center_px) : json(nullptr);
   j["ellipse_semi_axes_px"] = v.ellipse_axes_px ? vec_json(*v.ellipse_axes_px) : json(nullptr);
-  j["ellipse_angle_rad"] = v.ellipse_axes_px ? json(v.ellipse_angle_rad) : json(nullptr);  // no ellipse, no angle
+  j["ellipse_angle_rad"] =
+      v.ellipse_axes_px ? json(v.ellipse_angle_rad) : json(nullptr);  // no ellipse, no angle
   j["fully_in_front"] = v.fully_in_front;
   return j;
 }
 
 }  // namespace
 
-ProjectedPoint project_point(const Scene& scene, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera,
+ProjectedPoint project_point(const Scene& scene, const BrownCamera& camera,
+                             const Eigen::Isometry3d& T_world_camera,
                              const Eigen::Vector3d& p_world, double occlusion_tolerance_m) {
   ProjectedPoint p;
   p.p_world = p_world;
@@ -66,14 +70,16 @@ ProjectedPoint project_point(const Scene& scene, const BrownCamera& camera, cons
   if (p.q_px) {
     // Beyond the lens model's monotonic domain the projection is not the point's image.
     const auto back = camera.unproject(*p.q_px);
-    if (!back || (back->head<2>() - p.p_camera.head<2>() / p.p_camera.z()).norm() > 1e-6) p.q_px.reset();
+    if (!back || (back->head<2>() - p.p_camera.head<2>() / p.p_camera.z()).norm() > 1e-6)
+      p.q_px.reset();
   }
   p.in_image = p.q_px && camera.contains(*p.q_px);
   const Eigen::Vector3d origin = T_world_camera.translation();
   const double distance = (p_world - origin).norm();
   if (distance > 0) {
     const detail::PreparedScene prepared(scene, origin);
-    const auto x = prepared.intersect((p_world - origin) / distance, distance - occlusion_tolerance_m);
+    const auto x =
+        prepared.intersect((p_world - origin) / distance, distance - occlusion_tolerance_m);
     p.occluded = x.has_value();
   }
   return p;
@@ -92,7 +98,8 @@ std::vector<Eigen::Vector3d> chessboard_corners_board(const Chessboard& board) {
   std::vector<Eigen::Vector3d> corners;
   corners.reserve(static_cast<std::size_t>(board.rows * board.cols));
   for (int r = 0; r < board.rows; ++r)
-    for (int c = 0; c < board.cols; ++c) corners.emplace_back(c * board.square_m, r * board.square_m, 0.0);
+    for (int c = 0; c < board.cols; ++c)
+      corners.emplace_back(c * board.square_m, r * board.square_m, 0.0);
   return corners;
 }
 
@@ -110,7 +117,8 @@ StairKeyPoints stair_key_points(const Staircase& stair) {
   k.baseline_right_world = T * Eigen::Vector3d(0, -h, 0);
   for (int i = 0; i < stair.steps; ++i) {
     const double x = i * stair.tread_m, z = (i + 1) * stair.rise_m;
-    k.riser_top_edges_world.emplace_back(T * Eigen::Vector3d(x, h, z), T * Eigen::Vector3d(x, -h, z));
+    k.riser_top_edges_world.emplace_back(T * Eigen::Vector3d(x, h, z),
+                                         T * Eigen::Vector3d(x, -h, z));
   }
   return k;
 }
@@ -119,7 +127,8 @@ StairMeasurementTruth stair_measurement_truth(const Staircase& stair, const Brow
                                               const Eigen::Isometry3d& T_world_left) {
   const StairKeyPoints k = stair_key_points(stair);
   const Eigen::Isometry3d T_left_world = T_world_left.inverse();
-  Eigen::Vector3d a = T_left_world * k.baseline_left_world, b = T_left_world * k.baseline_right_world;
+  Eigen::Vector3d a = T_left_world * k.baseline_left_world,
+                  b = T_left_world * k.baseline_right_world;
   // Order by left-image u; points behind the camera keep their normalised x order.
   auto u_of = [&](const Eigen::Vector3d& p) {
     const auto q = left.project_if_in_front(p);
@@ -143,17 +152,20 @@ StairMeasurementTruth stair_measurement_truth(const Staircase& stair, const Brow
   Eigen::Vector3d forward = T_world_left.linear().col(2);
   forward.z() = 0;
   forward.normalize();
-  t.yaw_deg = std::atan2(forward.x() * n_s.y() - forward.y() * n_s.x(), forward.dot(n_s)) * kRadToDeg;
+  t.yaw_deg =
+      std::atan2(forward.x() * n_s.y() - forward.y() * n_s.x(), forward.dot(n_s)) * kRadToDeg;
   return t;
 }
 
 std::vector<Eigen::Vector3d> plate_corners_world(const Plate& plate) {
   const Eigen::Isometry3d& T = plate.T_world_plate;
   return {T * Eigen::Vector3d(0, 0, 0), T * Eigen::Vector3d(plate.width_m, 0, 0),
-          T * Eigen::Vector3d(plate.width_m, plate.height_m, 0), T * Eigen::Vector3d(0, plate.height_m, 0)};
+          T * Eigen::Vector3d(plate.width_m, plate.height_m, 0),
+          T * Eigen::Vector3d(0, plate.height_m, 0)};
 }
 
-SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera) {
+SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera,
+                       const Eigen::Isometry3d& T_world_camera) {
   SphereView v;
   const Eigen::Vector3d C = T_world_camera.inverse() * sphere.center_world;
   const double r = sphere.radius_m;
@@ -161,9 +173,11 @@ SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera, const Ei
   v.fully_in_front = C.z() > r;
   if (!v.fully_in_front || C.norm() <= r) return v;
   // Conic on the normalised plane, then in (pinhole) pixels: A_px = K⁻ᵀ A K⁻¹.
-  const Eigen::Matrix3d A = C * C.transpose() - (C.squaredNorm() - r * r) * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d A =
+      C * C.transpose() - (C.squaredNorm() - r * r) * Eigen::Matrix3d::Identity();
   Eigen::Matrix3d K_inv;
-  K_inv << 1 / camera.fx, 0, -camera.cx / camera.fx, 0, 1 / camera.fy, -camera.cy / camera.fy, 0, 0, 1;
+  K_inv << 1 / camera.fx, 0, -camera.cx / camera.fx, 0, 1 / camera.fy, -camera.cy / camera.fy, 0, 0,
+      1;
   const Eigen::Matrix3d Ap = K_inv.transpose() * A * K_inv;
   const Eigen::Matrix2d M = Ap.topLeftCorner<2, 2>();
   const Eigen::Vector2d center = -M.inverse() * Ap.topRightCorner<2, 1>();
@@ -180,7 +194,8 @@ SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera, const Ei
     v.ellipse_angle_rad = std::atan2(major.y(), major.x());
   }
   // Centre through the real lens: back to normalised coordinates, distort, to pixels.
-  const Eigen::Vector2d xy((center.x() - camera.cx) / camera.fx, (center.y() - camera.cy) / camera.fy);
+  const Eigen::Vector2d xy((center.x() - camera.cx) / camera.fx,
+                           (center.y() - camera.cy) / camera.fy);
   v.ellipse_center_px = camera.normalized_to_pixel(camera.distort(xy));
   // Silhouette: the tangent cone's rays at half angle α, sin α = r/|C|, around the axis Ĉ.
   const Eigen::Vector3d axis = C.normalized();
@@ -197,10 +212,12 @@ SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera, const Ei
   return v;
 }
 
-nlohmann::json truth_json(const Scene& scene, const StereoRig& rig, const Eigen::Isometry3d& T_world_left) {
+nlohmann::json truth_json(const Scene& scene, const StereoRig& rig,
+                          const Eigen::Isometry3d& T_world_left) {
   const StereoContext s{scene, rig, T_world_left, T_world_left * rig.T_left_right()};
   json j;
-  j["frames"] = "world: x forward, y left, z up, floor z = 0; cameras: OpenCV (x right, y down, z forward)";
+  j["frames"] =
+      "world: x forward, y left, z up, floor z = 0; cameras: OpenCV (x right, y down, z forward)";
   j["T_world_left"] = pose_json(s.T_world_left);
   j["T_world_right"] = pose_json(s.T_world_right);
   j["image_size"] = json::array({rig.left.width, rig.left.height});
@@ -210,53 +227,68 @@ nlohmann::json truth_json(const Scene& scene, const StereoRig& rig, const Eigen:
   }
   j["chessboards"] = json::array();
   for (const Chessboard& b : scene.chessboards) {
-    json jb{{"cols", b.cols}, {"rows", b.rows}, {"square_m", b.square_m}, {"margin_m", b.margin_m},
+    json jb{{"cols", b.cols},
+            {"rows", b.rows},
+            {"square_m", b.square_m},
+            {"margin_m", b.margin_m},
             {"T_world_board", pose_json(b.T_world_board)}};
     jb["corners"] = json::array();
-    for (const auto& p : chessboard_corners_world(b)) jb["corners"].push_back(stereo_point_json(s, p));
+    for (const auto& p : chessboard_corners_world(b))
+      jb["corners"].push_back(stereo_point_json(s, p));
     j["chessboards"].push_back(jb);
   }
   j["stairs"] = json::array();
   for (const Staircase& st : scene.stairs) {
     const StairKeyPoints k = stair_key_points(st);
     const StairMeasurementTruth m = stair_measurement_truth(st, rig.left, T_world_left);
-    json js{{"steps", st.steps}, {"rise_m", st.rise_m}, {"tread_m", st.tread_m}, {"width_m", st.width_m},
-            {"top_depth_m", st.top_depth_m}, {"T_world_stair", pose_json(st.T_world_stair)}};
+    json js{{"steps", st.steps},
+            {"rise_m", st.rise_m},
+            {"tread_m", st.tread_m},
+            {"width_m", st.width_m},
+            {"top_depth_m", st.top_depth_m},
+            {"T_world_stair", pose_json(st.T_world_stair)}};
     js["baseline"] = {{"left_end", stereo_point_json(s, k.baseline_left_world)},
                       {"right_end", stereo_point_json(s, k.baseline_right_world)}};
     js["riser_top_edges"] = json::array();
     for (const auto& [a, b] : k.riser_top_edges_world)
-      js["riser_top_edges"].push_back({{"left_end", stereo_point_json(s, a)}, {"right_end", stereo_point_json(s, b)}});
+      js["riser_top_edges"].push_back(
+          {{"left_end", stereo_point_json(s, a)}, {"right_end", stereo_point_json(s, b)}});
     // yaw is measured from the camera's forward direction on the floor, which does not exist for
     // a camera looking straight down (or up): null then, not a number that looks like data.
     const Eigen::Vector3d forward = T_world_left.linear().col(2);
     const bool yaw_defined = forward.head<2>().norm() > 1e-9;
-    js["measurement"] = {{"endpoints_m", json::array({vec_json(m.endpoint_a_left), vec_json(m.endpoint_b_left)})},
-                         {"step_height_m", m.step_height_m},
-                         {"distance_m", m.distance_m},
-                         {"yaw_deg", yaw_defined ? json(m.yaw_deg) : json(nullptr)}};
+    js["measurement"] = {
+        {"endpoints_m", json::array({vec_json(m.endpoint_a_left), vec_json(m.endpoint_b_left)})},
+        {"step_height_m", m.step_height_m},
+        {"distance_m", m.distance_m},
+        {"yaw_deg", yaw_defined ? json(m.yaw_deg) : json(nullptr)}};
     j["stairs"].push_back(js);
   }
   j["spheres"] = json::array();
   for (const Sphere& sp : scene.spheres) {
     // A centre is always behind its own sphere's surface: visible means in the image with nothing
     // else in front of the sphere's near side (it was always false).
-    json js{{"radius_m", sp.radius_m}, {"center", stereo_point_json(s, sp.center_world, sp.radius_m + 1e-6)}};
+    json js{{"radius_m", sp.radius_m},
+            {"center", stereo_point_json(s, sp.center_world, sp.radius_m + 1e-6)}};
     js["left_view"] = sphere_view_json(sphere_view(sp, rig.left, s.T_world_left));
     js["right_view"] = sphere_view_json(sphere_view(sp, rig.right, s.T_world_right));
     j["spheres"].push_back(js);
   }
   j["plates"] = json::array();
   for (const Plate& p : scene.plates) {
-    json jp{{"width_m", p.width_m}, {"height_m", p.height_m}, {"thickness_m", p.thickness_m},
-            {"corner_radius_m", p.corner_radius_m}, {"T_world_plate", pose_json(p.T_world_plate)}};
+    json jp{{"width_m", p.width_m},
+            {"height_m", p.height_m},
+            {"thickness_m", p.thickness_m},
+            {"corner_radius_m", p.corner_radius_m},
+            {"T_world_plate", pose_json(p.T_world_plate)}};
     jp["corners"] = json::array();  // bottom-left, bottom-right, top-right, top-left
     for (const auto& c : plate_corners_world(p)) jp["corners"].push_back(stereo_point_json(s, c));
     j["plates"].push_back(jp);
   }
   j["boxes"] = json::array();
   for (const Box& b : scene.boxes)
-    j["boxes"].push_back({{"size_m", vec_json(b.size_m)}, {"T_world_box", pose_json(b.T_world_box)}});
+    j["boxes"].push_back(
+        {{"size_m", vec_json(b.size_m)}, {"T_world_box", pose_json(b.T_world_box)}});
   return j;
 }
 

@@ -29,13 +29,17 @@ robot::StepCommand SimWalker::step(const robot::StepCommand& command) {
   const robot::StepCommand c = config_.step_limits.clamp(command);
   const WalkerErrorModel& e = config_.error;
   std::normal_distribution<double> unit(0.0, 1.0);
-  const bool moves = std::abs(c.forward_m) > 0 || std::abs(c.lateral_m) > 0 || std::abs(c.turn_rad) > 0;
+  const bool moves =
+      std::abs(c.forward_m) > 0 || std::abs(c.lateral_m) > 0 || std::abs(c.turn_rad) > 0;
   robot::StepCommand truth;
-  truth.forward_m = c.forward_m * e.forward_scale +
-                    unit(rng_) * (e.forward_noise_fraction * std::abs(c.forward_m) + e.forward_noise_floor_m);
-  truth.lateral_m = c.lateral_m * e.lateral_scale + e.lateral_drift_per_forward * std::abs(c.forward_m) +
+  truth.forward_m =
+      c.forward_m * e.forward_scale +
+      unit(rng_) * (e.forward_noise_fraction * std::abs(c.forward_m) + e.forward_noise_floor_m);
+  truth.lateral_m = c.lateral_m * e.lateral_scale +
+                    e.lateral_drift_per_forward * std::abs(c.forward_m) +
                     unit(rng_) * e.lateral_noise_m;
-  truth.turn_rad = c.turn_rad * e.turn_scale + (moves ? e.turn_bias_rad : 0.0) + unit(rng_) * e.turn_noise_rad;
+  truth.turn_rad =
+      c.turn_rad * e.turn_scale + (moves ? e.turn_bias_rad : 0.0) + unit(rng_) * e.turn_noise_rad;
   if (!moves) truth = {};  // standing still: no drift
   T_world_body_ = T_world_body_ * robot::step_transform(truth);
   T_odom_body_ = T_odom_body_ * robot::step_transform(c);
@@ -50,8 +54,9 @@ void SimWalker::step_up(double forward_m, double rise_m) {
   // Open loop, with the same forward error model as a walking step.
   std::normal_distribution<double> unit(0.0, 1.0);
   const WalkerErrorModel& e = config_.error;
-  const double forward = forward_m * e.forward_scale +
-                         unit(rng_) * (e.forward_noise_fraction * std::abs(forward_m) + e.forward_noise_floor_m);
+  const double forward =
+      forward_m * e.forward_scale +
+      unit(rng_) * (e.forward_noise_fraction * std::abs(forward_m) + e.forward_noise_floor_m);
   T_world_body_ = T_world_body_ * robot::step_transform({forward, 0, 0});
   T_world_body_.translation().z() += rise_m;
   T_odom_body_ = T_odom_body_ * robot::step_transform({forward_m, 0, 0});
@@ -71,7 +76,8 @@ Eigen::Isometry3d SimWalker::T_body_camera() const {
   // camera_forward_m ahead of the body origin. Tilt turns the camera about its own x axis.
   const Eigen::Vector3d p_body =
       Eigen::Vector3d(config_.camera_forward_m, 0, config_.eye_height_m) +
-      Eigen::AngleAxisd(pan_rad_, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, config_.camera_left_m, 0);
+      Eigen::AngleAxisd(pan_rad_, Eigen::Vector3d::UnitZ()) *
+          Eigen::Vector3d(0, config_.camera_left_m, 0);
   return T_world_camera_from_angles(p_body, pan_rad_, tilt_rad_);
 }
 

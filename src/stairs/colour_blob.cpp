@@ -41,7 +41,8 @@ std::optional<Blob> largest_blob(const cv::Mat& mask) {
       // Runs of a row are ordered, so a previous-row run left of this one is left of the next.
       while (q < prev_end && runs[q].x1 < runs[r].x0 - 1) ++q;
       for (std::size_t k = q; k < prev_end && runs[k].x0 <= runs[r].x1 + 1; ++k) {
-        const int a = find_root(parent, static_cast<int>(r)), b = find_root(parent, static_cast<int>(k));
+        const int a = find_root(parent, static_cast<int>(r)),
+                  b = find_root(parent, static_cast<int>(k));
         if (a != b) parent[std::max(a, b)] = std::min(a, b);
       }
     }

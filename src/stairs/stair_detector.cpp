@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/core/error.hpp"
@@ -37,15 +36,16 @@ Eigen::Vector3d ray_of_ideal(const BrownCamera& cam, const Eigen::Vector2d& q_id
   return cam.pixel_to_normalized(q_ideal).homogeneous();
 }
 
-std::optional<Eigen::Vector3d> floor_point_ideal(const StereoRig& rig, const Eigen::Vector2d& q_ideal) {
-  return intersect_ray_plane(Eigen::Vector3d::Zero(), ray_of_ideal(rig.left, q_ideal), rig.ground->normal_left,
-                             rig.ground->d_m);
+std::optional<Eigen::Vector3d> floor_point_ideal(const StereoRig& rig,
+                                                 const Eigen::Vector2d& q_ideal) {
+  return intersect_ray_plane(Eigen::Vector3d::Zero(), ray_of_ideal(rig.left, q_ideal),
+                             rig.ground->normal_left, rig.ground->d_m);
 }
 
 // Mean height above the floor of the points of an (ideal-pixel) image line where their rays meet
 // the vertical riser plane through floor points a, b.
-std::optional<double> height_on_riser(const StereoRig& rig, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                      const features::RefinedLine& line) {
+std::optional<double> height_on_riser(const StereoRig& rig, const Eigen::Vector3d& a,
+                                      const Eigen::Vector3d& b, const features::RefinedLine& line) {
   const Eigen::Vector3d n_floor = rig.ground->normal_left;
   Eigen::Vector3d m = n_floor.cross(b - a);
   if (m.norm() < 1e-9) return std::nullopt;
@@ -55,7 +55,8 @@ std::optional<double> height_on_riser(const StereoRig& rig, const Eigen::Vector3
   int k = 0;
   for (int s = 0; s <= 8; ++s) {
     const double t = line.t_min + (line.t_max - line.t_min) * s / 8.0;
-    const auto p = intersect_ray_plane(Eigen::Vector3d::Zero(), ray_of_ideal(rig.left, line.point_at(t)), m, dm);
+    const auto p = intersect_ray_plane(Eigen::Vector3d::Zero(),
+                                       ray_of_ideal(rig.left, line.point_at(t)), m, dm);
     if (!p) continue;
     sum += rig.ground->signed_distance_m(*p);
     ++k;
@@ -79,8 +80,9 @@ std::optional<double> riser_top_coverage(const StereoRig& rig, const features::R
   const Eigen::Vector3d dir = ab / len;
   double t[2];
   for (int e = 0; e < 2; ++e) {
-    const auto p = intersect_ray_plane(Eigen::Vector3d::Zero(), ray_of_ideal(rig.left, e ? top.end() : top.start()), m,
-                                       -m.dot(*a));
+    const auto p =
+        intersect_ray_plane(Eigen::Vector3d::Zero(),
+                            ray_of_ideal(rig.left, e ? top.end() : top.start()), m, -m.dot(*a));
     if (!p) return std::nullopt;
     t[e] = dir.dot(*p - *a);
   }
@@ -114,7 +116,8 @@ double mask_fraction_along(const cv::Mat& mask, const cv::Rect& mask_rect, const
 // interpolated start is far off, fall back to the exact iterative undistortion.
 class RegionUndistorter {
  public:
-  RegionUndistorter(const BrownCamera& cam, const cv::Rect& region, int step = 32) : cam_(cam), region_(region), step_(step) {
+  RegionUndistorter(const BrownCamera& cam, const cv::Rect& region, int step = 32)
+      : cam_(cam), region_(region), step_(step) {
     nx_ = region.width / step + 2;
     ny_ = region.height / step + 2;
     nodes_.resize(static_cast<std::size_t>(nx_ * ny_));
@@ -193,7 +196,8 @@ features::RefinedLine reversed(features::RefinedLine L) {
 
 }  // namespace
 
-FloorLineMeasure measure_floor_line(const GroundPlane& ground, const Eigen::Vector3d& a_left, const Eigen::Vector3d& b_left) {
+FloorLineMeasure measure_floor_line(const GroundPlane& ground, const Eigen::Vector3d& a_left,
+                                    const Eigen::Vector3d& b_left) {
   // Floor frame (geometry/plane_homography.hpp): origin under the camera, x forward, y left, z up.
   const Eigen::Isometry3d T_lf = T_left_floor(ground);
   const Eigen::Isometry3d T_fl = T_lf.inverse();
@@ -209,25 +213,31 @@ FloorLineMeasure measure_floor_line(const GroundPlane& ground, const Eigen::Vect
   return m;
 }
 
-StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
-                               const StairOptions& options) {
+StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr,
+                               const cv::Mat& right_bgr, const StairOptions& options) {
   if (!rig.ground)
-    throw Error("the rig has no ground_plane; measure one with `stereoguide ground --rig RIG --left L --right R "
-                "(--board 9x6 --square S | --height H --pitch-deg P) -o RIG`",
-                "rig:ground_plane");
+    throw Error(
+        "the rig has no ground_plane; measure one with `stereoguide ground --rig RIG --left L "
+        "--right R "
+        "(--board 9x6 --square S | --height H --pitch-deg P) -o RIG`",
+        "rig:ground_plane");
   if (left_bgr.size() != rig.image_size() || right_bgr.size() != rig.image_size())
-    throw Error("image size " + std::to_string(left_bgr.cols) + "x" + std::to_string(left_bgr.rows) + " / " +
-                    std::to_string(right_bgr.cols) + "x" + std::to_string(right_bgr.rows) +
-                    " differs from the rig's " + std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
+    throw Error("image size " + std::to_string(left_bgr.cols) + "x" +
+                    std::to_string(left_bgr.rows) + " / " + std::to_string(right_bgr.cols) + "x" +
+                    std::to_string(right_bgr.rows) + " differs from the rig's " +
+                    std::to_string(rig.left.width) + "x" + std::to_string(rig.left.height),
                 "images");
-  if (left_bgr.type() != CV_8UC3 || right_bgr.type() != CV_8UC3) throw Error("images must be 8-bit BGR", "images");
+  if (left_bgr.type() != CV_8UC3 || right_bgr.type() != CV_8UC3)
+    throw Error("images must be 8-bit BGR", "images");
   // Yaw is measured from the camera's forward direction on the floor (DESIGN.md `stairs`), which
   // a camera looking straight down does not have (T_left_floor's precondition; it aborted).
   const Eigen::Vector3d& n_floor = rig.ground->normal_left;
   if ((Eigen::Vector3d::UnitZ() - n_floor * n_floor.z()).norm() <= 1e-9)
-    throw Error("the left camera looks straight down at the floor (optical axis along the ground plane's normal), so a "
-                "stair's yaw from the camera's forward direction is undefined",
-                "rig:ground_plane");
+    throw Error(
+        "the left camera looks straight down at the floor (optical axis along the ground plane's "
+        "normal), so a "
+        "stair's yaw from the camera's forward direction is undefined",
+        "rig:ground_plane");
   const auto t_start = Clock::now();
   StairObservation obs;
   auto not_found = [&](const std::string& why) {
@@ -249,7 +259,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       cv::inRange(hsv, options.hsv_low, options.hsv_high, m);
     } else {  // hue range through 0 (red): [low, 180) ∪ [0, high]
       cv::Mat m2;
-      cv::inRange(hsv, options.hsv_low, cv::Scalar(180, options.hsv_high[1], options.hsv_high[2]), m);
+      cv::inRange(hsv, options.hsv_low, cv::Scalar(180, options.hsv_high[1], options.hsv_high[2]),
+                  m);
       cv::inRange(hsv, cv::Scalar(0, options.hsv_low[1], options.hsv_low[2]), options.hsv_high, m2);
       m |= m2;
     }
@@ -271,26 +282,31 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       obs.timing.colour_ms = ms_since(t0);
       return not_found("no region of the stair colour");
     }
-    const int pad = 2 * kCoarse;  // full-resolution pixels between the subsampled ones, and the opening
-    search = cv::Rect(kCoarse * coarse->bbox.x - pad, kCoarse * coarse->bbox.y - pad,
-                      kCoarse * coarse->bbox.width + 2 * pad, kCoarse * coarse->bbox.height + 2 * pad) &
-             image_rect;
+    const int pad =
+        2 * kCoarse;  // full-resolution pixels between the subsampled ones, and the opening
+    search =
+        cv::Rect(kCoarse * coarse->bbox.x - pad, kCoarse * coarse->bbox.y - pad,
+                 kCoarse * coarse->bbox.width + 2 * pad, kCoarse * coarse->bbox.height + 2 * pad) &
+        image_rect;
   }
   cv::Mat mask = colour_mask(left_bgr(search));
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   const auto fine = largest_blob(mask);
   obs.timing.colour_ms = ms_since(t0);
-  if (!fine || fine->area_px < options.min_blob_area_px) return not_found("no region of the stair colour");
+  if (!fine || fine->area_px < options.min_blob_area_px)
+    return not_found("no region of the stair colour");
   const cv::Rect blob = fine->bbox + search.tl();
   const int margin = 8;
-  const cv::Rect roi =
-      cv::Rect(blob.x - margin, blob.y - margin, blob.width + 2 * margin, blob.height + 2 * margin) & image_rect;
+  const cv::Rect roi = cv::Rect(blob.x - margin, blob.y - margin, blob.width + 2 * margin,
+                                blob.height + 2 * margin) &
+                       image_rect;
   obs.candidate_px = roi;
   // The blob's mask over the candidate region (region-sized; the blob lies inside `search`).
   cv::Mat blob_mask = cv::Mat::zeros(roi.size(), CV_8U);
   paint_blob(*fine, blob_mask, search.tl() - roi.tl());
 
-  // 2. Off the floor plane (METHODS A3): a flat patch of the colour painted on the floor is no stair.
+  // 2. Off the floor plane (METHODS A3): a flat patch of the colour painted on the floor is no
+  // stair.
   if (options.require_off_plane) {
     t0 = Clock::now();
     obstacles::OffPlaneOptions oo;
@@ -313,22 +329,26 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     }
     cv::Mat near_blob;
     const int m_sub = margin / kSub;
-    cv::dilate(blob_sub, near_blob, cv::getStructuringElement(cv::MORPH_RECT, {2 * m_sub + 1, 2 * m_sub + 1}));
-    const double frac =
-        static_cast<double>(cv::countNonZero(off.mask & near_blob)) / std::max(1, cv::countNonZero(blob_sub));
+    cv::dilate(blob_sub, near_blob,
+               cv::getStructuringElement(cv::MORPH_RECT, {2 * m_sub + 1, 2 * m_sub + 1}));
+    const double frac = static_cast<double>(cv::countNonZero(off.mask & near_blob)) /
+                        std::max(1, cv::countNonZero(blob_sub));
     obs.timing.off_plane_ms = ms_since(t0);
     if (frac < options.min_off_plane_fraction) {
       // A side-by-side rig's parallax runs along the image rows, so a band of uniform colour
       // across the whole image (a wide stair whose ends are out of view) shows none: a riser and
       // a stripe painted on the floor look alike there. Say so rather than call it flat.
       if (blob.x <= 1 && blob.br().x >= left_bgr.cols - 1)
-        return not_found("the colour region spans the image width, so its ends, where a stair stands out of the "
-                         "floor plane, are out of view (--no-off-plane-check measures it as a stair anyway)");
+        return not_found(
+            "the colour region spans the image width, so its ends, where a stair stands out of the "
+            "floor plane, are out of view (--no-off-plane-check measures it as a stair anyway)");
       // Most of it outside the right camera's view (a near stair seen with a wide baseline): its
       // outline there cannot show parallax either.
       if (2 * cv::countNonZero(off.valid & blob_sub) < cv::countNonZero(blob_sub))
-        return not_found("most of the colour region is out of the right camera's view, so the floor-plane check "
-                         "cannot see it stand off the floor (--no-off-plane-check measures it as a stair anyway)");
+        return not_found(
+            "most of the colour region is out of the right camera's view, so the floor-plane check "
+            "cannot see it stand off the floor (--no-off-plane-check measures it as a stair "
+            "anyway)");
       return not_found("the colour region lies on the floor plane");
     }
   }
@@ -377,11 +397,13 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const long n_out = n_dil - n_in;
     for (int ch = 0; ch < 3; ++ch) {
       c_in[ch] = n_in ? static_cast<double>(s_in[ch]) / static_cast<double>(n_in) : 0.0;
-      c_out[ch] = n_out ? static_cast<double>(s_dil[ch] - s_in[ch]) / static_cast<double>(n_out) : 0.0;
+      c_out[ch] =
+          n_out ? static_cast<double>(s_dil[ch] - s_in[ch]) / static_cast<double>(n_out) : 0.0;
     }
   }
   Eigen::Vector3d w(c_in[0] - c_out[0], c_in[1] - c_out[1], c_in[2] - c_out[2]);
-  w -= Eigen::Vector3d::Constant(w.mean());  // remove the grey component: brightness texture of a grey floor → 0
+  w -= Eigen::Vector3d::Constant(
+      w.mean());  // remove the grey component: brightness texture of a grey floor → 0
   if (w.norm() < 1e-6) return not_found("the colour region has no chroma contrast");
   const Eigen::Vector3d cin(c_in[0], c_in[1], c_in[2]), cout(c_out[0], c_out[1], c_out[2]);
   const double contrast = std::abs(w.normalized().dot(cin - cout));
@@ -390,8 +412,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   const double offset = 128.0 - ws.dot(0.5 * (cin + cout));
   cv::Mat proj_roi;
   cv::transform(left_roi, proj_roi,
-                cv::Matx14f(static_cast<float>(ws[0]), static_cast<float>(ws[1]), static_cast<float>(ws[2]),
-                            static_cast<float>(offset)));
+                cv::Matx14f(static_cast<float>(ws[0]), static_cast<float>(ws[1]),
+                            static_cast<float>(ws[2]), static_cast<float>(offset)));
   proj_roi.convertTo(proj_roi, CV_8U);
   // Edges of the region's crop only (smoothing and gradients replicate its border, so the crop's
   // outline makes no edge).
@@ -430,7 +452,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   }
   features::HoughAccumulator acc(rho_max, options.hough);
   acc.vote(pts_c, grads, options.hough_gradient_window_deg / kRadToDeg);
-  auto lines = options.peak_detector == PeakDetector::enhanced ? acc.peaks_enhanced() : acc.peaks_nms();
+  auto lines =
+      options.peak_detector == PeakDetector::enhanced ? acc.peaks_enhanced() : acc.peaks_nms();
   for (auto& l : lines) l.rho_px += l.normal().dot(centre);
   obs.hough_lines = static_cast<int>(lines.size());
   obs.timing.hough_ms = ms_since(t0);
@@ -461,13 +484,15 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const auto& L = *refined[k];
     // Orient the normal downward in the image (toward larger v: the floor side below the baseline).
     const features::RefinedLine Lo = L.normal.y() < 0 ? reversed(L) : L;
-    if (std::abs(Lo.normal.y()) < 0.5) continue;  // the baseline is not steeper than 60° in the image
+    if (std::abs(Lo.normal.y()) < 0.5)
+      continue;  // the baseline is not steeper than 60° in the image
     const double above = mask_fraction_along(blob_mask, roi, rig.left, Lo, -options.side_probe_px);
     const double below = mask_fraction_along(blob_mask, roi, rig.left, Lo, options.side_probe_px);
     if (above < 0.7 || below > 0.3) continue;
     candidates.push_back(Candidate{k, Lo.length_px()});
   }
-  if (candidates.empty()) return not_found("no stair-coloured region with a straight lower edge on the floor");
+  if (candidates.empty())
+    return not_found("no stair-coloured region with a straight lower edge on the floor");
   // Longest first; equal lengths keep the Hough order.
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) { return a.length > b.length; });
@@ -510,7 +535,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       }
     };
     for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
-      if (k == c.line || features::line_angle_difference_rad(lines[k].theta_rad, base_theta_rad) > family_tol_rad)
+      if (k == c.line ||
+          features::line_angle_difference_rad(lines[k].theta_rad, base_theta_rad) > family_tol_rad)
         continue;
       if (!refined_line(k)) continue;
       ch.family.push_back(segment_px(rig.left, *refined[k]));
@@ -524,7 +550,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     if (!ch.top && fa && fb) {
       const Eigen::Vector3d D = *fb - *fa;
       const BrownCamera& cam = rig.left;
-      const Eigen::Vector3d vp(cam.fx * D.x() + cam.cx * D.z(), cam.fy * D.y() + cam.cy * D.z(), D.z());
+      const Eigen::Vector3d vp(cam.fx * D.x() + cam.cx * D.z(), cam.fy * D.y() + cam.cy * D.z(),
+                               D.z());
       const double wide_tol_rad = options.perspective_angle_tol_deg / kRadToDeg;
       const double sin_vp_tol = std::sin(options.vanishing_point_tol_deg / kRadToDeg);
       for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
@@ -536,7 +563,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
         // vanishing point v (homogeneous): |n·v_xy − c·v_z| / |v_xy − q·v_z|.
         const Eigen::Vector2d w = vp.head<2>() - L.centroid * vp.z();
         if (w.norm() < 1e-12) continue;
-        if (std::abs(L.normal.dot(vp.head<2>()) - L.offset_px * vp.z()) / w.norm() > sin_vp_tol) continue;
+        if (std::abs(L.normal.dot(vp.head<2>()) - L.offset_px * vp.z()) / w.norm() > sin_vp_tol)
+          continue;
         consider(L);
       }
     }
@@ -566,7 +594,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
 
   // Partial: a baseline end at the image (or colour-region) border is not the stair's corner.
   const std::array<Eigen::Vector2d, 2> ends_ideal{B.start(), B.end()};
-  std::array<Eigen::Vector2d, 2> ends_px{to_distorted(rig.left, ends_ideal[0]), to_distorted(rig.left, ends_ideal[1])};
+  std::array<Eigen::Vector2d, 2> ends_px{to_distorted(rig.left, ends_ideal[0]),
+                                         to_distorted(rig.left, ends_ideal[1])};
   for (const auto& q : ends_px)
     if (!rig.left.contains(q, options.border_margin_px)) obs.partial = true;
 
@@ -580,7 +609,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   const auto fm = measure_floor_line(*rig.ground, fc.endpoints_left_m[0], fc.endpoints_left_m[1]);
   fc.distance_m = fm.distance_m;
   fc.yaw_deg = fm.yaw_deg;
-  if (top) fc.step_height_m = height_on_riser(rig, fc.endpoints_left_m[0], fc.endpoints_left_m[1], *top);
+  if (top)
+    fc.step_height_m = height_on_riser(rig, fc.endpoints_left_m[0], fc.endpoints_left_m[1], *top);
   // 1σ by first-order propagation of the line-fit uncertainty (offset, angle) — numerical. The
   // step height depends on both lines: the baseline places the riser plane, the top line cuts it.
   auto shifted = [](features::RefinedLine L, double d_offset, double d_angle) {
@@ -594,20 +624,23 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   // The riser top moved by its 1σ in offset (fit plus systematic part) and in angle.
   std::vector<features::RefinedLine> top_perturbed;
   if (top)
-    top_perturbed = {shifted(*top, std::hypot(top->sigma_offset_px, options.riser_top_systematic_px), 0),
-                     shifted(*top, 0, top->sigma_angle_rad)};
+    top_perturbed = {
+        shifted(*top, std::hypot(top->sigma_offset_px, options.riser_top_systematic_px), 0),
+        shifted(*top, 0, top->sigma_angle_rad)};
   {
     struct Shifted {
       FloorLineMeasure floor;
       std::optional<double> height_m;
     };
     std::vector<Shifted> perturbed;  // a perturbation whose rays miss the floor adds nothing
-    auto measure = [&](const features::RefinedLine& base_line, const std::optional<features::RefinedLine>& riser_top) {
+    auto measure = [&](const features::RefinedLine& base_line,
+                       const std::optional<features::RefinedLine>& riser_top) {
       const auto pa = floor_point_ideal(rig, base_line.point_at(B.t_min));
       const auto pb = floor_point_ideal(rig, base_line.point_at(B.t_max));
       if (pa && pb)
-        perturbed.push_back({measure_floor_line(*rig.ground, *pa, *pb),
-                             riser_top ? height_on_riser(rig, *pa, *pb, *riser_top) : std::nullopt});
+        perturbed.push_back(
+            {measure_floor_line(*rig.ground, *pa, *pb),
+             riser_top ? height_on_riser(rig, *pa, *pb, *riser_top) : std::nullopt});
     };
     measure(shifted(B, B.sigma_offset_px, 0), top);
     measure(shifted(B, 0, B.sigma_angle_rad), top);
@@ -626,9 +659,11 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   // A stair has a riser: an edge of the colour above the baseline at a real height (a mat or a
   // painted patch on the floor has none).
   if (!fc.step_height_m) return not_found("no riser edge above the baseline");
-  if (*fc.step_height_m < options.min_step_height_m || *fc.step_height_m > options.max_step_height_m)
+  if (*fc.step_height_m < options.min_step_height_m ||
+      *fc.step_height_m > options.max_step_height_m)
     return not_found("the edge above the baseline is not at a step height (" +
-                     std::to_string(static_cast<int>(std::lround(*fc.step_height_m * 1000))) + " mm)");
+                     std::to_string(static_cast<int>(std::lround(*fc.step_height_m * 1000))) +
+                     " mm)");
 
   // 6 + 7b. ROI SAD matching of the end points and triangulation.
   t0 = Clock::now();
@@ -640,12 +675,17 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
   GreyBands& grey = grey_bands(left_bgr.size());
   cv::Mat& lg = grey.left;
   cv::Mat& rg = grey.right;
-  auto grey_rect = [&grey](const cv::Mat& bgr, cv::Mat& g, double u_lo, double u_hi, double v_lo, double v_hi) {
+  auto grey_rect = [&grey](const cv::Mat& bgr, cv::Mat& g, double u_lo, double u_hi, double v_lo,
+                           double v_hi) {
     // Clamped as doubles first: a projection far outside the image must not overflow the int.
     const double pad = 4;
-    auto bound = [](double x, int n) { return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(n))); };
-    const int a = bound(std::floor(v_lo) - pad, bgr.rows), b = bound(std::ceil(v_hi) + pad + 1, bgr.rows);
-    const int c = bound(std::floor(u_lo) - pad, bgr.cols), d = bound(std::ceil(u_hi) + pad + 1, bgr.cols);
+    auto bound = [](double x, int n) {
+      return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(n)));
+    };
+    const int a = bound(std::floor(v_lo) - pad, bgr.rows),
+              b = bound(std::ceil(v_hi) + pad + 1, bgr.rows);
+    const int c = bound(std::floor(u_lo) - pad, bgr.cols),
+              d = bound(std::ceil(u_hi) + pad + 1, bgr.cols);
     if (b > a && d > c) {
       const cv::Rect r(c, a, d - c, b - a);
       cv::Mat dst = g(r);
@@ -671,7 +711,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     bool all_projected = true;
     for (int k = 0; k <= 8; ++k) {
       const double depth = so.min_depth_m + (so.max_depth_m - so.min_depth_m) * k / 8.0;
-      if (const auto q = rig.right.project_if_in_front(rig.T_right_left * (*ray * (depth / ray->z())))) {
+      if (const auto q =
+              rig.right.project_if_in_front(rig.T_right_left * (*ray * (depth / ray->z())))) {
         u_lo = std::min(u_lo, q->x());
         u_hi = std::max(u_hi, q->x());
         v_lo = std::min(v_lo, q->y());
@@ -736,11 +777,14 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       why += std::to_string(std::lround(off_mm[0]));
       why += " mm and ";
       why += std::to_string(std::lround(off_mm[1]));
-      why += " mm from the floor plane: not where a stair meets the floor (or the rig's ground_plane is wrong)";
+      why +=
+          " mm from the floor plane: not where a stair meets the floor (or the rig's ground_plane "
+          "is wrong)";
       return not_found(why);
     }
   }
-  if (tri[0] && tri[1] && std::abs(rig.ground->signed_distance_m(tri[0]->p_left)) < options.max_baseline_height_m &&
+  if (tri[0] && tri[1] &&
+      std::abs(rig.ground->signed_distance_m(tri[0]->p_left)) < options.max_baseline_height_m &&
       std::abs(rig.ground->signed_distance_m(tri[1]->p_left)) < options.max_baseline_height_m) {
     StairEstimate te;
     te.endpoints_left_m = {tri[0]->p_left, tri[1]->p_left};
@@ -748,7 +792,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const auto tm = measure_floor_line(*rig.ground, te.endpoints_left_m[0], te.endpoints_left_m[1]);
     te.distance_m = tm.distance_m;
     te.yaw_deg = tm.yaw_deg;
-    if (top) te.step_height_m = height_on_riser(rig, te.endpoints_left_m[0], te.endpoints_left_m[1], *top);
+    if (top)
+      te.step_height_m = height_on_riser(rig, te.endpoints_left_m[0], te.endpoints_left_m[1], *top);
     // 1σ: each right match moved by matching_sigma_px along u, effects added in quadrature.
     double vd = 0, vy = 0, vh = 0;
     for (int e = 0; e < 2; ++e) {
@@ -762,7 +807,8 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
       vd += std::pow(m2.distance_m - tm.distance_m, 2);
       vy += std::pow(m2.yaw_deg - tm.yaw_deg, 2);
       if (te.step_height_m)
-        if (const auto h2 = height_on_riser(rig, pts2[0], pts2[1], *top)) vh += std::pow(*h2 - *te.step_height_m, 2);
+        if (const auto h2 = height_on_riser(rig, pts2[0], pts2[1], *top))
+          vh += std::pow(*h2 - *te.step_height_m, 2);
     }
     // The height also cuts the riser plane with the riser top, whose error the floor constraint
     // shares (the fusion below treats the two as independent; the floor constraint's far smaller
@@ -790,11 +836,14 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr, co
     const auto& te = *obs.triangulation;
     const auto& sf = obs.floor_constraint_sigma;
     const auto& st = obs.triangulation_sigma;
-    obs.combined.distance_m = fuse(fc.distance_m, sf.distance_m, te.distance_m, st.distance_m, obs.uncertainty.distance_m);
-    obs.combined.yaw_deg = fuse(fc.yaw_deg, sf.yaw_deg, te.yaw_deg, st.yaw_deg, obs.uncertainty.yaw_deg);
+    obs.combined.distance_m = fuse(fc.distance_m, sf.distance_m, te.distance_m, st.distance_m,
+                                   obs.uncertainty.distance_m);
+    obs.combined.yaw_deg =
+        fuse(fc.yaw_deg, sf.yaw_deg, te.yaw_deg, st.yaw_deg, obs.uncertainty.yaw_deg);
     if (fc.step_height_m && te.step_height_m && sf.step_height_m && st.step_height_m) {
       double s = 0;
-      obs.combined.step_height_m = fuse(*fc.step_height_m, *sf.step_height_m, *te.step_height_m, *st.step_height_m, s);
+      obs.combined.step_height_m =
+          fuse(*fc.step_height_m, *sf.step_height_m, *te.step_height_m, *st.step_height_m, s);
       obs.uncertainty.step_height_m = s;
     }
   }
@@ -807,23 +856,35 @@ cv::Mat draw_stair_overlay(const cv::Mat& left_bgr, const StairObservation& obs)
   cv::Mat out = left_bgr.clone();
   auto pt = [](const Eigen::Vector2d& q) { return cv::Point2d(q.x(), q.y()); };
   if (!obs.candidate_px.empty()) cv::rectangle(out, obs.candidate_px, cv::Scalar(255, 255, 0), 1);
-  for (const auto& l : obs.family_lines_px) cv::line(out, pt(l.a), pt(l.b), cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
-  if (obs.riser_top_px) cv::line(out, pt(obs.riser_top_px->a), pt(obs.riser_top_px->b), cv::Scalar(0, 255, 255), 2, cv::LINE_AA);
+  for (const auto& l : obs.family_lines_px)
+    cv::line(out, pt(l.a), pt(l.b), cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+  if (obs.riser_top_px)
+    cv::line(out, pt(obs.riser_top_px->a), pt(obs.riser_top_px->b), cv::Scalar(0, 255, 255), 2,
+             cv::LINE_AA);
   if (obs.baseline_px) {
-    cv::line(out, pt(obs.baseline_px->a), pt(obs.baseline_px->b), cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+    cv::line(out, pt(obs.baseline_px->a), pt(obs.baseline_px->b), cv::Scalar(0, 0, 255), 2,
+             cv::LINE_AA);
     cv::circle(out, pt(obs.baseline_px->a), 5, cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
     cv::circle(out, pt(obs.baseline_px->b), 5, cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
   }
   char buf[160];
   if (obs.found) {
-    std::snprintf(buf, sizeof buf, "stair: %.3f m  yaw %.2f deg  step %s%s", obs.combined.distance_m, obs.combined.yaw_deg,
-                  obs.combined.step_height_m ? (std::to_string(static_cast<int>(std::lround(*obs.combined.step_height_m * 1000))) + " mm").c_str() : "n/a",
-                  obs.partial ? "  (partial)" : "");
+    std::snprintf(
+        buf, sizeof buf, "stair: %.3f m  yaw %.2f deg  step %s%s", obs.combined.distance_m,
+        obs.combined.yaw_deg,
+        obs.combined.step_height_m
+            ? (std::to_string(static_cast<int>(std::lround(*obs.combined.step_height_m * 1000))) +
+               " mm")
+                  .c_str()
+            : "n/a",
+        obs.partial ? "  (partial)" : "");
   } else {
     std::snprintf(buf, sizeof buf, "no stair: %s", obs.reason.c_str());
   }
-  cv::putText(out, buf, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(out, buf, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  cv::putText(out, buf, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3,
+              cv::LINE_AA);
+  cv::putText(out, buf, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1,
+              cv::LINE_AA);
   return out;
 }
 

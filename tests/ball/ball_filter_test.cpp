@@ -1,11 +1,12 @@
 // Kalman filter on the simulator's random-acceleration ball (sim::BallMotion) with stereo-like
 // measurement noise: constant velocity vs constant acceleration, measured (docs/results/ball.md).
-#include <cstdio>
-#include <random>
+#include "stereoguide/ball/ball_filter.hpp"
 
 #include <gtest/gtest.h>
 
-#include "stereoguide/ball/ball_filter.hpp"
+#include <cstdio>
+#include <random>
+
 #include "stereoguide/sim/ball_motion.hpp"
 
 namespace stereoguide::ball::testing {
@@ -36,7 +37,9 @@ Scores run(const BallFilterOptions& options, std::uint64_t seed, double speed_mp
     if (k > 0) ball.step(dt);
     truth.push_back(ball.center_world());
     vel.push_back(ball.velocity_world());
-    const Eigen::Vector3d z = ball.center_world() + Eigen::Vector3d(sigma.x() * n01(rng), sigma.y() * n01(rng), sigma.z() * n01(rng));
+    const Eigen::Vector3d z =
+        ball.center_world() +
+        Eigen::Vector3d(sigma.x() * n01(rng), sigma.y() * n01(rng), sigma.z() * n01(rng));
     if (!filter.initialised()) {
       filter.initialise(z, R);
     } else {
@@ -84,10 +87,12 @@ TEST(BallFilter, ConstantVelocityVersusConstantAcceleration) {
   ca.process_noise = 10.0;
   for (double speed : {0.3, 0.8}) {
     const Scores a = average(cv, speed), b = average(ca, speed);
-    std::printf("speed %.1f m/s: meas %.2f mm | CV pos %.2f mm vel %.1f mm/s pred(0.2 s) %.1f mm | "
-                "CA pos %.2f mm vel %.1f mm/s pred %.1f mm\n",
-                speed, 1e3 * a.measurement_rms_m, 1e3 * a.position_rms_m, 1e3 * a.velocity_rms_mps,
-                1e3 * a.prediction_rms_m, 1e3 * b.position_rms_m, 1e3 * b.velocity_rms_mps, 1e3 * b.prediction_rms_m);
+    std::printf(
+        "speed %.1f m/s: meas %.2f mm | CV pos %.2f mm vel %.1f mm/s pred(0.2 s) %.1f mm | "
+        "CA pos %.2f mm vel %.1f mm/s pred %.1f mm\n",
+        speed, 1e3 * a.measurement_rms_m, 1e3 * a.position_rms_m, 1e3 * a.velocity_rms_mps,
+        1e3 * a.prediction_rms_m, 1e3 * b.position_rms_m, 1e3 * b.velocity_rms_mps,
+        1e3 * b.prediction_rms_m);
     // Filtering helps over the raw measurement, and the default model predicts no worse than CA.
     EXPECT_LT(a.position_rms_m, a.measurement_rms_m);
     EXPECT_LT(a.velocity_rms_mps, 0.25);

@@ -1,6 +1,6 @@
 #pragma once
-// Rendered ball scenes for the ball tests (issue 5's accuracy targets): the humanoid head rig with a
-// 10 cm baseline, 640×480, f ≈ 600 px, mild distortion; the left camera 1.0 m above the floor,
+// Rendered ball scenes for the ball tests (issue 5's accuracy targets): the humanoid head rig with
+// a 10 cm baseline, 640×480, f ≈ 600 px, mild distortion; the left camera 1.0 m above the floor,
 // pitched down 5°; a red ball (radius 0.05 m unless stated) on the floor; floor texture, wall.
 #include <cmath>
 #include <numbers>
@@ -21,7 +21,8 @@ inline StereoRig ball_test_rig() {
 }
 
 inline Eigen::Isometry3d ball_test_pose() {
-  return T_world_camera_from_angles(Eigen::Vector3d(0, 0.05, 1.0), 0.0, 5.0 * std::numbers::pi / 180.0);
+  return T_world_camera_from_angles(Eigen::Vector3d(0, 0.05, 1.0), 0.0,
+                                    5.0 * std::numbers::pi / 180.0);
 }
 
 inline sim::Scene ball_scene(const Eigen::Vector3d& ball_world, double radius_m = 0.05) {
@@ -36,32 +37,35 @@ inline sim::Scene ball_scene(const Eigen::Vector3d& ball_world, double radius_m 
 
 // A point on the floor-level ball path at `distance_m` from the left camera, at bearing
 // `bearing_rad` (left positive) — the ball's centre at height radius_m.
-inline Eigen::Vector3d ball_at_distance(double distance_m, double bearing_rad, double radius_m = 0.05) {
+inline Eigen::Vector3d ball_at_distance(double distance_m, double bearing_rad,
+                                        double radius_m = 0.05) {
   const Eigen::Vector3d cam = ball_test_pose().translation();
   const double dz = radius_m - cam.z();
   const double horiz = std::sqrt(std::max(0.0, distance_m * distance_m - dz * dz));
-  return {cam.x() + horiz * std::cos(bearing_rad), cam.y() + horiz * std::sin(bearing_rad), radius_m};
+  return {cam.x() + horiz * std::cos(bearing_rad), cam.y() + horiz * std::sin(bearing_rad),
+          radius_m};
 }
 
 // Ball centre in the world at `distance_m` from the left camera centre along the direction with
 // image-plane angles (azimuth right, elevation down) in radians — anywhere in the field of view.
 inline Eigen::Vector3d ball_in_view(double distance_m, double azimuth_rad, double elevation_rad) {
-  const Eigen::Vector3d dir = Eigen::Vector3d(std::tan(azimuth_rad), std::tan(elevation_rad), 1.0).normalized();
+  const Eigen::Vector3d dir =
+      Eigen::Vector3d(std::tan(azimuth_rad), std::tan(elevation_rad), 1.0).normalized();
   return ball_test_pose() * (distance_m * dir);
 }
 
 // Renders only the neighbourhood of the spheres (margin_px around their silhouettes, each camera
 // its own region); the rest of the image is the scene background. 20–50× faster than full frames.
 inline sim::StereoImages render_around_spheres(const sim::Scene& scene, const StereoRig& rig,
-                                               const Eigen::Isometry3d& T_world_left, sim::RenderOptions options,
-                                               int margin_px = 30) {
+                                               const Eigen::Isometry3d& T_world_left,
+                                               sim::RenderOptions options, int margin_px = 30) {
   auto roi_for = [&](const BrownCamera& cam, const Eigen::Isometry3d& T_world_cam) {
     cv::Rect box;
     for (const auto& s : scene.spheres) {
       const auto view = sim::sphere_view(s, cam, T_world_cam);
       for (const auto& q : view.silhouette_px) {
-        const cv::Rect p(static_cast<int>(q.x()) - margin_px, static_cast<int>(q.y()) - margin_px, 2 * margin_px,
-                         2 * margin_px);
+        const cv::Rect p(static_cast<int>(q.x()) - margin_px, static_cast<int>(q.y()) - margin_px,
+                         2 * margin_px, 2 * margin_px);
         box = box.area() == 0 ? p : (box | p);
       }
     }
@@ -69,7 +73,8 @@ inline sim::StereoImages render_around_spheres(const sim::Scene& scene, const St
       const auto q = cam.project_if_in_front(T_world_cam.inverse() * b.T_world_box.translation());
       if (!q) continue;
       const int half = 70;
-      const cv::Rect p(static_cast<int>(q->x()) - half, static_cast<int>(q->y()) - half, 2 * half, 2 * half);
+      const cv::Rect p(static_cast<int>(q->x()) - half, static_cast<int>(q->y()) - half, 2 * half,
+                       2 * half);
       box = box.area() == 0 ? p : (box | p);
     }
     if (box.area() == 0) box = cv::Rect(0, 0, 8, 8);

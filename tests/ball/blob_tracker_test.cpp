@@ -1,14 +1,13 @@
 // Image-plane ball pieces (blob_tracker.hpp) against OpenCV: the ellipse fit against cv::fitEllipse
 // (the same estimator) and cv::fitEllipseDirect (what refine_blob called before; a different one).
-#include <cmath>
-#include <numbers>
-#include <random>
+#include "stereoguide/ball/blob_tracker.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
-
-#include "stereoguide/ball/blob_tracker.hpp"
+#include <random>
 
 namespace stereoguide::ball::testing {
 namespace {
@@ -22,7 +21,8 @@ Axes axes_of(const cv::RotatedRect& e) {
   const bool width_major = e.size.width >= e.size.height;
   double deg = std::fmod(e.angle + (width_major ? 0.0 : 90.0), 180.0);
   if (deg < 0) deg += 180.0;
-  return {0.5 * std::max(e.size.width, e.size.height), 0.5 * std::min(e.size.width, e.size.height), deg};
+  return {0.5 * std::max(e.size.width, e.size.height), 0.5 * std::min(e.size.width, e.size.height),
+          deg};
 }
 
 TEST(FitEllipse, AgreesWithOpenCvOnNoisyEllipses) {
@@ -39,8 +39,9 @@ TEST(FitEllipse, AgreesWithOpenCvOnNoisyEllipses) {
         for (int k = 0; k < 180; ++k) {
           const double t = 2 * std::numbers::pi * k / 180;
           const Eigen::Vector2d local(a * std::cos(t) + noise(rng), b * std::sin(t) + noise(rng));
-          const Eigen::Vector2d p = c + Eigen::Vector2d(std::cos(th) * local.x() - std::sin(th) * local.y(),
-                                                        std::sin(th) * local.x() + std::cos(th) * local.y());
+          const Eigen::Vector2d p =
+              c + Eigen::Vector2d(std::cos(th) * local.x() - std::sin(th) * local.y(),
+                                  std::sin(th) * local.x() + std::cos(th) * local.y());
           pts.push_back(p);
           cv_pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
         }
@@ -106,7 +107,7 @@ TEST(FitEllipse, ExactOnExactPointsAndOnIntegerContours) {
 
 TEST(FitEllipse, RejectsDegenerateInput) {
   EXPECT_FALSE(fit_ellipse({{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}, {6, 6}}));  // a line
-  EXPECT_FALSE(fit_ellipse({{0, 0}, {1, 0}, {0, 1}}));                                   // too few
+  EXPECT_FALSE(fit_ellipse({{0, 0}, {1, 0}, {0, 1}}));                                  // too few
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
-#include <cmath>
+#include "stereoguide/ball/color_model.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "ball_scene.hpp"
-#include "stereoguide/ball/color_model.hpp"
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide::ball::testing {
@@ -21,8 +21,9 @@ TEST(ColorModel, RedHueRangeWrapsThroughZero) {
   EXPECT_FALSE(m.hue_in_range(180));
   EXPECT_FALSE(m.hue_in_range(30));
   const cv::Rect all(0, 0, 4, 4);
-  EXPECT_EQ(cv::countNonZero(m.mask(patch({20, 10, 200}), all)), 16);   // red, hue ≈ 357°
-  EXPECT_EQ(cv::countNonZero(m.mask(patch({60, 10, 200}), all)), 16);   // magenta-ish red, hue ≈ 345°
+  EXPECT_EQ(cv::countNonZero(m.mask(patch({20, 10, 200}), all)), 16);  // red, hue ≈ 357°
+  EXPECT_EQ(cv::countNonZero(m.mask(patch({60, 10, 200}), all)),
+            16);  // magenta-ish red, hue ≈ 345°
   EXPECT_EQ(cv::countNonZero(m.mask(patch({10, 50, 200}), all)), 16);   // orange-red, hue ≈ 12°
   EXPECT_EQ(cv::countNonZero(m.mask(patch({10, 200, 10}), all)), 0);    // green
   EXPECT_EQ(cv::countNonZero(m.mask(patch({120, 120, 130}), all)), 0);  // grey: low saturation
@@ -45,13 +46,15 @@ TEST(ColorModel, HsvBoxEqualsCvtColorAndInRangeOnEveryColour) {
     auto* p = all.ptr<cv::Vec3b>(y);
     for (int x = 0; x < all.cols; ++x) {
       const int i = y * all.cols + x;
-      p[x] = cv::Vec3b(static_cast<uchar>(i & 255), static_cast<uchar>((i >> 8) & 255), static_cast<uchar>(i >> 16));
+      p[x] = cv::Vec3b(static_cast<uchar>(i & 255), static_cast<uchar>((i >> 8) & 255),
+                       static_cast<uchar>(i >> 16));
     }
   }
   cv::Mat hsv;
   cv::cvtColor(all, hsv, cv::COLOR_BGR2HSV);
   const cv::Rect full(0, 0, all.cols, all.rows);
-  for (const HsvRange& range : {HsvRange{}, HsvRange{100, 140, 0.4, 0.2}, HsvRange{30, 90, 0.3, 0.7}}) {
+  for (const HsvRange& range :
+       {HsvRange{}, HsvRange{100, 140, 0.4, 0.2}, HsvRange{30, 90, 0.3, 0.7}}) {
     const double s_min = range.saturation_min * 255.0, v_min = range.value_min * 255.0;
     const double lo = std::lround(range.hue_min_deg / 2), hi = std::lround(range.hue_max_deg / 2);
     cv::Mat expected;
@@ -65,7 +68,8 @@ TEST(ColorModel, HsvBoxEqualsCvtColorAndInRangeOnEveryColour) {
     }
     const cv::Mat got = ColorModel(range).mask(all, full);
     ASSERT_EQ(got.size(), expected.size());
-    EXPECT_EQ(cv::countNonZero(got != expected), 0) << range.hue_min_deg << ".." << range.hue_max_deg;
+    EXPECT_EQ(cv::countNonZero(got != expected), 0)
+        << range.hue_min_deg << ".." << range.hue_max_deg;
     EXPECT_GT(cv::countNonZero(expected), 100000);  // the box is not empty
     // A region of interest gives the same pixels as the full image.
     const cv::Rect roi(1000, 2000, 333, 77);
@@ -90,7 +94,8 @@ TEST(ColorModel, HueHistogramLearntOnARenderedBallSeparatesBallFromFloor) {
   const Eigen::Vector2d c(rig.left.cx, rig.left.cy);
   const int r = static_cast<int>(rig.left.fx * 0.05 / 1.0);
   cv::Mat ball_mask = cv::Mat::zeros(img.left.size(), CV_8UC1);
-  cv::circle(ball_mask, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y())), r - 4, 255, -1);
+  cv::circle(ball_mask, cv::Point(static_cast<int>(c.x()), static_cast<int>(c.y())), r - 4, 255,
+             -1);
   const auto model = ColorModel::learn_hue_histogram(img.left, ball_mask);
   ASSERT_TRUE(model);
   EXPECT_EQ(model->kind(), ColorModelKind::hue_histogram);
@@ -133,10 +138,11 @@ TEST(ColorModel, ContrastFollowsTheHueRangeSoOtherColoursHaveEdges) {
 TEST(ColorModel, FullHueCircleAdmitsEveryHueAndNonFiniteBoundsAreErrors) {
   const ColorModel all(HsvRange{0, 360, 0.45, 0.12});
   const cv::Rect r(0, 0, 4, 4);
-  for (const cv::Scalar& c : {cv::Scalar(20, 10, 200), cv::Scalar(10, 200, 10), cv::Scalar(200, 30, 15),
-                              cv::Scalar(10, 200, 200)})
+  for (const cv::Scalar& c : {cv::Scalar(20, 10, 200), cv::Scalar(10, 200, 10),
+                              cv::Scalar(200, 30, 15), cv::Scalar(10, 200, 200)})
     EXPECT_EQ(cv::countNonZero(all.mask(patch(c), r)), 16) << c;
-  EXPECT_EQ(cv::countNonZero(all.mask(patch({120, 120, 130}), r)), 0);  // still the saturation floor
+  EXPECT_EQ(cv::countNonZero(all.mask(patch({120, 120, 130}), r)),
+            0);  // still the saturation floor
   EXPECT_TRUE(all.hue_in_range(123));
   EXPECT_THROW(ColorModel(HsvRange{std::nan(""), 20}), Error);
   EXPECT_THROW(ColorModel(HsvRange{0, INFINITY}), Error);

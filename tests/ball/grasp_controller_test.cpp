@@ -1,14 +1,15 @@
 // ball::GraspController on the simulated neck and arm: search and re-acquisition when the ball is
 // lost (the head turns to the last predicted position, then to the table's centre). The grasp
 // statistics themselves: tests/experiments/grasp_experiment_test.cpp.
+#include "stereoguide/ball/grasp_controller.hpp"
+
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 
-#include <gtest/gtest.h>
-
-#include "stereoguide/ball/grasp_controller.hpp"
 #include "stereoguide/sim/grasping_arm.hpp"
 #include "stereoguide/sim/neck_head.hpp"
 
@@ -29,7 +30,8 @@ TEST(GraspController, LostBallIsSearchedAtItsPredictedPositionThenOverTheTable) 
   EXPECT_LT(off_axis_m(head, start), 1e-6);
   sim::GraspingArm arm(sim::GraspingArmConfig{}, Eigen::Vector3d(0.35, -0.3, 0.95));
   GraspControllerOptions o;
-  o.ball_region = GraspControllerOptions::Region{Eigen::Vector2d(0.35, -0.45), Eigen::Vector2d(0.95, 0.45)};
+  o.ball_region =
+      GraspControllerOptions::Region{Eigen::Vector2d(0.35, -0.45), Eigen::Vector2d(0.95, 0.45)};
   o.close_tolerance_m = 1e-6;  // this test is about the head: no grasp while the ball moves
   GraspController controller(head, arm, o);
   const double dt = 1.0 / 30, latency = 0.02;
@@ -39,7 +41,8 @@ TEST(GraspController, LostBallIsSearchedAtItsPredictedPositionThenOverTheTable) 
     BallSighting s;
     s.capture_time_s = t;
     s.joints_at_capture = head.joint_angles();
-    if (visible) s.p_left = head.T_base_left(s.joints_at_capture).inverse() * seen_at.value_or(start + t * v);
+    if (visible)
+      s.p_left = head.T_base_left(s.joints_at_capture).inverse() * seen_at.value_or(start + t * v);
     head.advance(latency);
     arm.advance(latency);
     const GraspControlStep step = controller.update(s, t + latency);
@@ -58,7 +61,8 @@ TEST(GraspController, LostBallIsSearchedAtItsPredictedPositionThenOverTheTable) 
   while (t < t_lost + o.lost_timeout_s + 0.3) frame(false);
   EXPECT_EQ(controller.phase(), GraspPhase::searching);
   EXPECT_FALSE(controller.filter().initialised());
-  const Eigen::Vector3d expected = start + (t_lost + o.lost_timeout_s + latency + o.search_lead_s) * v;
+  const Eigen::Vector3d expected =
+      start + (t_lost + o.lost_timeout_s + latency + o.search_lead_s) * v;
   EXPECT_LT(off_axis_m(head, expected), 0.03);
   // Still nothing: the head turns to the table's centre (most of the table in view).
   while (t < t_lost + o.lost_timeout_s + o.search_last_position_s + 1.0) frame(false);
@@ -67,7 +71,8 @@ TEST(GraspController, LostBallIsSearchedAtItsPredictedPositionThenOverTheTable) 
   // head centres it.
   seen_at = Eigen::Vector3d(0.8, 0.15, 0.74);
   for (int k = 0; k < 20; ++k) frame(true);
-  EXPECT_NE(controller.phase(), GraspPhase::searching);  // tracking (or already closing on the still ball)
+  EXPECT_NE(controller.phase(),
+            GraspPhase::searching);  // tracking (or already closing on the still ball)
   EXPECT_TRUE(controller.filter().initialised());
   EXPECT_LT(off_axis_m(head, *seen_at), 0.01);
 }
@@ -101,7 +106,8 @@ TEST(GraspController, HandMeetsAStraightRollingBallMovingWithItAndRidesAlongWith
       if (d < 0.05) min_along_near_mps = std::min(min_along_near_mps, arm.velocity_mps().dot(u));
       if (d < 0.005) {
         touched = true;
-        max_relative_touching_mps = std::max(max_relative_touching_mps, (arm.velocity_mps() - v).norm());
+        max_relative_touching_mps =
+            std::max(max_relative_touching_mps, (arm.velocity_mps() - v).norm());
       }
       if (tk > 1.1) {
         lag_sum_m += (hand - ball).dot(u);
@@ -119,10 +125,12 @@ TEST(GraspController, HandMeetsAStraightRollingBallMovingWithItAndRidesAlongWith
     advance(dt - latency, t + latency);
     t += dt;
   }
-  std::printf("[grasp controller] near the ball: hand speed along the ball's path ≥ %.2f m/s, relative speed "
-              "within 5 mm ≤ %.2f m/s, mean lag %.1f mm\n",
-              min_along_near_mps, max_relative_touching_mps, 1e3 * lag_sum_m / std::max(1, lag_n));
-  EXPECT_GT(min_along_near_mps, -0.02);        // measured 0.00 (waiting); head-on ≈ −0.2 or worse
+  std::printf(
+      "[grasp controller] near the ball: hand speed along the ball's path ≥ %.2f m/s, relative "
+      "speed "
+      "within 5 mm ≤ %.2f m/s, mean lag %.1f mm\n",
+      min_along_near_mps, max_relative_touching_mps, 1e3 * lag_sum_m / std::max(1, lag_n));
+  EXPECT_GT(min_along_near_mps, -0.02);  // measured 0.00 (waiting); head-on ≈ −0.2 or worse
   ASSERT_TRUE(touched);
   EXPECT_LT(max_relative_touching_mps, 0.15);  // measured 0.11
   ASSERT_GT(lag_n, 0);

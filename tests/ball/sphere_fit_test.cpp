@@ -1,12 +1,13 @@
 // Silhouette cone and stereo sphere fit against exact silhouettes from the simulator's truth
 // (sim::sphere_view: boundary points through the real lens), with and without pixel noise.
-#include <cstdio>
-#include <random>
+#include "stereoguide/ball/sphere_fit.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <random>
+
 #include "ball_scene.hpp"
-#include "stereoguide/ball/sphere_fit.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/sim/truth.hpp"
 
@@ -41,7 +42,8 @@ TEST(SilhouetteCone, RecoversTheCentreDirectionOffAxisExactly) {
 
 TEST(SphereFitStereo, ExactSilhouettesGiveTheExactSphere) {
   const StereoRig rig = ball_test_rig();
-  for (const auto& p : {ball_in_view(1.0, 0.35, -0.25), ball_in_view(2.0, 0.0, 0.0), ball_in_view(3.0, -0.4, 0.2)}) {
+  for (const auto& p : {ball_in_view(1.0, 0.35, -0.25), ball_in_view(2.0, 0.0, 0.0),
+                        ball_in_view(3.0, -0.4, 0.2)}) {
     const Views v = views_of(p, 0.05);
     const auto est = fit_sphere_stereo(rig, v.left.silhouette_px, v.right.silhouette_px);
     ASSERT_TRUE(est);
@@ -70,7 +72,8 @@ TEST(SphereFitStereo, NoisyEdgesGiveAnHonestCovariance) {
     predicted += est->covariance_left / kTrials;
   }
   // Depth variance dominates; the predicted one agrees with the scatter within 40 %.
-  EXPECT_NEAR(std::sqrt(scatter(2, 2)), std::sqrt(predicted(2, 2)), 0.4 * std::sqrt(predicted(2, 2)));
+  EXPECT_NEAR(std::sqrt(scatter(2, 2)), std::sqrt(predicted(2, 2)),
+              0.4 * std::sqrt(predicted(2, 2)));
 }
 
 TEST(SphereFitStereo, BiasOfTriangulatingSilhouetteCentres) {
@@ -82,7 +85,8 @@ TEST(SphereFitStereo, BiasOfTriangulatingSilhouetteCentres) {
   ASSERT_TRUE(naive);
   const double bias_mm = 1e3 * (naive->p_left - v.center_left).norm();
   RecordProperty("naive_bias_mm_at_1m_corner", std::to_string(bias_mm));
-  std::printf("[ball] triangulated silhouette centres, 1 m, near the image corner: bias %.2f mm\n", bias_mm);
+  std::printf("[ball] triangulated silhouette centres, 1 m, near the image corner: bias %.2f mm\n",
+              bias_mm);
   EXPECT_GT(bias_mm, 1.0);
 }
 

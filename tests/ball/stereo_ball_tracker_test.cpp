@@ -1,14 +1,16 @@
 // The stereo ball tracker on rendered sequences against the simulator's truth (issue 5 targets):
 // 640×480, 10 cm baseline, noise σ = 2 grey levels, blur 0.5 px, 3×3 supersampling; the crude
-// OpenCV baseline (crude_baseline.hpp) is measured on the same frames. Numbers: docs/results/ball.md.
-#include <cmath>
-#include <cstdio>
+// OpenCV baseline (crude_baseline.hpp) is measured on the same frames. Numbers:
+// docs/results/ball.md.
+#include "stereoguide/ball/stereo_ball_tracker.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "ball_scene.hpp"
 #include "stereoguide/ball/crude_baseline.hpp"
-#include "stereoguide/ball/stereo_ball_tracker.hpp"
 
 namespace stereoguide::ball::testing {
 namespace {
@@ -24,14 +26,15 @@ struct SequenceStats {
 
 // Tracks a ball along `path` (world positions, one per frame) and compares with the truth.
 // fresh_each_frame: a new tracker per frame (positions far apart: per-frame accuracy only).
-SequenceStats run_sequence(const std::vector<Eigen::Vector3d>& path, std::uint64_t seed, bool fresh_each_frame = false,
-                           const BallTrackerOptions& options = {}) {
+SequenceStats run_sequence(const std::vector<Eigen::Vector3d>& path, std::uint64_t seed,
+                           bool fresh_each_frame = false, const BallTrackerOptions& options = {}) {
   const StereoRig rig = ball_test_rig();
   const Eigen::Isometry3d T = ball_test_pose();
   StereoBallTracker tracker(rig, options);
   SequenceStats s;
   for (std::size_t k = 0; k < path.size(); ++k) {
-    const auto img = render_around_spheres(ball_scene(path[k]), rig, T, ball_render_options(seed + 2 * k));
+    const auto img =
+        render_around_spheres(ball_scene(path[k]), rig, T, ball_render_options(seed + 2 * k));
     const Eigen::Vector3d truth = T.inverse() * path[k];
     if (fresh_each_frame) tracker.reset();
     const BallFrame f = tracker.process(img.left, img.right, kDt * static_cast<double>(k));
@@ -57,10 +60,12 @@ TEST(StereoBallTracker, SequenceAt2mMeetsTheAccuracyTargetAndBeatsTheCrudeBaseli
   // 24 frames at 30 Hz, 1.8–2.2 m, sweeping the image from az −0.3 to +0.3 rad (≈ 0.6 m/s).
   std::vector<Eigen::Vector3d> path;
   for (int k = 0; k < 24; ++k)
-    path.push_back(ball_in_view(2.0 + 0.2 * std::sin(k / 5.0), -0.3 + 0.026 * k, 0.15 * std::sin(k / 4.0)));
+    path.push_back(
+        ball_in_view(2.0 + 0.2 * std::sin(k / 5.0), -0.3 + 0.026 * k, 0.15 * std::sin(k / 4.0)));
   const SequenceStats s = run_sequence(path, 11);
-  std::printf("[ball] 2 m: found %d/%d, RMS %.2f mm (max %.2f mm); crude baseline RMS %.2f mm (%d/%d)\n", s.found,
-              s.frames, s.rms_mm(), 1e3 * s.max_err, s.crude_rms_mm(), s.crude_found, s.frames);
+  std::printf(
+      "[ball] 2 m: found %d/%d, RMS %.2f mm (max %.2f mm); crude baseline RMS %.2f mm (%d/%d)\n",
+      s.found, s.frames, s.rms_mm(), 1e3 * s.max_err, s.crude_rms_mm(), s.crude_found, s.frames);
   EXPECT_GE(s.found, static_cast<int>(std::ceil(0.98 * s.frames)));
   EXPECT_LE(s.rms_mm(), 3.0);
   EXPECT_LT(s.rms_mm(), s.crude_rms_mm());
@@ -69,17 +74,20 @@ TEST(StereoBallTracker, SequenceAt2mMeetsTheAccuracyTargetAndBeatsTheCrudeBaseli
 TEST(StereoBallTracker, HueHistogramLearntFromTheFirstFixTracksAsWellAsTheHsvBox) {
   // The same kind of 2 m sequence (12 frames); the histogram replaces the HSV box after frame 0.
   std::vector<Eigen::Vector3d> path;
-  for (int k = 0; k < 12; ++k) path.push_back(ball_in_view(2.0, -0.15 + 0.026 * k, 0.1 * std::sin(k / 4.0)));
+  for (int k = 0; k < 12; ++k)
+    path.push_back(ball_in_view(2.0, -0.15 + 0.026 * k, 0.1 * std::sin(k / 4.0)));
   BallTrackerOptions options;
   options.learn_hue_histogram_bins = 30;
   const StereoRig rig = ball_test_rig();
   const SequenceStats s = run_sequence(path, 71, false, options);
-  std::printf("[ball] 2 m, hue histogram: found %d/%d, RMS %.2f mm\n", s.found, s.frames, s.rms_mm());
+  std::printf("[ball] 2 m, hue histogram: found %d/%d, RMS %.2f mm\n", s.found, s.frames,
+              s.rms_mm());
   EXPECT_EQ(s.found, s.frames);
   EXPECT_LE(s.rms_mm(), 3.0);
   // And the model really switched.
   StereoBallTracker tracker(rig, options);
-  const auto img = render_around_spheres(ball_scene(path[0]), rig, ball_test_pose(), ball_render_options(5));
+  const auto img =
+      render_around_spheres(ball_scene(path[0]), rig, ball_test_pose(), ball_render_options(5));
   ASSERT_TRUE(tracker.process(img.left, img.right, 0).found());
   EXPECT_EQ(tracker.color_model().kind(), ColorModelKind::hue_histogram);
 }
@@ -87,10 +95,11 @@ TEST(StereoBallTracker, HueHistogramLearntFromTheFirstFixTracksAsWellAsTheHsvBox
 TEST(StereoBallTracker, AccuracyAt1mAnd3m) {
   for (double d : {1.0, 3.0}) {
     std::vector<Eigen::Vector3d> path;
-    for (int k = 0; k < 6; ++k) path.push_back(ball_in_view(d, -0.25 + 0.1 * k, (d < 2 ? 0.2 : -0.1) - 0.05 * k));
+    for (int k = 0; k < 6; ++k)
+      path.push_back(ball_in_view(d, -0.25 + 0.1 * k, (d < 2 ? 0.2 : -0.1) - 0.05 * k));
     const SequenceStats s = run_sequence(path, 40 + static_cast<int>(d), true);
-    std::printf("[ball] %.0f m: found %d/%d, RMS %.2f mm; crude baseline RMS %.2f mm\n", d, s.found, s.frames,
-                s.rms_mm(), s.crude_rms_mm());
+    std::printf("[ball] %.0f m: found %d/%d, RMS %.2f mm; crude baseline RMS %.2f mm\n", d, s.found,
+                s.frames, s.rms_mm(), s.crude_rms_mm());
     EXPECT_EQ(s.found, s.frames);
     // Stereo depth error grows as Z²: stated bounds 1 mm at 1 m, 7 mm at 3 m.
     EXPECT_LE(s.rms_mm(), d < 2 ? 1.0 : 7.0);
@@ -122,7 +131,8 @@ TEST(StereoBallTracker, NoTrackOnFramesWithoutABall) {
     EXPECT_FALSE(f.found());
     EXPECT_FALSE(f.measurement);
     EXPECT_FALSE(f.filtered_position_left);
-    EXPECT_EQ(f.predicted_position_left.has_value(), k - 3 < coast) << k;  // coasts, then drops the track
+    EXPECT_EQ(f.predicted_position_left.has_value(), k - 3 < coast)
+        << k;  // coasts, then drops the track
   }
   EXPECT_FALSE(tracker.tracking());
   StereoBallTracker fresh(rig);

@@ -1,13 +1,14 @@
 // Stereo video input (issue 5 "bad input"): two video files of different lengths or frame sizes
 // are errors naming the files, never a silently truncated or mismatched stream.
-#include <filesystem>
+#include "stereoguide/ball/video_stereo_source.hpp"
 
 #include <gtest/gtest.h>
+
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "stereoguide/ball/video_stereo_source.hpp"
 #include "stereoguide/core/error.hpp"
 #include "support/test_support.hpp"
 
@@ -22,7 +23,8 @@ bool write_video(const fs::path& path, int frames, cv::Size size, double fps = 3
   if (!w.isOpened()) return false;
   for (int k = 0; k < frames; ++k) {
     cv::Mat img(size, CV_8UC3, cv::Scalar(120, 130, 140));
-    cv::circle(img, {size.width / 2 + 5 * k, size.height / 2}, size.height / 10, cv::Scalar(20, 20, 200), cv::FILLED);
+    cv::circle(img, {size.width / 2 + 5 * k, size.height / 2}, size.height / 10,
+               cv::Scalar(20, 20, 200), cv::FILLED);
     w.write(img);
   }
   return true;
@@ -59,15 +61,17 @@ TEST(VideoStereoSource, DifferentLengthsOrSizesAreErrors) {
   auto src = open_stereo_source((dir / "l3.avi").string(), (dir / "r3_small.avi").string(), 30);
   EXPECT_THROW(src->next(), Error);
   // Missing files.
-  EXPECT_THROW(open_stereo_source((dir / "none_l.avi").string(), (dir / "none_r.avi").string(), 30), Error);
+  EXPECT_THROW(open_stereo_source((dir / "none_l.avi").string(), (dir / "none_r.avi").string(), 30),
+               Error);
 }
 
-// Black-box finding: l_0 … l_14 were paired and tracked in the order l_0, l_1, l_10, …, l_14, l_2, …
-// (lexicographic): jumps of the ball, wrong velocities, gated frames. Natural order now.
+// Black-box finding: l_0 … l_14 were paired and tracked in the order l_0, l_1, l_10, …, l_14, l_2,
+// … (lexicographic): jumps of the ball, wrong velocities, gated frames. Natural order now.
 TEST(ImageSequenceSource, NumberedFilesComeInNumericOrder) {
   stereoguide::testing::ScratchDir dir;
   const cv::Mat img(8, 8, CV_8UC3, cv::Scalar(1, 2, 3));
-  const std::vector<std::string> names{"l_0.png", "l_1.png", "l_2.png", "l_9.png", "l_10.png", "l_11.png", "l_100.png"};
+  const std::vector<std::string> names{"l_0.png",  "l_1.png",  "l_2.png",  "l_9.png",
+                                       "l_10.png", "l_11.png", "l_100.png"};
   auto right_of = [](std::string n) {
     n[0] = 'r';
     return n;
@@ -100,7 +104,8 @@ TEST(ImageSequenceSource, NumberedFilesComeInNumericOrder) {
 // OpenCV backend errors before ours; videos of different frame rates were paired frame by frame.
 TEST(VideoStereoSource, SameSourceEmptyOrDirectoryArgumentsAreNamedErrors) {
   stereoguide::testing::ScratchDir dir;
-  if (!write_video(dir / "l.avi", 2, {64, 48})) GTEST_SKIP() << "no MJPG/AVI writer in this OpenCV build";
+  if (!write_video(dir / "l.avi", 2, {64, 48}))
+    GTEST_SKIP() << "no MJPG/AVI writer in this OpenCV build";
   auto message = [](const std::string& l, const std::string& r) -> std::string {
     try {
       open_stereo_source(l, r, 30);
@@ -109,19 +114,25 @@ TEST(VideoStereoSource, SameSourceEmptyOrDirectoryArgumentsAreNamedErrors) {
     }
     return "(no error)";
   };
-  EXPECT_NE(message((dir / "l.avi").string(), (dir / "l.avi").string()).find("same source"), std::string::npos);
+  EXPECT_NE(message((dir / "l.avi").string(), (dir / "l.avi").string()).find("same source"),
+            std::string::npos);
   EXPECT_NE(message("3", "3").find("same source"), std::string::npos);
   // ... also when spelt two ways.
   EXPECT_NE(message("3", "03").find("same source"), std::string::npos);
-  EXPECT_NE(message((dir / "l.avi").string(), (dir / "." / "l.avi").string()).find("same source"), std::string::npos);
+  EXPECT_NE(message((dir / "l.avi").string(), (dir / "." / "l.avi").string()).find("same source"),
+            std::string::npos);
   ASSERT_TRUE(cv::imwrite((dir / "f_0.png").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(90))));
-  EXPECT_NE(message((dir / "f_*.png").string(), (dir / "." / "f_*.png").string()).find("same source"), std::string::npos);
+  EXPECT_NE(
+      message((dir / "f_*.png").string(), (dir / "." / "f_*.png").string()).find("same source"),
+      std::string::npos);
   EXPECT_NE(message("", (dir / "l.avi").string()).find("--left"), std::string::npos);
-  EXPECT_NE(message(dir.path().string(), (dir / "l.avi").string()).find("is a directory"), std::string::npos);
+  EXPECT_NE(message(dir.path().string(), (dir / "l.avi").string()).find("is a directory"),
+            std::string::npos);
   EXPECT_NE(message("0", "123456789012").find("out of range"), std::string::npos);
   // Same length, different frame rates: the n-th frames are not simultaneous.
   ASSERT_TRUE(write_video(dir / "r15.avi", 2, {64, 48}, 15.0));
-  EXPECT_NE(message((dir / "l.avi").string(), (dir / "r15.avi").string()).find("frame rates"), std::string::npos);
+  EXPECT_NE(message((dir / "l.avi").string(), (dir / "r15.avi").string()).find("frame rates"),
+            std::string::npos);
 }
 
 }  // namespace

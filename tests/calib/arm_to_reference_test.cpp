@@ -1,10 +1,10 @@
 // METHODS A2 against known truth; degeneracy and bad input; the hand-eye study's sanity bounds.
 #include "stereoguide/calib/arm_to_reference.hpp"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "stereoguide/calib/hand_eye_study.hpp"
 #include "stereoguide/core/error.hpp"
@@ -14,12 +14,14 @@ namespace stereoguide::calib {
 namespace {
 
 struct Truth {
-  Eigen::Matrix3d R = Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
+  Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
   Eigen::Vector3d t{0.4, -0.1, 0.9};
   Eigen::Vector3d p_tool{0.02, -0.01, 0.12};
 };
 
-std::vector<ArmMove> make_moves(const Truth& tr, int n, bool rotate, double noise_m, unsigned seed, bool planar = false) {
+std::vector<ArmMove> make_moves(const Truth& tr, int n, bool rotate, double noise_m, unsigned seed,
+                                bool planar = false) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::normal_distribution<double> nn(0, noise_m);
@@ -27,9 +29,13 @@ std::vector<ArmMove> make_moves(const Truth& tr, int n, bool rotate, double nois
   for (int i = 0; i < n; ++i) {
     ArmMove m;
     m.d_arm_m = 0.1 * Eigen::Vector3d(u(rng), u(rng), planar ? 0.0 : u(rng));
-    if (rotate) m.R_arm_tool = Eigen::AngleAxisd(0.6 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    if (rotate)
+      m.R_arm_tool =
+          Eigen::AngleAxisd(0.6 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+              .toRotationMatrix();
     const Eigen::Matrix3d Ri = m.R_arm_tool ? *m.R_arm_tool : Eigen::Matrix3d::Identity();
-    m.p_ref_m = tr.R * (Ri * tr.p_tool + m.d_arm_m) + tr.t + Eigen::Vector3d(nn(rng), nn(rng), nn(rng));
+    m.p_ref_m =
+        tr.R * (Ri * tr.p_tool + m.d_arm_m) + tr.t + Eigen::Vector3d(nn(rng), nn(rng), nn(rng));
     moves.push_back(m);
   }
   return moves;
@@ -79,7 +85,8 @@ TEST(ArmToReference, MirroredMeasurementsDoNotFit) {
   for (auto& m : moves) m.p_ref_m.x() = -m.p_ref_m.x();
   const auto r = calibrate_arm_to_reference(moves);
   EXPECT_FALSE(r.solution.has_value());
-  EXPECT_NE(r.failure_reason.find("do not fit one rigid transform"), std::string::npos) << r.failure_reason;
+  EXPECT_NE(r.failure_reason.find("do not fit one rigid transform"), std::string::npos)
+      << r.failure_reason;
 }
 
 TEST(MovesFile, ReadsAndRejectsNaN) {

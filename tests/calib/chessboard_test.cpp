@@ -1,12 +1,13 @@
 // Chessboard detection on stereo sets: board parsing, file pairing order, and the left/right corner
-// order of boards that findChessboardCorners can order either way (black-box findings of session 4).
+// order of boards that findChessboardCorners can order either way (black-box findings of session
+// 4).
 #include "stereoguide/calib/chessboard.hpp"
+
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "stereoguide/calib/stereo_calibration.hpp"
@@ -73,7 +74,8 @@ TEST(AlignCornerOrder, UndoesA180DegreeTurnAndKeepsAConsistentOrder) {
   auto q_right = shifted;
   std::reverse(q_right.begin(), q_right.end());
   align_corner_order(q_left, q_right, b);
-  for (size_t k = 0; k < q_left.size(); ++k) EXPECT_LT(cv::norm(q_right[k] - shifted[k]), 1e-4) << k;
+  for (size_t k = 0; k < q_left.size(); ++k)
+    EXPECT_LT(cv::norm(q_right[k] - shifted[k]), 1e-4) << k;
   auto same = shifted;
   align_corner_order(q_left, same, b);
   for (size_t k = 0; k < q_left.size(); ++k) EXPECT_LT(cv::norm(same[k] - shifted[k]), 1e-4) << k;
@@ -86,7 +88,8 @@ TEST(AlignCornerOrder, LeavesAnAsymmetricBoardFromAnUpsideDownCameraAlone) {
   const BoardSpec b{9, 6, 0.025};
   const auto q_left = grid(b, {200, 150}, 25, 0.3f);
   std::vector<cv::Point2f> q_right(q_left.size());  // rolled 180° about the image centre (320, 240)
-  for (size_t k = 0; k < q_left.size(); ++k) q_right[k] = cv::Point2f(640, 480) - (q_left[k] - cv::Point2f(30, 1));
+  for (size_t k = 0; k < q_left.size(); ++k)
+    q_right[k] = cv::Point2f(640, 480) - (q_left[k] - cv::Point2f(30, 1));
   const auto before = q_right;
   align_corner_order(q_left, q_right, b);
   for (size_t k = 0; k < q_left.size(); ++k) EXPECT_EQ(q_right[k], before[k]) << k;
@@ -99,9 +102,11 @@ TEST(AlignCornerOrder, SquareBoardTurnedBy90Degrees) {
   std::vector<cv::Point2f> q_right(q_left.size());
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c)
-      q_right[static_cast<size_t>(r * 6 + c)] = q_left[static_cast<size_t>((5 - c) * 6 + r)] - cv::Point2f(30, 1);
+      q_right[static_cast<size_t>(r * 6 + c)] =
+          q_left[static_cast<size_t>((5 - c) * 6 + r)] - cv::Point2f(30, 1);
   align_corner_order(q_left, q_right, b);
-  for (size_t k = 0; k < q_left.size(); ++k) EXPECT_LT(cv::norm(q_right[k] - (q_left[k] - cv::Point2f(30, 1))), 1e-4);
+  for (size_t k = 0; k < q_left.size(); ++k)
+    EXPECT_LT(cv::norm(q_right[k] - (q_left[k] - cv::Point2f(30, 1))), 1e-4);
 }
 
 // A 7x5 board (8x6 squares: the same pattern after a 180° turn) turned near 90° in front of a
@@ -128,7 +133,8 @@ TEST(StereoCorners, SymmetricBoardTurned90DegreesHasTheSameCornerOrderInBothView
     c->height = 480;
   }
   rig.T_right_left = Eigen::Isometry3d::Identity();
-  rig.T_right_left.linear() = Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  rig.T_right_left.linear() =
+      Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
   rig.T_right_left.translation() = Eigen::Vector3d(-0.09, 0.002, 0.001);
   Eigen::Isometry3d T_world_left = Eigen::Isometry3d::Identity();  // world x forward, z up
   T_world_left.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
@@ -184,13 +190,16 @@ TEST(StereoCorners, SymmetricBoardTurned90DegreesHasTheSameCornerOrderInBothView
   ASSERT_GE(set.pairs.size(), 8u);
   const auto obj = board.object_points();
   for (const auto& pair : set.pairs) {
-    const size_t v = static_cast<size_t>(std::stoi(fs::path(pair.left_name).stem().string().substr(1)));
+    const size_t v =
+        static_cast<size_t>(std::stoi(fs::path(pair.left_name).stem().string().substr(1)));
     // Which board corner is detected corner 0 in each view: the truth projection nearest to it.
-    auto first_corner = [&](const std::vector<cv::Point2f>& q, const BrownCamera& cam, const Eigen::Isometry3d& T_cam_board) {
+    auto first_corner = [&](const std::vector<cv::Point2f>& q, const BrownCamera& cam,
+                            const Eigen::Isometry3d& T_cam_board) {
       size_t best = 0;
       double best_d = 1e18;
       for (size_t k = 0; k < obj.size(); ++k) {
-        const Eigen::Vector2d px = cam.project(T_cam_board * Eigen::Vector3d(obj[k].x, obj[k].y, obj[k].z));
+        const Eigen::Vector2d px =
+            cam.project(T_cam_board * Eigen::Vector3d(obj[k].x, obj[k].y, obj[k].z));
         const double dist = (px - Eigen::Vector2d(q[0].x, q[0].y)).norm();
         if (dist < best_d) {
           best_d = dist;

@@ -2,13 +2,13 @@
 // truth (strong distortion), against OpenCV on its own sample set, and the paper's regime.
 #include "stereoguide/calib/ekf_calibration.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <iostream>
-#include <random>
-
-#include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <random>
 
 #include "calib/sample_corners.hpp"
 #include "calib/synthetic_views.hpp"
@@ -24,11 +24,13 @@ using stereoguide::testing::sample_corners;
 TEST(QuaternionRotation, MatchesEigenForUnitQuaternion) {
   const Eigen::Quaterniond qe(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 0.5).normalized()));
   const Eigen::Vector4d q(qe.w(), qe.x(), qe.y(), qe.z());
-  EXPECT_TRUE(rotation_from_quaternion(q[0], q[1], q[2], q[3]).isApprox(qe.toRotationMatrix(), 1e-12));
+  EXPECT_TRUE(
+      rotation_from_quaternion(q[0], q[1], q[2], q[3]).isApprox(qe.toRotationMatrix(), 1e-12));
 }
 
 TEST(QuaternionRotation, JacobianMatchesNumerical) {
-  const Eigen::Vector4d q(0.9, 0.2, -0.3, 0.25);  // deliberately not unit: the paper's R(q) is used as is
+  const Eigen::Vector4d q(0.9, 0.2, -0.3,
+                          0.25);  // deliberately not unit: the paper's R(q) is used as is
   const Eigen::Vector3d p(0.1, -0.2, 0.05);
   const Eigen::Matrix<double, 3, 4> J = d_Rp_d_q(q, p);
   for (int k = 0; k < 4; ++k) {
@@ -62,17 +64,21 @@ TEST(ProjectBoardPoint, JacobiansMatchNumerical) {
       tp[k - 4] += h;
       tm[k - 4] -= h;
     }
-    const Eigen::Vector2d num = (project_board_point(cam, qp, tp, p) - project_board_point(cam, qm, tm, p)) / (2 * h);
+    const Eigen::Vector2d num =
+        (project_board_point(cam, qp, tp, p) - project_board_point(cam, qm, tm, p)) / (2 * h);
     EXPECT_LT((num - d_pose.col(k)).norm(), 1e-4 * (1 + num.norm())) << "pose " << k;
   }
   for (int k = 0; k < 9; ++k) {
     BrownCamera cp = cam, cm = cam;
     const double h = k < 4 ? 1e-4 : 1e-7;
-    double* vp[9] = {&cp.fx, &cp.fy, &cp.cx, &cp.cy, &cp.dist[0], &cp.dist[1], &cp.dist[2], &cp.dist[3], &cp.dist[4]};
-    double* vm[9] = {&cm.fx, &cm.fy, &cm.cx, &cm.cy, &cm.dist[0], &cm.dist[1], &cm.dist[2], &cm.dist[3], &cm.dist[4]};
+    double* vp[9] = {&cp.fx,      &cp.fy,      &cp.cx,      &cp.cy,     &cp.dist[0],
+                     &cp.dist[1], &cp.dist[2], &cp.dist[3], &cp.dist[4]};
+    double* vm[9] = {&cm.fx,      &cm.fy,      &cm.cx,      &cm.cy,     &cm.dist[0],
+                     &cm.dist[1], &cm.dist[2], &cm.dist[3], &cm.dist[4]};
     *vp[k] += h;
     *vm[k] -= h;
-    const Eigen::Vector2d num = (project_board_point(cp, q, t, p) - project_board_point(cm, q, t, p)) / (2 * h);
+    const Eigen::Vector2d num =
+        (project_board_point(cp, q, t, p) - project_board_point(cm, q, t, p)) / (2 * h);
     EXPECT_LT((num - d_intr.col(k)).norm(), 1e-5 * (1 + num.norm())) << "intrinsic " << k;
   }
 }
@@ -120,10 +126,13 @@ TEST(EkfSynthetic, StrongDistortionMeetsIssueTolerances) {
       EXPECT_NEAR(est.dist[0], tru.dist[0], 0.01) << name << c;
     }
     EXPECT_NEAR(cal.rig.baseline_m(), truth.baseline_m(), 0.005 * truth.baseline_m()) << name;
-    EXPECT_NEAR(cal.rms_stereo_px, 0.1 * std::sqrt(2.0), 0.03) << name;  // ‖e‖ RMS of 0.1 px per axis
-    std::printf("synthetic %s: fx %.3f (%.3f) cx %.3f (%.3f) k1 %.5f (%.5f) baseline %.6f (%.6f) rms %.4f\n", name,
-                cal.rig.left.fx, truth.left.fx, cal.rig.left.cx, truth.left.cx, cal.rig.left.dist[0], truth.left.dist[0],
-                cal.rig.baseline_m(), truth.baseline_m(), cal.rms_stereo_px);
+    EXPECT_NEAR(cal.rms_stereo_px, 0.1 * std::sqrt(2.0), 0.03)
+        << name;  // ‖e‖ RMS of 0.1 px per axis
+    std::printf(
+        "synthetic %s: fx %.3f (%.3f) cx %.3f (%.3f) k1 %.5f (%.5f) baseline %.6f (%.6f) rms "
+        "%.4f\n",
+        name, cal.rig.left.fx, truth.left.fx, cal.rig.left.cx, truth.left.cx, cal.rig.left.dist[0],
+        truth.left.dist[0], cal.rig.baseline_m(), truth.baseline_m(), cal.rms_stereo_px);
   }
 }
 
@@ -140,26 +149,30 @@ TEST(EkfRealData, MatchesOpenCvOnSampleSet) {
       for (const auto& p : set.pairs) q.push_back(c == 0 ? p.q_left : p.q_right);
       cv::Mat K, D, sd_i, sd_e, pv;
       std::vector<cv::Mat> rv, tv;
-      const double rms_cv = cv::calibrateCamera(obj, q, set.image_size, K, D, rv, tv, sd_i, sd_e, pv,
-                                                tangential ? 0 : cv::CALIB_ZERO_TANGENT_DIST);
+      const double rms_cv = cv::calibrateCamera(obj, q, set.image_size, K, D, rv, tv, sd_i, sd_e,
+                                                pv, tangential ? 0 : cv::CALIB_ZERO_TANGENT_DIST);
       EkfOptions o;
       o.estimate_tangential = tangential;
       const auto views = make_views(obj, q);
-      const auto ekf = calibrate_camera_ekf(views, initial_estimate_zhang(views, set.image_size), o);
+      const auto ekf =
+          calibrate_camera_ekf(views, initial_estimate_zhang(views, set.image_size), o);
       EXPECT_LT(ekf.rms_px, 1.02 * rms_cv) << "camera " << c << " tangential " << tangential;
-      const double est[9] = {ekf.camera.fx, ekf.camera.fy, ekf.camera.cx, ekf.camera.cy, ekf.camera.dist[0],
-                             ekf.camera.dist[1], ekf.camera.dist[2], ekf.camera.dist[3], ekf.camera.dist[4]};
-      const double ref[9] = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2), K.at<double>(1, 2),
-                             D.at<double>(0), D.at<double>(1), D.at<double>(2), D.at<double>(3), D.at<double>(4)};
+      const double est[9] = {ekf.camera.fx,      ekf.camera.fy,      ekf.camera.cx,
+                             ekf.camera.cy,      ekf.camera.dist[0], ekf.camera.dist[1],
+                             ekf.camera.dist[2], ekf.camera.dist[3], ekf.camera.dist[4]};
+      const double ref[9] = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2),
+                             K.at<double>(1, 2), D.at<double>(0),    D.at<double>(1),
+                             D.at<double>(2),    D.at<double>(3),    D.at<double>(4)};
       for (int k = 0; k < 9; ++k) {
         if (!ekf.sigma_intrinsics[static_cast<size_t>(k)]) continue;
         const double s = *ekf.sigma_intrinsics[static_cast<size_t>(k)];
         EXPECT_GT(s, 0.5 * sd_i.at<double>(k)) << k;  // σ from P agree with OpenCV's to a factor 2
         EXPECT_LT(s, 2.0 * sd_i.at<double>(k)) << k;
-        EXPECT_LT(std::abs(est[k] - ref[k]), 3 * s) << "param " << k << " camera " << c << " tangential " << tangential;
+        EXPECT_LT(std::abs(est[k] - ref[k]), 3 * s)
+            << "param " << k << " camera " << c << " tangential " << tangential;
       }
-      std::printf("real cam %d tangential %d: rms ekf %.6f opencv %.6f ratio %.4f passes %d\n", c, tangential, ekf.rms_px,
-                  rms_cv, ekf.rms_px / rms_cv, ekf.passes_run);
+      std::printf("real cam %d tangential %d: rms ekf %.6f opencv %.6f ratio %.4f passes %d\n", c,
+                  tangential, ekf.rms_px, rms_cv, ekf.rms_px / rms_cv, ekf.passes_run);
     }
   }
 }
@@ -172,7 +185,8 @@ TEST(EkfRealData, PassCovarianceInterpretations) {
   const auto views = make_views(obj, q);
   const auto init = initial_estimate_zhang(views, set.image_size);
   double rms[3], sigma_fx[3];
-  const PassCovariance modes[3] = {PassCovariance::reinflate, PassCovariance::reset, PassCovariance::carry};
+  const PassCovariance modes[3] = {PassCovariance::reinflate, PassCovariance::reset,
+                                   PassCovariance::carry};
   for (int m = 0; m < 3; ++m) {
     EkfOptions o;
     o.pass_covariance = modes[m];
@@ -181,11 +195,11 @@ TEST(EkfRealData, PassCovarianceInterpretations) {
     const auto e = calibrate_camera_ekf(views, init, o);
     rms[m] = e.rms_px;
     sigma_fx[m] = *e.sigma_intrinsics[0];
-    std::printf("pass covariance %d: rms %.6f sigma_fx %.4f fx %.3f cx %.3f\n", m, e.rms_px, sigma_fx[m], e.camera.fx,
-                e.camera.cx);
+    std::printf("pass covariance %d: rms %.6f sigma_fx %.4f fx %.3f cx %.3f\n", m, e.rms_px,
+                sigma_fx[m], e.camera.fx, e.camera.cx);
   }
-  EXPECT_LT(rms[0], rms[1]);  // reset drifts
-  EXPECT_LT(rms[0], rms[2]);  // carry converges slowly
+  EXPECT_LT(rms[0], rms[1]);                  // reset drifts
+  EXPECT_LT(rms[0], rms[2]);                  // carry converges slowly
   EXPECT_LT(sigma_fx[2], 0.7 * sigma_fx[0]);  // carry counts every point n times
 }
 
@@ -203,14 +217,16 @@ TEST(EkfPaperRegime, TenGroupsOfFivePoints) {
   cam.height = 480;
   const int trials = 40;
   double sum_ekf[2] = {0, 0}, sum_lm[2] = {0, 0}, rms_ekf = 0, rms_lm = 0;
-  Eigen::Matrix<double, 7, 1> abs_err_ekf = Eigen::Matrix<double, 7, 1>::Zero(), abs_err_lm = abs_err_ekf;
+  Eigen::Matrix<double, 7, 1> abs_err_ekf = Eigen::Matrix<double, 7, 1>::Zero(),
+                              abs_err_lm = abs_err_ekf;
   const double truth[7] = {cam.fx, cam.fy, cam.cx, cam.cy, cam.dist[0], cam.dist[1], cam.dist[4]};
   for (int trial = 0; trial < trials; ++trial) {
     std::mt19937_64 rng(1000 + trial);
     std::uniform_real_distribution<double> u(-1, 1);
     std::normal_distribution<double> n(0, 0.1);
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    T.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+                     .toRotationMatrix();
     T.translation() = Eigen::Vector3d(0, 0, 1.0);
     CalibrationView view;
     for (int g = 0; g < 10; ++g) {
@@ -233,8 +249,9 @@ TEST(EkfPaperRegime, TenGroupsOfFivePoints) {
     }
     cv::Mat K = init->camera.camera_matrix(), D = cv::Mat::zeros(1, 5, CV_64F);
     std::vector<cv::Mat> rv, tv;
-    const double lm_rms = cv::calibrateCamera(obj, img, cv::Size(640, 480), K, D, rv, tv,
-                                              cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_ZERO_TANGENT_DIST);
+    const double lm_rms =
+        cv::calibrateCamera(obj, img, cv::Size(640, 480), K, D, rv, tv,
+                            cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_ZERO_TANGENT_DIST);
     std::vector<cv::Point2f> reproj;
     cv::projectPoints(obj[0], rv[0], tv[0], K, D, reproj);
     for (size_t i = 0; i < reproj.size(); ++i) {
@@ -245,8 +262,11 @@ TEST(EkfPaperRegime, TenGroupsOfFivePoints) {
     sum_ekf[1] += ekf.mean_signed_error_px.y() * 50;
     rms_ekf += ekf.rms_px;
     rms_lm += lm_rms;
-    const double e[7] = {ekf.camera.fx, ekf.camera.fy, ekf.camera.cx, ekf.camera.cy, ekf.camera.dist[0], ekf.camera.dist[1], ekf.camera.dist[4]};
-    const double l[7] = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2), K.at<double>(1, 2), D.at<double>(0), D.at<double>(1), D.at<double>(4)};
+    const double e[7] = {ekf.camera.fx,      ekf.camera.fy,      ekf.camera.cx,     ekf.camera.cy,
+                         ekf.camera.dist[0], ekf.camera.dist[1], ekf.camera.dist[4]};
+    const double l[7] = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2),
+                         K.at<double>(1, 2), D.at<double>(0),    D.at<double>(1),
+                         D.at<double>(4)};
     for (int k = 0; k < 7; ++k) {
       abs_err_ekf[k] += std::abs(e[k] - truth[k]) / trials;
       abs_err_lm[k] += std::abs(l[k] - truth[k]) / trials;
@@ -255,8 +275,11 @@ TEST(EkfPaperRegime, TenGroupsOfFivePoints) {
   rms_ekf /= trials;
   rms_lm /= trials;
   const double n_pts = 50.0 * trials;
-  std::printf("paper regime (%d trials): mean signed error EKF x %.5f y %.5f px, LM x %.5f y %.5f px; rms EKF %.4f LM %.4f\n",
-              trials, sum_ekf[0] / n_pts, sum_ekf[1] / n_pts, sum_lm[0] / n_pts, sum_lm[1] / n_pts, rms_ekf, rms_lm);
+  std::printf(
+      "paper regime (%d trials): mean signed error EKF x %.5f y %.5f px, LM x %.5f y %.5f px; rms "
+      "EKF %.4f LM %.4f\n",
+      trials, sum_ekf[0] / n_pts, sum_ekf[1] / n_pts, sum_lm[0] / n_pts, sum_lm[1] / n_pts, rms_ekf,
+      rms_lm);
   const char* names[7] = {"fu", "fv", "u0", "v0", "k1", "k2", "k5"};
   for (int k = 0; k < 7; ++k)
     std::printf("  mean |error| %s: EKF %.5g  LM %.5g\n", names[k], abs_err_ekf[k], abs_err_lm[k]);

@@ -1,10 +1,10 @@
 // The EKF's pass limit (black-box finding of session 4): with a strongly distorted, short-focal
 // rig the filter needs 20–30 passes from Zhang's distortion-free start; the old limit of 12 stopped
 // it early, silently (left cx 2.8 px off on a rendered set where OpenCV was 0.3 px off).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "calib/synthetic_views.hpp"
 #include "stereoguide/calib/stereo_calibration.hpp"
@@ -29,9 +29,11 @@ TEST(EkfConvergence, RunsUntilSettledAndSaysSo) {
   const auto corners = stereoguide::testing::synthetic_corners(truth, board, 13, 0.05, 11);
   const auto cal = calibrate_stereo(corners, board, CalibrationMethod::ekf);
   const auto ocv = calibrate_stereo(corners, board, CalibrationMethod::opencv);
-  std::printf("[calib-result] wide-angle ekf: cx %.3f (%.3f, opencv %.3f) cy %.3f (%.3f) passes %d converged %d\n",
-              cal.rig.left.cx, truth.left.cx, ocv.rig.left.cx, cal.rig.left.cy, truth.left.cy, cal.ekf_passes,
-              cal.ekf_converged ? 1 : 0);
+  std::printf(
+      "[calib-result] wide-angle ekf: cx %.3f (%.3f, opencv %.3f) cy %.3f (%.3f) passes %d "
+      "converged %d\n",
+      cal.rig.left.cx, truth.left.cx, ocv.rig.left.cx, cal.rig.left.cy, truth.left.cy,
+      cal.ekf_passes, cal.ekf_converged ? 1 : 0);
   EXPECT_TRUE(cal.ekf_converged);
   for (int c = 0; c < 2; ++c) {
     const BrownCamera& est = c == 0 ? cal.rig.left : cal.rig.right;

@@ -1,13 +1,14 @@
 // Stereo calibration on RENDERED chessboards (issue 3, "Accuracy on synthetic data with known
 // truth"): the simulator renders the board views through a strongly distorted rig, the real corner
-// detection (detect_chessboard: findChessboardCorners + cornerSubPix, adaptive window) finds the corners, and both
-// methods must recover the rig within the issue's tolerances: focal lengths 0.3 %, principal point
-// 1 px, k1 0.01, baseline 0.5 %. Unlike EkfSynthetic (exact projections + Gaussian noise) the
-// corner errors here are those of a real detector on anti-aliased, blurred, noisy images.
+// detection (detect_chessboard: findChessboardCorners + cornerSubPix, adaptive window) finds the
+// corners, and both methods must recover the rig within the issue's tolerances: focal lengths 0.3
+// %, principal point 1 px, k1 0.01, baseline 0.5 %. Unlike EkfSynthetic (exact projections +
+// Gaussian noise) the corner errors here are those of a real detector on anti-aliased, blurred,
+// noisy images.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/calib/stereo_calibration.hpp"
@@ -74,20 +75,26 @@ TEST(RenderedCalibration, StrongDistortionMeetsIssueTolerances) {
       EXPECT_NEAR(est.cx, tru.cx, 1.0) << name << " camera " << c;
       EXPECT_NEAR(est.cy, tru.cy, 1.0) << name << " camera " << c;
       EXPECT_NEAR(est.dist[0], tru.dist[0], 0.01) << name << " camera " << c;
-      std::printf("[calib-result] rendered %s cam %d: fx %.3f (%.3f) fy %.3f (%.3f) cx %.3f (%.3f) cy %.3f (%.3f) "
-                  "k1 %.5f (%.5f) rms %.4f px\n",
-                  name, c, est.fx, tru.fx, est.fy, tru.fy, est.cx, tru.cx, est.cy, tru.cy, est.dist[0], tru.dist[0],
-                  c == 0 ? cal.left.rms_px : cal.right.rms_px);
+      std::printf(
+          "[calib-result] rendered %s cam %d: fx %.3f (%.3f) fy %.3f (%.3f) cx %.3f (%.3f) cy %.3f "
+          "(%.3f) "
+          "k1 %.5f (%.5f) rms %.4f px\n",
+          name, c, est.fx, tru.fx, est.fy, tru.fy, est.cx, tru.cx, est.cy, tru.cy, est.dist[0],
+          tru.dist[0], c == 0 ? cal.left.rms_px : cal.right.rms_px);
     }
     EXPECT_NEAR(cal.rig.baseline_m(), truth.baseline_m(), 0.005 * truth.baseline_m()) << name;
     const double angle_deg =
-        Eigen::AngleAxisd(cal.rig.T_right_left.linear() * truth.T_right_left.linear().transpose()).angle() * 180 / M_PI;
+        Eigen::AngleAxisd(cal.rig.T_right_left.linear() * truth.T_right_left.linear().transpose())
+            .angle() *
+        180 / M_PI;
     EXPECT_LT(angle_deg, 0.2) << name;
     EXPECT_LT(cal.rms_stereo_px, 0.3) << name;
-    std::printf("[calib-result] rendered %s: %zu pairs, baseline %.6f m (%.6f, %+.3f %%), rotation error %.4f deg, "
-                "rms stereo %.4f px\n",
-                name, corners.pairs.size(), cal.rig.baseline_m(), truth.baseline_m(),
-                100 * (cal.rig.baseline_m() / truth.baseline_m() - 1), angle_deg, cal.rms_stereo_px);
+    std::printf(
+        "[calib-result] rendered %s: %zu pairs, baseline %.6f m (%.6f, %+.3f %%), rotation error "
+        "%.4f deg, "
+        "rms stereo %.4f px\n",
+        name, corners.pairs.size(), cal.rig.baseline_m(), truth.baseline_m(),
+        100 * (cal.rig.baseline_m() / truth.baseline_m() - 1), angle_deg, cal.rms_stereo_px);
   }
 }
 
@@ -102,14 +109,16 @@ TEST(RenderedCalibration, BadCornersEndInAClearErrorOrAnHonestResult) {
   set.image_size = truth.image_size();
   int index = 0;
   for (const auto& view : sim::default_chessboard_views(sim::Chessboard{}, 12)) {
-    const auto images = sim::render_stereo(view.scene, truth, view.T_world_left, sim::default_render_options(1 + 17 * index));
+    const auto images = sim::render_stereo(view.scene, truth, view.T_world_left,
+                                           sim::default_render_options(1 + 17 * index));
     cv::Mat gl, gr;
     cv::cvtColor(images.left, gl, cv::COLOR_BGR2GRAY);
     cv::cvtColor(images.right, gr, cv::COLOR_BGR2GRAY);
     auto ql = detect_chessboard(gl, board, SubpixWindow::fixed);
     auto qr = detect_chessboard(gr, board, SubpixWindow::fixed);
     const std::string name = "view" + std::to_string(index++);
-    if (ql && qr) set.pairs.push_back({name + "_left", name + "_right", std::move(*ql), std::move(*qr)});
+    if (ql && qr)
+      set.pairs.push_back({name + "_left", name + "_right", std::move(*ql), std::move(*qr)});
   }
   ASSERT_GE(set.pairs.size(), 10u);
   try {

@@ -1,6 +1,7 @@
 #include "stereoguide/calib/stereo_calibration.hpp"
 
 #include <gtest/gtest.h>
+
 #include <opencv2/calib3d.hpp>
 
 #include "calib/sample_corners.hpp"
@@ -26,7 +27,8 @@ TEST(OpenCvMethod, MatchesReferenceRms) {
   EXPECT_NEAR(cal.rms_stereo_px, 0.447, 0.005);
   std::cout << "opencv: " << cal.left.rms_px << " " << cal.right.rms_px << " " << cal.rms_stereo_px
             << " baseline " << cal.rig.baseline_m() << "\n";
-  for (const auto& p : cal.left.parameters) std::cout << p.name << " " << p.value << " +- " << p.sigma.value_or(-1) << "\n";
+  for (const auto& p : cal.left.parameters)
+    std::cout << p.name << " " << p.value << " +- " << p.sigma.value_or(-1) << "\n";
 }
 
 TEST(EkfMethod, CloseToOpenCv) {
@@ -34,8 +36,10 @@ TEST(EkfMethod, CloseToOpenCv) {
   const auto ekf = calibrate_stereo(sample_corners(), sample_board(), CalibrationMethod::ekf);
   std::cout << "ekf: " << ekf.left.rms_px << " " << ekf.right.rms_px << " " << ekf.rms_stereo_px
             << " baseline " << ekf.rig.baseline_m() << " passes " << ekf.ekf_passes << "\n";
-  for (const auto& p : ekf.left.parameters) std::cout << p.name << " " << p.value << " +- " << p.sigma.value_or(-1) << "\n";
-  for (const auto& p : ekf.right.parameters) std::cout << p.name << " " << p.value << " +- " << p.sigma.value_or(-1) << "\n";
+  for (const auto& p : ekf.left.parameters)
+    std::cout << p.name << " " << p.value << " +- " << p.sigma.value_or(-1) << "\n";
+  for (const auto& p : ekf.right.parameters)
+    std::cout << p.name << " " << p.value << " +- " << p.sigma.value_or(-1) << "\n";
   EXPECT_LT(ekf.rms_stereo_px, 1.02 * ocv.rms_stereo_px);
 }
 
@@ -48,7 +52,8 @@ namespace {
 // `--method opencv` is OpenCV's own recipe on the same corners: identical numbers.
 TEST(OpenCvMethod, IdenticalToDirectOpenCvCalls) {
   const auto& set = stereoguide::testing::sample_corners();
-  std::vector<std::vector<cv::Point3f>> obj(set.pairs.size(), stereoguide::testing::sample_board().object_points());
+  std::vector<std::vector<cv::Point3f>> obj(set.pairs.size(),
+                                            stereoguide::testing::sample_board().object_points());
   std::vector<std::vector<cv::Point2f>> ql, qr;
   for (const auto& p : set.pairs) {
     ql.push_back(p.q_left);
@@ -58,8 +63,10 @@ TEST(OpenCvMethod, IdenticalToDirectOpenCvCalls) {
   std::vector<cv::Mat> rv, tv;
   cv::calibrateCamera(obj, ql, set.image_size, K1, D1, rv, tv);
   cv::calibrateCamera(obj, qr, set.image_size, K2, D2, rv, tv);
-  const double rms = cv::stereoCalibrate(obj, ql, qr, K1, D1, K2, D2, set.image_size, R, T, E, F, cv::CALIB_FIX_INTRINSIC);
-  const auto cal = calibrate_stereo(set, stereoguide::testing::sample_board(), CalibrationMethod::opencv);
+  const double rms = cv::stereoCalibrate(obj, ql, qr, K1, D1, K2, D2, set.image_size, R, T, E, F,
+                                         cv::CALIB_FIX_INTRINSIC);
+  const auto cal =
+      calibrate_stereo(set, stereoguide::testing::sample_board(), CalibrationMethod::opencv);
   EXPECT_EQ(cal.rms_stereo_px, rms);
   EXPECT_EQ(cal.rig.left.fx, K1.at<double>(0, 0));
   EXPECT_EQ(cal.rig.right.cy, K2.at<double>(1, 2));

@@ -26,28 +26,31 @@ inline StereoRig strong_distortion_rig() {
   rig.right.cy = 238;
   rig.right.dist = {-0.34, 0.14, 0, 0, -0.02, 0, 0, 0};
   rig.T_right_left = Eigen::Isometry3d::Identity();
-  rig.T_right_left.linear() = Eigen::AngleAxisd(0.03, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix();
+  rig.T_right_left.linear() =
+      Eigen::AngleAxisd(0.03, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix();
   rig.T_right_left.translation() = Eigen::Vector3d(-0.12, 0.002, 0.001);
   return rig;
 }
 
 // `views` board poses in front of the rig (tilts up to ±35°, 0.45–0.75 m), corners projected in
-// both cameras with `noise_px` Gaussian noise; views where a corner leaves either image are redrawn.
-inline calib::StereoCornerSet synthetic_corners(const StereoRig& rig, const calib::BoardSpec& board, int views,
-                                                double noise_px, unsigned seed) {
+// both cameras with `noise_px` Gaussian noise; views where a corner leaves either image are
+// redrawn.
+inline calib::StereoCornerSet synthetic_corners(const StereoRig& rig, const calib::BoardSpec& board,
+                                                int views, double noise_px, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::normal_distribution<double> n(0, noise_px);
   calib::StereoCornerSet set;
   set.image_size = rig.image_size();
   const auto obj = board.object_points();
-  const Eigen::Vector3d centre(0.5 * (board.cols - 1) * board.square_m, 0.5 * (board.rows - 1) * board.square_m, 0);
+  const Eigen::Vector3d centre(0.5 * (board.cols - 1) * board.square_m,
+                               0.5 * (board.rows - 1) * board.square_m, 0);
   while (static_cast<int>(set.pairs.size()) < views) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = (Eigen::AngleAxisd(0.6 * u(rng), Eigen::Vector3d::UnitX()) *
                   Eigen::AngleAxisd(0.6 * u(rng), Eigen::Vector3d::UnitY()) *
                   Eigen::AngleAxisd(0.5 * u(rng), Eigen::Vector3d::UnitZ()))
-                      .toRotationMatrix();
+                     .toRotationMatrix();
     const double z = 0.45 + 0.1 * u(rng);
     T.translation() = Eigen::Vector3d(0.14 * u(rng) - 0.06, 0.1 * u(rng), z) - T.linear() * centre;
     calib::StereoCornerPair pair;

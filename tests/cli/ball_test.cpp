@@ -1,17 +1,17 @@
 // `stereoguide ball` contract: JSON Lines per frame with the documented keys, found:false and
 // null positions without a ball, errors (exit 1, "error: …", no output file) on bad input.
 // Frames come from `stereoguide sim render` (an ROI render around a red ball, fast).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
-#include <numbers>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "support/test_support.hpp"
 
@@ -21,14 +21,15 @@ namespace {
 namespace fs = std::filesystem;
 
 // Renders frame k into dir/L_k.png, dir/R_k.png; returns the truth JSON. The ball (r = 5 cm)
-// floats 1.5 m ahead, moving 2 cm left per frame; `with_ball` = false renders the same view without it.
+// floats 1.5 m ahead, moving 2 cm left per frame; `with_ball` = false renders the same view without
+// it.
 struct BallPlacement {
   double x_m = 1.5, z_m = 0.87, radius_m = 0.05;
   std::string roi = "[180, 120, 280, 240]";
 };
 
-nlohmann::json render_frame(const ScratchDir& dir, int k, bool with_ball, const std::string& albedo_rgb = "",
-                            const BallPlacement& at = {}) {
+nlohmann::json render_frame(const ScratchDir& dir, int k, bool with_ball,
+                            const std::string& albedo_rgb = "", const BallPlacement& at = {}) {
   const fs::path scene = dir / ("scene_" + std::to_string(k) + ".yaml");
   std::ofstream s(scene);
   s << "%YAML:1.0\n---\n"
@@ -77,7 +78,8 @@ TEST(CliBall, TracksARenderedBallAndReportsLostFramesAsNotFound) {
     EXPECT_EQ(j["frame"], k);
     ASSERT_TRUE(j["found"].get<bool>()) << j.dump();
     const auto p_true = truth[static_cast<std::size_t>(k)]["spheres"][0]["center"]["p_left_m"];
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["position_m"][i].get<double>(), p_true[i].get<double>(), 0.003) << j.dump();
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(j["position_m"][i].get<double>(), p_true[i].get<double>(), 0.003) << j.dump();
     EXPECT_NEAR(j["radius_m"].get<double>(), 0.05, 0.002);
     EXPECT_EQ(j["center_left_px"].size(), 2u);
     EXPECT_EQ(j["filtered_position_m"].size(), 3u);
@@ -101,8 +103,9 @@ TEST(CliBall, TracksARenderedBallAndReportsLostFramesAsNotFound) {
   ss << f.rdbuf();
   EXPECT_EQ(parse_lines(ss.str()).size(), 4u);
   // The back-projected hue histogram (learnt from the first fix) finds the same ball.
-  const auto r3 = run_cli({"ball", "--rig", rig, "--left", (dir / "L_*.png").string(), "--right",
-                           (dir / "R_*.png").string(), "--color-model", "hue-histogram", "--hist-bins", "24"});
+  const auto r3 =
+      run_cli({"ball", "--rig", rig, "--left", (dir / "L_*.png").string(), "--right",
+               (dir / "R_*.png").string(), "--color-model", "hue-histogram", "--hist-bins", "24"});
   ASSERT_EQ(r3.exit_code, 0) << r3.err;
   const auto hist_lines = parse_lines(r3.out);
   ASSERT_EQ(hist_lines.size(), 4u);
@@ -110,7 +113,8 @@ TEST(CliBall, TracksARenderedBallAndReportsLostFramesAsNotFound) {
     const auto& j = hist_lines[static_cast<std::size_t>(k)];
     ASSERT_TRUE(j["found"].get<bool>()) << j.dump();
     const auto p_true = truth[static_cast<std::size_t>(k)]["spheres"][0]["center"]["p_left_m"];
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["position_m"][i].get<double>(), p_true[i].get<double>(), 0.003);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(j["position_m"][i].get<double>(), p_true[i].get<double>(), 0.003);
   }
   EXPECT_FALSE(hist_lines[3]["found"].get<bool>());
   // An unknown colour model is an error.
@@ -149,8 +153,8 @@ TEST(CliBall, BadInputIsAnErrorAndWritesNothing) {
                 (dir / "R_*.png").string(), "--json", json.string()},
                "different sizes");
   // Two video files that do not exist.
-  expect_error({"ball", "--rig", rig, "--left", (dir / "l.avi").string(), "--right", (dir / "r.avi").string(),
-                "--json", json.string()},
+  expect_error({"ball", "--rig", rig, "--left", (dir / "l.avi").string(), "--right",
+                (dir / "r.avi").string(), "--json", json.string()},
                "missing videos");
 }
 
@@ -189,15 +193,16 @@ TEST(CliBall, ABallOfAnotherColourIsFoundWithItsHueRange) {
   std::vector<nlohmann::json> truth;
   for (int k = 0; k < 2; ++k) truth.push_back(render_frame(dir, k, true, "[0.06, 0.1, 0.8]"));
   const auto r = run_cli({"ball", "--rig", (dir / "render_0" / "rig.yaml").string(), "--left",
-                          (dir / "L_*.png").string(), "--right", (dir / "R_*.png").string(), "--hue-min-deg", "200",
-                          "--hue-max-deg", "260"});
+                          (dir / "L_*.png").string(), "--right", (dir / "R_*.png").string(),
+                          "--hue-min-deg", "200", "--hue-max-deg", "260"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = parse_lines(r.out);
   ASSERT_EQ(lines.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     ASSERT_TRUE(lines[k]["found"].get<bool>()) << lines[k].dump();
     const auto p_true = truth[k]["spheres"][0]["center"]["p_left_m"];
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(lines[k]["position_m"][i].get<double>(), p_true[i].get<double>(), 0.003);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(lines[k]["position_m"][i].get<double>(), p_true[i].get<double>(), 0.003);
     EXPECT_NEAR(lines[k]["radius_m"].get<double>(), 0.05, 0.002);
   }
 }
@@ -213,14 +218,20 @@ TEST(CliBall, ANearBallIsFoundAndTheDepthRangeIsAnOption) {
   near.roi = "[0, 100, 640, 280]";
   const auto truth = render_frame(dir, 0, true, "", near);
   const std::string rig = (dir / "render_0" / "rig.yaml").string();
-  const std::vector<std::string> base{"ball", "--rig", rig, "--left", (dir / "L_*.png").string(), "--right",
+  const std::vector<std::string> base{"ball",
+                                      "--rig",
+                                      rig,
+                                      "--left",
+                                      (dir / "L_*.png").string(),
+                                      "--right",
                                       (dir / "R_*.png").string()};
   const auto r = run_cli(base);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto line = parse_lines(r.out).at(0);
   ASSERT_TRUE(line["found"].get<bool>()) << line.dump();
   const auto p_true = truth["spheres"][0]["center"]["p_left_m"];
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(line["position_m"][i].get<double>(), p_true[i].get<double>(), 0.002);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(line["position_m"][i].get<double>(), p_true[i].get<double>(), 0.002);
   auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(base, extra); };
   const auto far_only = with({"--min-depth-m", "0.3"});
   ASSERT_EQ(far_only.exit_code, 0) << far_only.err;
@@ -246,23 +257,27 @@ TEST(CliBall, BadSourcesAreSingleNamedErrorsAndAFailedRunLeavesNoOverlays) {
     EXPECT_EQ(r.exit_code, 1) << needle << ": " << r.err;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << needle << ": " << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line, no OpenCV log: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+        << "one line, no OpenCV log: " << r.err;
     EXPECT_TRUE(r.out.empty()) << needle;
   };
   const std::string l = (dir / "L_*.png").string(), rr = (dir / "R_*.png").string();
   expect_error({"--left", l, "--right", l}, "same source");
   expect_error({"--left", "", "--right", rr}, "--left");
-  expect_error({"--left", dir.path().string(), "--right", (dir / "r.avi").string()}, "is a directory");
+  expect_error({"--left", dir.path().string(), "--right", (dir / "r.avi").string()},
+               "is a directory");
   expect_error({"--left", "57", "--right", "58"}, "camera 57");
-  expect_error({"--left", rig, "--right", (dir / "render_1" / "rig.yaml").string()}, "cannot open as a video");
+  expect_error({"--left", rig, "--right", (dir / "render_1" / "rig.yaml").string()},
+               "cannot open as a video");
   // The JSON target is checked before any frame is read (frame 1 is corrupt below).
   std::ofstream(dir / "L_1.png") << "not a png";
-  expect_error({"--left", l, "--right", rr, "--json", (dir / "missing" / "o.jsonl").string()}, "missing");
+  expect_error({"--left", l, "--right", rr, "--json", (dir / "missing" / "o.jsonl").string()},
+               "missing");
   expect_error({"--left", l, "--right", rr, "--overlay-dir", rig}, "not a directory");
   // Frame 1 cannot be decoded: exit 1 naming it, and frame 0's overlay is removed again.
   const fs::path overlays = dir / "overlay";
-  const auto bad = run_cli({"ball", "--rig", rig, "--left", l, "--right", rr, "--overlay-dir", overlays.string(),
-                            "--json", (dir / "o.jsonl").string()});
+  const auto bad = run_cli({"ball", "--rig", rig, "--left", l, "--right", rr, "--overlay-dir",
+                            overlays.string(), "--json", (dir / "o.jsonl").string()});
   EXPECT_EQ(bad.exit_code, 1) << bad.err;
   EXPECT_NE(bad.err.find("L_1.png"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(overlays / "ball_000000.png"));
@@ -271,7 +286,10 @@ TEST(CliBall, BadSourcesAreSingleNamedErrorsAndAFailedRunLeavesNoOverlays) {
   // An earlier run's overlay in an existing directory is neither overwritten nor removed.
   fs::create_directories(overlays);
   std::ofstream(overlays / "ball_000000.png") << "earlier run";
-  EXPECT_EQ(run_cli({"ball", "--rig", rig, "--left", l, "--right", rr, "--overlay-dir", overlays.string()}).exit_code, 1);
+  EXPECT_EQ(run_cli({"ball", "--rig", rig, "--left", l, "--right", rr, "--overlay-dir",
+                     overlays.string()})
+                .exit_code,
+            1);
   std::ifstream earlier(overlays / "ball_000000.png");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(earlier), {}), "earlier run");
   // Greyscale frames: a note that no ball can be found, not just found: false.
@@ -283,14 +301,15 @@ TEST(CliBall, BadSourcesAreSingleNamedErrorsAndAFailedRunLeavesNoOverlays) {
   EXPECT_EQ(g.exit_code, 0) << g.err;
   EXPECT_NE(g.err.find("greyscale"), std::string::npos) << g.err;
   // Unquoted globs, expanded by the shell: a usage error that says to quote them.
-  const auto unquoted = run_cli({"ball", "--rig", rig, "--left", (dir / "L_0.png").string(), (dir / "L_1.png").string(),
-                                 "--right", (dir / "R_0.png").string(), (dir / "R_1.png").string()});
+  const auto unquoted = run_cli({"ball", "--rig", rig, "--left", (dir / "L_0.png").string(),
+                                 (dir / "L_1.png").string(), "--right", (dir / "R_0.png").string(),
+                                 (dir / "R_1.png").string()});
   EXPECT_EQ(unquoted.exit_code, 2) << unquoted.err;
   EXPECT_NE(unquoted.err.find("quote globs"), std::string::npos) << unquoted.err;
   EXPECT_TRUE(unquoted.out.empty());
   // Left and right swapped: no_stereo_match on every frame, and a note saying what is likely wrong.
-  const auto swapped = run_cli({"ball", "--rig", rig, "--left", (dir / "R_0.png").string(), "--right",
-                                (dir / "L_0.png").string()});
+  const auto swapped = run_cli({"ball", "--rig", rig, "--left", (dir / "R_0.png").string(),
+                                "--right", (dir / "L_0.png").string()});
   EXPECT_EQ(swapped.exit_code, 0) << swapped.err;
   EXPECT_EQ(parse_lines(swapped.out).at(0)["status"], "no_stereo_match") << swapped.out;
   EXPECT_NE(swapped.err.find("swapped"), std::string::npos) << swapped.err;

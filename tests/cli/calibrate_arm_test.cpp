@@ -1,8 +1,8 @@
 // `stereoguide calibrate-arm` contract: a good moves file, NaN / too few / degenerate → exit 1.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
@@ -37,9 +37,11 @@ TEST(CalibrateArmCli, BadMovesAreClearErrors) {
   ScratchDir dir;
   const std::pair<const char*, const char*> cases[] = {
       {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0.5, null, 1.0]}]})", "NaN"},
-      {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0.5, 0.2, 1.0]}, {"delta_m": [0.1, 0, 0], "p_ref_m": [0.5, 0.3, 1.0]}]})", "at least 4"},
+      {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0.5, 0.2, 1.0]}, {"delta_m": [0.1, 0, 0], "p_ref_m": [0.5, 0.3, 1.0]}]})",
+       "at least 4"},
       {R"({"moves": [{"delta_m": [0, 0, 0], "p_ref_m": [0, 0, 1]}, {"delta_m": [0.1, 0, 0], "p_ref_m": [0.1, 0, 1]},
-                     {"delta_m": [0, 0.1, 0], "p_ref_m": [0, 0.1, 1]}, {"delta_m": [0.1, 0.1, 0], "p_ref_m": [0.1, 0.1, 1]}]})", "degenerate"},
+                     {"delta_m": [0, 0.1, 0], "p_ref_m": [0, 0.1, 1]}, {"delta_m": [0.1, 0.1, 0], "p_ref_m": [0.1, 0.1, 1]}]})",
+       "degenerate"},
       {"{not json", "JSON"},
       // Black-box findings of session 4 (both were exit 0 with a wrong R): a misspelt R_arm_tool
       // (ignored, so the rotating moves were fitted as translations: residual 6.5 cm), and p_ref_m
@@ -56,7 +58,8 @@ TEST(CalibrateArmCli, BadMovesAreClearErrors) {
   for (const auto& [text, expected] : cases) {
     std::ofstream(dir / "m.json") << text;
     const auto out = dir / "result.json";
-    const auto r = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string(), "--json", out.string()});
+    const auto r =
+        run_cli({"calibrate-arm", "--moves", (dir / "m.json").string(), "--json", out.string()});
     EXPECT_EQ(r.exit_code, 1) << text;
     EXPECT_FALSE(std::filesystem::exists(out)) << text;  // no output file on error
     EXPECT_NE(r.err.find("error: "), std::string::npos);
@@ -77,14 +80,16 @@ TEST(CalibrateArmCli, NoisyMeasurementsPassWithARaisedResidualLimit) {
   const auto strict = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string()});
   EXPECT_EQ(strict.exit_code, 1);
   EXPECT_NE(strict.err.find("--max-relative-rms"), std::string::npos) << strict.err;
-  const auto loose = run_cli({"calibrate-arm", "--moves", (dir / "m.json").string(), "--max-relative-rms", "0.6"});
+  const auto loose =
+      run_cli({"calibrate-arm", "--moves", (dir / "m.json").string(), "--max-relative-rms", "0.6"});
   ASSERT_EQ(loose.exit_code, 0) << loose.err;
   EXPECT_NEAR(nlohmann::json::parse(loose.out)["rms_m"].get<double>(), 0.0276, 0.001);
 }
 
 TEST(CalibrateArmCli, HandEyeStudyPrintsAllMethods) {
   ScratchDir dir;
-  const auto r = run_cli({"calibrate-arm", "--hand-eye-study", "--trials", "10", "--results", (dir / "results.md").string()});
+  const auto r = run_cli({"calibrate-arm", "--hand-eye-study", "--trials", "10", "--results",
+                          (dir / "results.md").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream doc(dir / "results.md");
   const std::string md((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
@@ -93,7 +98,8 @@ TEST(CalibrateArmCli, HandEyeStudyPrintsAllMethods) {
     EXPECT_NE(md.find(m), std::string::npos) << m << "\n" << md;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["hand_eye_study"].size(), 5u);
-  for (const auto& m : j["hand_eye_study"]) EXPECT_LT(m["rotation_mean_deg"].get<double>(), 0.5) << m["method"];
+  for (const auto& m : j["hand_eye_study"])
+    EXPECT_LT(m["rotation_mean_deg"].get<double>(), 0.5) << m["method"];
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // `stereoguide calibrate` contract: JSON summary keys, rig file, bad input → exit 1, no rig file.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,7 +14,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string samples(const std::string& pattern) { return (data_path("opencv-samples") / pattern).string(); }
+std::string samples(const std::string& pattern) {
+  return (data_path("opencv-samples") / pattern).string();
+}
 
 // Copies the first `n` sample pairs into `dir` (left0X.jpg / right0X.jpg).
 void copy_pairs(const ScratchDir& dir, int n) {
@@ -30,8 +32,9 @@ TEST(CalibrateCli, OpenCvMethodOnSampleSet) {
   ScratchDir dir;
   const auto rig = dir / "rig.yaml";
   // --subpix-window fixed: OpenCV stereo_calib's refinement, so the numbers are OpenCV's own.
-  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
-                          samples("right*.jpg"), "-o", rig.string(), "--subpix-window", "fixed"});
+  const auto r =
+      run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"),
+               "--right", samples("right*.jpg"), "-o", rig.string(), "--subpix-window", "fixed"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["pairs_used"], 13);
@@ -54,9 +57,10 @@ TEST(CalibrateCli, OpenCvMethodOnSampleSet) {
 TEST(CalibrateCli, EkfMethodOnSampleSet) {
   ScratchDir dir;
   const auto rig = dir / "rig.yaml";
-  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
-                          samples("right*.jpg"), "-o", rig.string(), "--method", "ekf", "--results-doc",
-                          (dir / "results.md").string(), "--subpix-window", "fixed"});
+  const auto r =
+      run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"),
+               "--right", samples("right*.jpg"), "-o", rig.string(), "--method", "ekf",
+               "--results-doc", (dir / "results.md").string(), "--subpix-window", "fixed"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // --results-doc: both methods side by side in the `calibration` section, with issue 3's checks.
   std::ifstream doc(dir / "results.md");
@@ -81,8 +85,9 @@ TEST(CalibrateCli, SkipsPairsWhereTheBoardIsMissing) {
   copy_pairs(dir, 4);
   // Replace one right view with a blank image: that pair is skipped and listed.
   cv::imwrite((dir / "right02.jpg").string(), cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));
-  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "left*.jpg").string(),
-                          "--right", (dir / "right*.jpg").string(), "-o", (dir / "rig.yaml").string()});
+  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left",
+                          (dir / "left*.jpg").string(), "--right", (dir / "right*.jpg").string(),
+                          "-o", (dir / "rig.yaml").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["pairs_used"], 3);
@@ -108,7 +113,8 @@ void prepare_mismatched(const ScratchDir& d) {
   cv::imwrite((d / "right03.jpg").string(), img);
 }
 void prepare_never_found(const ScratchDir& d) {
-  for (const char* n : {"left01.jpg", "left02.jpg", "left03.jpg", "right01.jpg", "right02.jpg", "right03.jpg"})
+  for (const char* n :
+       {"left01.jpg", "left02.jpg", "left03.jpg", "right01.jpg", "right02.jpg", "right03.jpg"})
     cv::imwrite((d / n).string(), cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)));
 }
 void prepare_counts(const ScratchDir& d) {
@@ -123,8 +129,9 @@ TEST_P(CalibrateBadInput, ClearErrorNonZeroExitNoRigFile) {
   ScratchDir dir;
   GetParam().prepare(dir);
   const auto rig = dir / "rig.yaml";
-  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "left*.jpg").string(),
-                          "--right", (dir / "right*.jpg").string(), "-o", rig.string()});
+  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left",
+                          (dir / "left*.jpg").string(), "--right", (dir / "right*.jpg").string(),
+                          "-o", rig.string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(r.err.find("error: ") == std::string::npos, false) << r.err;
   EXPECT_NE(r.err.find(GetParam().expected_in_error), std::string::npos) << r.err;
@@ -132,25 +139,28 @@ TEST_P(CalibrateBadInput, ClearErrorNonZeroExitNoRigFile) {
   // No rig file and no temporary of it (".rig.tmp…yaml") is left behind.
   for (const auto& e : fs::directory_iterator(dir.path())) {
     const std::string name = e.path().filename().string();
-    EXPECT_FALSE(name.rfind("rig.", 0) == 0 || name.rfind(".rig", 0) == 0) << "leftover " << e.path();
+    EXPECT_FALSE(name.rfind("rig.", 0) == 0 || name.rfind(".rig", 0) == 0)
+        << "leftover " << e.path();
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, CalibrateBadInput,
-                         ::testing::Values(BadCase{"unreadable", prepare_unreadable, "cannot read image"},
-                                           BadCase{"mismatched", prepare_mismatched, "differs"},
-                                           BadCase{"never_found", prepare_never_found, "only 0 of 3"},
-                                           BadCase{"counts", prepare_counts, "counts differ"},
-                                           BadCase{"too_few", prepare_too_few, "at least 3"}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CalibrateBadInput,
+    ::testing::Values(BadCase{"unreadable", prepare_unreadable, "cannot read image"},
+                      BadCase{"mismatched", prepare_mismatched, "differs"},
+                      BadCase{"never_found", prepare_never_found, "only 0 of 3"},
+                      BadCase{"counts", prepare_counts, "counts differ"},
+                      BadCase{"too_few", prepare_too_few, "at least 3"}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 // The default refinement window is adaptive (it was OpenCV's fixed 11 px: on rendered boards like
 // the sample set's that left fx 1 % and the baseline 3 % off, at 320x240 the baseline 15 % off).
 // On the sample set itself the stereo RMS drops from 0.447 to 0.318 px.
 TEST(CalibrateCli, DefaultWindowIsAdaptive) {
   ScratchDir dir;
-  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
-                          samples("right*.jpg"), "-o", (dir / "rig.yaml").string()});
+  const auto r =
+      run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"),
+               "--right", samples("right*.jpg"), "-o", (dir / "rig.yaml").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["rms_stereo_px"].get<double>(), 0.318, 0.005);
@@ -164,16 +174,20 @@ TEST(CalibrateCli, BadOutputPathsFailBeforeDetectionAndWriteNothing) {
   const auto rig = dir / "rig.yaml";
   for (const std::vector<std::string>& extra :
        {std::vector<std::string>{"-o", (dir / "missing" / "rig.yaml").string()},
-        std::vector<std::string>{"-o", rig.string(), "--json", (dir / "missing" / "s.json").string()},
+        std::vector<std::string>{"-o", rig.string(), "--json",
+                                 (dir / "missing" / "s.json").string()},
         std::vector<std::string>{"-o", dir.path().string()},
-        std::vector<std::string>{"-o", rig.string(), "--results-doc", (dir / "missing" / "r.md").string()}}) {
-    std::vector<std::string> args = {"calibrate", "--board", "9x6", "--square", "0.025", "--left", samples("left*.jpg"),
-                                     "--right", samples("right*.jpg")};
+        std::vector<std::string>{"-o", rig.string(), "--results-doc",
+                                 (dir / "missing" / "r.md").string()}}) {
+    std::vector<std::string> args = {"calibrate",          "--board", "9x6",
+                                     "--square",           "0.025",   "--left",
+                                     samples("left*.jpg"), "--right", samples("right*.jpg")};
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = run_cli(args);
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
-    EXPECT_EQ(r.err.find("detecting"), std::string::npos) << "checked only after the work: " << r.err;
+    EXPECT_EQ(r.err.find("detecting"), std::string::npos)
+        << "checked only after the work: " << r.err;
     EXPECT_FALSE(fs::exists(rig)) << extra.back();
   }
 }
@@ -186,10 +200,12 @@ TEST(CalibrateCli, MismatchedPairsAreAnError) {
   fs::rename(dir / "right03.jpg", dir / "tmp.jpg");
   fs::rename(dir / "right06.jpg", dir / "right03.jpg");
   fs::rename(dir / "tmp.jpg", dir / "right06.jpg");
-  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "left*.jpg").string(),
-                          "--right", (dir / "right*.jpg").string(), "-o", (dir / "rig.yaml").string()});
+  const auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left",
+                          (dir / "left*.jpg").string(), "--right", (dir / "right*.jpg").string(),
+                          "-o", (dir / "rig.yaml").string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("error: the left and right views do not fit one rig"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error: the left and right views do not fit one rig"), std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("right03.jpg"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "rig.yaml"));
 }
@@ -199,21 +215,25 @@ TEST(CalibrateCli, MismatchedPairsAreAnError) {
 TEST(CalibrateCli, SameOrSwappedImageSetsAreNamed) {
   ScratchDir dir;
   copy_pairs(dir, 4);
-  auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "left*.jpg").string(), "--right",
-                    (dir / "left*.jpg").string(), "-o", (dir / "rig.yaml").string()});
+  auto r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left",
+                    (dir / "left*.jpg").string(), "--right", (dir / "left*.jpg").string(), "-o",
+                    (dir / "rig.yaml").string()});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("error: --left and --right name the same image"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error: --left and --right name the same image"), std::string::npos)
+      << r.err;
   EXPECT_EQ(r.err.find("detecting"), std::string::npos) << r.err;
-  r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left", (dir / "right*.jpg").string(), "--right",
-               (dir / "left*.jpg").string(), "-o", (dir / "rig.yaml").string()});
+  r = run_cli({"calibrate", "--board", "9x6", "--square", "0.025", "--left",
+               (dir / "right*.jpg").string(), "--right", (dir / "left*.jpg").string(), "-o",
+               (dir / "rig.yaml").string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: T_x = "), std::string::npos) << r.err;
 }
 
 TEST(CalibrateCli, HugeBoardCountIsAClearError) {
   ScratchDir dir;
-  const auto r = run_cli({"calibrate", "--board", "99999999999x6", "--square", "0.025", "--left", samples("left*.jpg"),
-                          "--right", samples("right*.jpg"), "-o", (dir / "rig.yaml").string()});
+  const auto r = run_cli({"calibrate", "--board", "99999999999x6", "--square", "0.025", "--left",
+                          samples("left*.jpg"), "--right", samples("right*.jpg"), "-o",
+                          (dir / "rig.yaml").string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("below 1000"), std::string::npos) << r.err;  // was "error: stoi"
   EXPECT_NE(r.err.find("(--board)"), std::string::npos) << r.err;
@@ -221,8 +241,9 @@ TEST(CalibrateCli, HugeBoardCountIsAClearError) {
 
 TEST(CalibrateCli, BadBoardIsAnError) {
   ScratchDir dir;
-  const auto r = run_cli({"calibrate", "--board", "9by6", "--square", "0.025", "--left", samples("left*.jpg"), "--right",
-                          samples("right*.jpg"), "-o", (dir / "rig.yaml").string()});
+  const auto r =
+      run_cli({"calibrate", "--board", "9by6", "--square", "0.025", "--left", samples("left*.jpg"),
+               "--right", samples("right*.jpg"), "-o", (dir / "rig.yaml").string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--board"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "rig.yaml"));

@@ -25,7 +25,8 @@ TEST(CliContract, UnknownSubcommandIsAUsageError) {
 }
 
 TEST(CliContract, EverySubcommandOfTheContractHasHelp) {
-  for (const char* name : {"rig", "calibrate", "calibrate-arm", "ground", "stairs", "obstacles", "ball", "sim", "demo"}) {
+  for (const char* name : {"rig", "calibrate", "calibrate-arm", "ground", "stairs", "obstacles",
+                           "ball", "sim", "demo"}) {
     const auto r = run_cli({name, "--help"});
     EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
     EXPECT_FALSE(r.out.empty()) << name;

@@ -1,10 +1,10 @@
 // `stereoguide obstacles`: off-floor regions of the default scene (stair and ball) with footprints.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "support/test_support.hpp"
 
@@ -24,8 +24,9 @@ TEST(ObstaclesCli, FindsOffFloorRegionsWithFootprints) {
   ScratchDir dir;
   ASSERT_TRUE(render_default_scene(dir));
   const auto s = dir / "scene";
-  const auto r = run_cli({"obstacles", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
-                          "--right", (s / "right.png").string(), "--overlay", (dir / "ov.png").string()});
+  const auto r =
+      run_cli({"obstacles", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
+               "--right", (s / "right.png").string(), "--overlay", (dir / "ov.png").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_GE(j["count"].get<int>(), 1);
@@ -43,7 +44,8 @@ TEST(ObstaclesCli, FindsOffFloorRegionsWithFootprints) {
   // Some region is at the stair (its nearest footprint within 0.5 m of the stair's distance).
   bool near_stair = false;
   for (const auto& reg : j["regions"])
-    near_stair = near_stair || std::abs(reg["nearest_distance_m"].get<double>() - stair_distance) < 0.5;
+    near_stair =
+        near_stair || std::abs(reg["nearest_distance_m"].get<double>() - stair_distance) < 0.5;
   EXPECT_TRUE(near_stair);
   EXPECT_TRUE(fs::is_regular_file(dir / "ov.png"));
 }
@@ -54,10 +56,16 @@ TEST(ObstaclesCli, BadOutputsFailBeforeAnyOutput) {
   ScratchDir dir;
   ASSERT_TRUE(render_default_scene(dir));
   const auto s = dir / "scene";
-  const std::vector<std::string> in{"obstacles", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
-                                    "--right", (s / "right.png").string()};
+  const std::vector<std::string> in{"obstacles",
+                                    "--rig",
+                                    (s / "rig.yaml").string(),
+                                    "--left",
+                                    (s / "left.png").string(),
+                                    "--right",
+                                    (s / "right.png").string()};
   auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(in, extra); };
-  auto r = with({"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
+  auto r = with(
+      {"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--json"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "ov.png"));

@@ -1,7 +1,7 @@
 // CLI contract of `stereoguide sim handeye` (DESIGN.md command line; issue 7 JSON keys).
-#include <fstream>
-
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
@@ -14,9 +14,11 @@ TEST(SimHandeyeCli, WritesTheSettingsJsonWithTheContractKeys) {
   ScratchDir dir;
   const auto json_path = dir / "he.json";
   const auto md = dir / "results.md";
-  const auto r = run_cli({"sim", "handeye", "--trials", "2", "--seed", "3", "--focal-mm", "35,45", "--mode", "both",
-                          "--corners", "analytic", "--baseline-m", "0.94", "--depth-m", "2.05", "--json",
-                          json_path.string(), "--results-md", md.string()});
+  const auto r =
+      run_cli({"sim",          "handeye",  "--trials",  "2",    "--seed",    "3",
+               "--focal-mm",   "35,45",    "--mode",    "both", "--corners", "analytic",
+               "--baseline-m", "0.94",     "--depth-m", "2.05", "--json",    json_path.string(),
+               "--results-md", md.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(json_path);
   const auto j = nlohmann::json::parse(in);
@@ -38,12 +40,12 @@ TEST(SimHandeyeCli, WritesTheSettingsJsonWithTheContractKeys) {
 TEST(SimHandeyeCli, BadArgumentsFailWithoutOutput) {
   ScratchDir dir;
   const auto json_path = dir / "he.json";
-  const auto r = run_cli({"sim", "handeye", "--trials", "1", "--mode", "sideways", "--json", json_path.string(),
-                          "--no-results-md"});
+  const auto r = run_cli({"sim", "handeye", "--trials", "1", "--mode", "sideways", "--json",
+                          json_path.string(), "--no-results-md"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(std::filesystem::exists(json_path));
-  const auto r2 = run_cli({"sim", "handeye", "--trials", "1", "--depth-m", "50", "--json", json_path.string(),
-                           "--no-results-md"});
+  const auto r2 = run_cli({"sim", "handeye", "--trials", "1", "--depth-m", "50", "--json",
+                           json_path.string(), "--no-results-md"});
   EXPECT_NE(r2.exit_code, 0);
   EXPECT_NE(r2.err.find("error"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(json_path));
@@ -53,8 +55,9 @@ TEST(SimHandeyeCli, RobustnessWritesItsTableAndJson) {
   ScratchDir dir;
   const auto json_path = dir / "rob.json";
   const auto md = dir / "results.md";
-  const auto r = run_cli({"sim", "handeye", "--robustness", "--trials", "2", "--seed", "3", "--focal-mm", "45",
-                          "--corners", "analytic", "--json", json_path.string(), "--results-md", md.string()});
+  const auto r =
+      run_cli({"sim", "handeye", "--robustness", "--trials", "2", "--seed", "3", "--focal-mm", "45",
+               "--corners", "analytic", "--json", json_path.string(), "--results-md", md.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(json_path);
   const auto j = nlohmann::json::parse(in);
@@ -77,8 +80,9 @@ TEST(SimHandeyeCli, RobustnessWritesItsTableAndJson) {
 TEST(SimHandeyeCli, BadGeometryThreadsAndJsonPathAreRefusedUpFront) {
   ScratchDir dir;
   const auto json_path = dir / "he.json";
-  const auto base = std::vector<std::string>{"sim", "handeye", "--trials", "1", "--focal-mm", "35", "--mode", "static",
-                                             "--corners", "analytic", "--no-results"};
+  const auto base =
+      std::vector<std::string>{"sim",    "handeye", "--trials",  "1",        "--focal-mm",  "35",
+                               "--mode", "static",  "--corners", "analytic", "--no-results"};
   auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(base, extra); };
   const auto tiny = with({"--baseline-m", "1e-12", "--json", json_path.string()});
   EXPECT_NE(tiny.exit_code, 0);

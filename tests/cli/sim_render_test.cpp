@@ -1,10 +1,10 @@
 // `stereoguide sim render` and `stereoguide demo`: files written, exit codes, no partial output.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
@@ -25,8 +25,8 @@ const fs::path kScenes = fs::path(SG_TEST_DATA_DIR).parent_path().parent_path() 
 
 TEST(SimRenderCli, WritesImagesRigAndTruth) {
   ScratchDir dir;
-  const auto r = run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(), "--out",
-                          (dir / "out").string(), "--seed", "3"});
+  const auto r = run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(),
+                          "--out", (dir / "out").string(), "--seed", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"left.png", "right.png", "rig.yaml", "truth.json"})
     EXPECT_TRUE(fs::is_regular_file(dir / "out" / name)) << name;
@@ -48,7 +48,8 @@ TEST(SimRenderCli, BadSceneExitsOneAndWritesNothing) {
   ScratchDir dir;
   const fs::path bad = dir / "bad.yaml";
   std::ofstream(bad) << "%YAML:1.0\n---\nstairs:\n  - { steps: 2 }\n";
-  const auto r = run_cli({"sim", "render", "--scene", bad.string(), "--out", (dir / "out").string()});
+  const auto r =
+      run_cli({"sim", "render", "--scene", bad.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
@@ -67,8 +68,10 @@ const std::string kSmallRig =
 TEST(SimRenderCli, SceneErrorsFoundLateAreRefusedWhileReading) {
   ScratchDir dir;
   const fs::path under = dir / "under.yaml";
-  std::ofstream(under) << "%YAML:1.0\n---\n" << kSmallRig << "camera: { position_m: [0, 0, -1], pitch_down_deg: 10 }\n";
-  const auto r = run_cli({"sim", "render", "--scene", under.string(), "--out", (dir / "out").string()});
+  std::ofstream(under) << "%YAML:1.0\n---\n"
+                       << kSmallRig << "camera: { position_m: [0, 0, -1], pitch_down_deg: 10 }\n";
+  const auto r =
+      run_cli({"sim", "render", "--scene", under.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("under.yaml:camera.position_m"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("staging"), std::string::npos) << r.err;
@@ -77,9 +80,11 @@ TEST(SimRenderCli, SceneErrorsFoundLateAreRefusedWhileReading) {
   big.replace(big.find("160"), 3, "20000");
   big.replace(big.find("120"), 3, "20000");
   const fs::path huge = dir / "huge.yaml";
-  std::ofstream(huge) << "%YAML:1.0\n---\n" << big << "camera: { position_m: [0, 0, 1], pitch_down_deg: 10 }\n"
+  std::ofstream(huge) << "%YAML:1.0\n---\n"
+                      << big << "camera: { position_m: [0, 0, 1], pitch_down_deg: 10 }\n"
                       << "render: { supersample: 1 }\n";
-  const auto h = run_cli({"sim", "render", "--scene", huge.string(), "--out", (dir / "out").string()});
+  const auto h =
+      run_cli({"sim", "render", "--scene", huge.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(h.exit_code, 1);
   EXPECT_NE(h.err.find("huge.yaml:rig.image_width"), std::string::npos) << h.err;
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -90,15 +95,17 @@ TEST(SimRenderCli, SceneErrorsFoundLateAreRefusedWhileReading) {
 TEST(SimRenderCli, TruthMatchesHandProjectedGeometry) {
   ScratchDir dir;
   const fs::path scene = dir / "s.yaml";
-  std::ofstream(scene) << "%YAML:1.0\n---\n" << kSmallRig
-                       << "camera: { position_m: [0, 0, 1], look_at_m: [2, 0, 0.5] }\n"
+  std::ofstream(scene) << "%YAML:1.0\n---\n"
+                       << kSmallRig << "camera: { position_m: [0, 0, 1], look_at_m: [2, 0, 0.5] }\n"
                        << "render: { supersample: 1 }\nfloor: { enabled: 0 }\n"
                        << "plates:\n  - { position_m: [1.8, 0.4, 0.3], rpy_deg: [90, 0, -90] }\n";
-  const auto r = run_cli({"sim", "render", "--scene", scene.string(), "--out", (dir / "out").string()});
+  const auto r =
+      run_cli({"sim", "render", "--scene", scene.string(), "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(dir / "out" / "truth.json");
   const auto truth = nlohmann::json::parse(in);
-  // Camera axes: z = (2, 0, −0.5)/|·|, x = z × up normalised = (0, −1, 0), y = z × x = (−0.5, 0, −2)/|·|.
+  // Camera axes: z = (2, 0, −0.5)/|·|, x = z × up normalised = (0, −1, 0), y = z × x = (−0.5, 0,
+  // −2)/|·|.
   const double n = std::sqrt(4.25);
   const std::array<double, 3> d{1.8, 0.4, 0.3 - 1.0};  // corner − camera centre (world)
   const double px = -d[1], py = (-0.5 * d[0] - 2 * d[2]) / n, pz = (2 * d[0] - 0.5 * d[2]) / n;

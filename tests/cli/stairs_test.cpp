@@ -1,10 +1,10 @@
 // `stereoguide stairs`: contract keys, values against the renderer's truth, overlay, bad input.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "support/test_support.hpp"
 
@@ -16,8 +16,8 @@ const fs::path kScenes = fs::path(SG_TEST_DATA_DIR).parent_path().parent_path() 
 
 // Renders scenes/default_stairs.yaml into dir/scene (left.png, right.png, rig.yaml, truth.json).
 bool render_default(const ScratchDir& dir) {
-  const auto r = run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(), "--out",
-                          (dir / "scene").string(), "--seed", "11"});
+  const auto r = run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(),
+                          "--out", (dir / "scene").string(), "--seed", "11"});
   return r.exit_code == 0;
 }
 
@@ -32,14 +32,15 @@ TEST(StairsCli, MeasuresTheDefaultSceneAgainstTruth) {
   ScratchDir dir;
   ASSERT_TRUE(render_default(dir));
   const auto s = dir / "scene";
-  const auto r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(), "--right",
-                          (s / "right.png").string(), "--json", (dir / "out.json").string(), "--overlay",
-                          (dir / "overlay.png").string()});
+  const auto r =
+      run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
+               "--right", (s / "right.png").string(), "--json", (dir / "out.json").string(),
+               "--overlay", (dir / "overlay.png").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(dir / "overlay.png"));
   const auto j = nlohmann::json::parse(read_all(dir / "out.json"));
-  for (const char* key : {"found", "endpoints_m", "step_height_m", "distance_m", "yaw_deg", "method_estimates",
-                          "uncertainty", "timing_ms", "partial"})
+  for (const char* key : {"found", "endpoints_m", "step_height_m", "distance_m", "yaw_deg",
+                          "method_estimates", "uncertainty", "timing_ms", "partial"})
     EXPECT_TRUE(j.contains(key)) << key;
   ASSERT_TRUE(j["found"].get<bool>());
   const auto truth = nlohmann::json::parse(read_all(s / "truth.json"))["stairs"][0]["measurement"];
@@ -83,8 +84,9 @@ TEST(StairsCli, RigWithoutGroundPlaneSaysHowToAddOne) {
     out << line << "\n";
   }
   out.close();
-  const auto r = run_cli({"stairs", "--rig", (dir / "rig_no_ground.yaml").string(), "--left", (s / "left.png").string(),
-                          "--right", (s / "right.png").string(), "--json", (dir / "out.json").string()});
+  const auto r = run_cli({"stairs", "--rig", (dir / "rig_no_ground.yaml").string(), "--left",
+                          (s / "left.png").string(), "--right", (s / "right.png").string(),
+                          "--json", (dir / "out.json").string()});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.err.find("stereoguide ground"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.json"));
@@ -95,14 +97,15 @@ TEST(StairsCli, BadImagesExitOneWithoutOutput) {
   ASSERT_TRUE(render_default(dir));
   const auto s = dir / "scene";
   std::ofstream(dir / "junk.png") << "not an image";
-  auto r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (dir / "junk.png").string(), "--right",
-                    (s / "right.png").string(), "--json", (dir / "out.json").string()});
+  auto r =
+      run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (dir / "junk.png").string(),
+               "--right", (s / "right.png").string(), "--json", (dir / "out.json").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("error:"), std::string::npos);
   // Images of different sizes.
   const auto cones = data_path("middlebury-cones/left.png").string();
-  r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(), "--right", cones,
-               "--json", (dir / "out.json").string()});
+  r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
+               "--right", cones, "--json", (dir / "out.json").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("size"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.json"));
@@ -116,10 +119,16 @@ TEST(StairsCli, BadOutputsAndOptionsFailBeforeAnyOutput) {
   ScratchDir dir;
   ASSERT_TRUE(render_default(dir));
   const auto s = dir / "scene";
-  const std::vector<std::string> in{"stairs", "--rig", (s / "rig.yaml").string(), "--left", (s / "left.png").string(),
-                                    "--right", (s / "right.png").string()};
+  const std::vector<std::string> in{"stairs",
+                                    "--rig",
+                                    (s / "rig.yaml").string(),
+                                    "--left",
+                                    (s / "left.png").string(),
+                                    "--right",
+                                    (s / "right.png").string()};
   auto with = [&](const std::vector<std::string>& extra) { return run_cli_with(in, extra); };
-  auto r = with({"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
+  auto r = with(
+      {"--json", (dir / "missing" / "out.json").string(), "--overlay", (dir / "ov.png").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--json"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "ov.png"));
@@ -133,14 +142,16 @@ TEST(StairsCli, BadOutputsAndOptionsFailBeforeAnyOutput) {
     EXPECT_NE(r.err.find("--hsv-low"), std::string::npos) << r.err;
   }
   // Swapped H bounds (90..35) read as a range through 0 would be nearly every hue: refused.
-  r = with({"--hsv-low", "90,70,30", "--hsv-high", "35,255,255", "--json", (dir / "out.json").string()});
+  r = with(
+      {"--hsv-low", "90,70,30", "--hsv-high", "35,255,255", "--json", (dir / "out.json").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("swapped"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.json"));
   // A greyscale left image (the sample chessboard views are 8-bit grey JPEGs of the rig's
   // 640×480, so the size check, which comes first, passes).
-  r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left", data_path("opencv-samples/left01.jpg").string(),
-               "--right", (s / "right.png").string(), "--json", (dir / "out.json").string()});
+  r = run_cli({"stairs", "--rig", (s / "rig.yaml").string(), "--left",
+               data_path("opencv-samples/left01.jpg").string(), "--right",
+               (s / "right.png").string(), "--json", (dir / "out.json").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("greyscale"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.json"));

@@ -1,10 +1,10 @@
 #include "stereoguide/core/natural_order.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace stereoguide {
 namespace {
@@ -25,8 +25,10 @@ TEST(NaturalOrder, NumbersCompareByValueAndTheRestAsText) {
 TEST(NaturalOrder, SortsUnpaddedFrameNumbersAsAPersonCounts) {
   std::vector<std::string> names;
   for (int i = 14; i >= 0; --i) names.push_back("r_" + std::to_string(i) + ".png");
-  std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
-  for (int i = 0; i < 15; ++i) EXPECT_EQ(names[static_cast<std::size_t>(i)], "r_" + std::to_string(i) + ".png");
+  std::sort(names.begin(), names.end(),
+            [](const std::string& a, const std::string& b) { return natural_less(a, b); });
+  for (int i = 0; i < 15; ++i)
+    EXPECT_EQ(names[static_cast<std::size_t>(i)], "r_" + std::to_string(i) + ".png");
 }
 
 }  // namespace

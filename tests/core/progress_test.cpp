@@ -1,10 +1,10 @@
 #include "stereoguide/core/progress.hpp"
 
+#include <gtest/gtest.h>
+
 #include <sstream>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace stereoguide {
 namespace {

@@ -1,10 +1,10 @@
 // The moving-ball grasp loop (issue 5 "sim grasp"): small synthetic sweeps for the statistics,
 // one short rendered trial for the whole perception → control chain. Full sweeps: docs/results.md.
-#include <cstdio>
+#include "stereoguide/experiments/grasp_experiment.hpp"
 
 #include <gtest/gtest.h>
 
-#include "stereoguide/experiments/grasp_experiment.hpp"
+#include <cstdio>
 
 namespace stereoguide::experiments {
 namespace {
@@ -27,9 +27,11 @@ TEST(GraspExperiment, SyntheticPredictionGraspsAHalfMetrePerSecondBallAndBeatsCh
   const GraspSummary& on = r.summary[0];
   const GraspSummary& off = r.summary[1];
   ASSERT_EQ(on.prediction, GraspPrediction::on);
-  std::printf("[grasp] synthetic 0.5 m/s: prediction on %.0f %% (median %.2f s, %.1f mm, head %.1f px), off %.0f %%\n",
-              100 * on.success_rate, on.median_time_to_grasp_s, 1e3 * on.median_distance_at_close_m,
-              on.head_rms_error_px, 100 * off.success_rate);
+  std::printf(
+      "[grasp] synthetic 0.5 m/s: prediction on %.0f %% (median %.2f s, %.1f mm, head %.1f px), "
+      "off %.0f %%\n",
+      100 * on.success_rate, on.median_time_to_grasp_s, 1e3 * on.median_distance_at_close_m,
+      on.head_rms_error_px, 100 * off.success_rate);
   EXPECT_GE(on.success_rate, 11.0 / 12.0);
   EXPECT_LT(off.success_rate, on.success_rate);
   EXPECT_LE(on.median_distance_at_close_m, c.capture_radius_m);
@@ -45,8 +47,8 @@ TEST(GraspExperiment, SyntheticPredictionGraspsAHalfMetrePerSecondBallAndBeatsCh
 }
 
 // Above the issue's 0.5 m/s: at 0.7 m/s (the arm's speed limit is 1 m/s) the hand must meet the
-// ball moving with it and follow its bounces. Measured 90 % here (5 s; 600-trial sweeps, 8 s: 98 %; 61 %
-// before the committed intercept, the hold lead and the lead along the post-bounce velocity).
+// ball moving with it and follow its bounces. Measured 90 % here (5 s; 600-trial sweeps, 8 s: 98 %;
+// 61 % before the committed intercept, the hold lead and the lead along the post-bounce velocity).
 TEST(GraspExperiment, SyntheticPredictionGraspsASevenTenthsMetrePerSecondBall) {
   const GraspExperimentConfig c = [] {
     GraspExperimentConfig k = synthetic_config(20, {0.7});
@@ -55,8 +57,8 @@ TEST(GraspExperiment, SyntheticPredictionGraspsASevenTenthsMetrePerSecondBall) {
   }();
   const GraspExperimentResult r = run_grasp_experiment(c);
   ASSERT_EQ(r.summary.size(), 1u);
-  std::printf("[grasp] synthetic 0.7 m/s: prediction on %.0f %% (median %.1f mm at close)\n", 100 * r.summary[0].success_rate,
-              1e3 * r.summary[0].median_distance_at_close_m);
+  std::printf("[grasp] synthetic 0.7 m/s: prediction on %.0f %% (median %.1f mm at close)\n",
+              100 * r.summary[0].success_rate, 1e3 * r.summary[0].median_distance_at_close_m);
   EXPECT_GE(r.summary[0].success_rate, 0.85);
   for (const auto& t : r.trials) {
     if (!t.close) continue;
@@ -95,9 +97,11 @@ TEST(GraspExperiment, RenderedTrialTracksTheBallAndGraspsIt) {
   c.perception = GraspPerception::rendered;
   c.max_time_s = 4.0;
   const GraspTrialOutcome o = run_grasp_trial(c, 0, 0.3, GraspPrediction::on);
-  std::printf("[grasp] rendered 0.3 m/s: %s after %.2f s, %.1f mm, head RMS %.1f px, found %d/%d, tracker %.2f ms/frame\n",
-              to_string(o.status), o.time_to_grasp_s.value_or(-1), 1e3 * o.distance_at_close_m.value_or(-1),
-              o.head_rms_error_px, o.frames_found, o.frames, o.mean_latency_ms);
+  std::printf(
+      "[grasp] rendered 0.3 m/s: %s after %.2f s, %.1f mm, head RMS %.1f px, found %d/%d, tracker "
+      "%.2f ms/frame\n",
+      to_string(o.status), o.time_to_grasp_s.value_or(-1), 1e3 * o.distance_at_close_m.value_or(-1),
+      o.head_rms_error_px, o.frames_found, o.frames, o.mean_latency_ms);
   EXPECT_TRUE(o.success) << to_string(o.status);
   EXPECT_GE(o.frames_found, o.frames - 2);  // the ball is in view from the start
   EXPECT_LT(o.head_rms_error_px, 8.0);      // measured ≈ 1.3 px
@@ -106,10 +110,11 @@ TEST(GraspExperiment, RenderedTrialTracksTheBallAndGraspsIt) {
   GraspExperimentResult r;
   r.config = c;
   r.trials = {o};
-  r.summary = {GraspSummary{0.3, GraspPrediction::on, 1, 1.0, *o.time_to_grasp_s, *o.distance_at_close_m, 1, 1, 1}};
+  r.summary = {GraspSummary{0.3, GraspPrediction::on, 1, 1.0, *o.time_to_grasp_s,
+                            *o.distance_at_close_m, 1, 1, 1}};
   const nlohmann::json j = to_json(r);
-  for (const char* k : {"success_rate", "median_time_to_grasp_s", "median_distance_at_close_m", "head_rms_error_px",
-                        "mean_latency_ms"})
+  for (const char* k : {"success_rate", "median_time_to_grasp_s", "median_distance_at_close_m",
+                        "head_rms_error_px", "mean_latency_ms"})
     EXPECT_TRUE(j["summary"][0].contains(k)) << k;
   const std::string md = to_markdown(r, "stereoguide sim grasp --trials 1");
   EXPECT_NE(md.find("| 0.3 | on | 100 % |"), std::string::npos) << md;
@@ -120,4 +125,3 @@ TEST(GraspExperiment, RenderedTrialTracksTheBallAndGraspsIt) {
 
 }  // namespace
 }  // namespace stereoguide::experiments
-

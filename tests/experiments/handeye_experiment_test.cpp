@@ -1,11 +1,12 @@
 // Paper B's experiment against simulator truth (issue 7 targets, modest trial counts).
+#include "stereoguide/experiments/handeye_experiment.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
 
 #include "stereoguide/core/error.hpp"
-#include "stereoguide/experiments/handeye_experiment.hpp"
 
 using namespace stereoguide;
 using namespace stereoguide::experiments;
@@ -46,7 +47,9 @@ TEST(HandeyeExperiment, RenderedCornersConvergeWithinTheOnePixelBound) {
   const auto r = run_handeye_experiment(c);
   const SettingResult& s = r.settings[0];
   EXPECT_EQ(s.converged, s.trials);
-  for (int i = 0; i < 3; ++i) EXPECT_LE(std::max(s.axes[i].max_pos_mm, -s.axes[i].max_neg_mm), s.axes[i].expected_max_mm) << "axis " << i;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LE(std::max(s.axes[i].max_pos_mm, -s.axes[i].max_neg_mm), s.axes[i].expected_max_mm)
+        << "axis " << i;
   EXPECT_LE(std::max(s.axes[2].max_pos_mm, -s.axes[2].max_neg_mm), 1.0);
   EXPECT_GT(s.tracking_rms_px, 0.0);
   EXPECT_LT(s.tracking_rms_px, 0.35);
@@ -108,7 +111,8 @@ TEST(HandeyeExperiment, OnePixelBoundShrinksWithFocalLength) {
   const auto b25 = one_pixel_bound_mm(25, 0.94, 2.05);
   const auto b45 = one_pixel_bound_mm(45, 0.94, 2.05);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(b45[i] / b25[i], 25.0 / 45.0, 0.02);
-  // Lateral: Z / f_px per pixel (two cameras share X); depth ≈ Z² / (f_px B) per pixel of disparity.
+  // Lateral: Z / f_px per pixel (two cameras share X); depth ≈ Z² / (f_px B) per pixel of
+  // disparity.
   const double f_px = 45.0 / (8.8 / 768);
   EXPECT_NEAR(b45[1], 2.05 / f_px * 1e3, 0.05);
   EXPECT_GT(b45[2], b45[0]);
@@ -135,8 +139,10 @@ TEST(HandeyeExperiment, UncalibratedErrorIsUnchangedWhileCalibratedGrowsUnderCal
     // Unchanged within noise: rms within 0.1 mm of the unperturbed rms (its trial-to-trial
     // spread is ≈ 0.1 mm here).
     EXPECT_NEAR(row.uncalibrated.rms_mm, none.uncalibrated.rms_mm, 0.1) << row.perturbation.name;
-    // Calibrated absolute positioning: at least 0.5 mm and 4× worse than with its exact calibration.
-    EXPECT_GT(row.calibrated_absolute.rms_mm, std::max(0.5, 4 * none.calibrated_absolute.rms_mm)) << row.perturbation.name;
+    // Calibrated absolute positioning: at least 0.5 mm and 4× worse than with its exact
+    // calibration.
+    EXPECT_GT(row.calibrated_absolute.rms_mm, std::max(0.5, 4 * none.calibrated_absolute.rms_mm))
+        << row.perturbation.name;
     EXPECT_GT(row.calibrated_absolute.rms_mm, 2 * row.uncalibrated.rms_mm) << row.perturbation.name;
   }
 }
@@ -151,9 +157,11 @@ TEST(HandeyeExperiment, FocalBelowTheStartFocalIsTheFocalUsed) {
     const TrialOutcome at25 = run_handeye_trial(c, 25, HeadMode::static_cameras, trial);
     ASSERT_EQ(at12.status, handeye::ServoStatus::converged) << at12.reason;
     ASSERT_EQ(at25.status, handeye::ServoStatus::converged) << at25.reason;
-    EXPECT_GT((at12.error_mm - at25.error_mm).norm(), 1e-6) << "trial " << trial << " ran at the start focal";
+    EXPECT_GT((at12.error_mm - at25.error_mm).norm(), 1e-6)
+        << "trial " << trial << " ran at the start focal";
     const auto bound = one_pixel_bound_mm(12, c.baseline_m, c.depth_m);
-    for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(at12.error_mm[i]), bound[static_cast<std::size_t>(i)]) << "axis " << i;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_LT(std::abs(at12.error_mm[i]), bound[static_cast<std::size_t>(i)]) << "axis " << i;
   }
 }
 
@@ -172,13 +180,15 @@ TEST(HandeyeExperiment, NoConvergedTrialGivesNullStatisticsNotZeros) {
   const nlohmann::json j = to_json(r);
   for (const char* axis : {"x", "y", "z"}) {
     const auto& a = j["settings"][0]["axes"][axis];
-    for (const char* k : {"max_pos_mm", "max_neg_mm", "mean_mm", "std_mm"}) EXPECT_TRUE(a[k].is_null()) << axis << k;
+    for (const char* k : {"max_pos_mm", "max_neg_mm", "mean_mm", "std_mm"})
+      EXPECT_TRUE(a[k].is_null()) << axis << k;
     EXPECT_DOUBLE_EQ(a["expected_max_mm"].get<double>(), 0.5);
   }
   EXPECT_TRUE(j["settings"][0]["mean_moves"].is_null());
   EXPECT_EQ(j["settings"][0]["status_counts"]["corner_lost"], 2);
   const std::string md = to_markdown(r, "cmd");
-  EXPECT_NE(md.find("| 200 mm | static | 0/2 | X | — | — | — | — | 0.500 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 200 mm | static | 0/2 | X | — | — | — | — | 0.500 |"), std::string::npos)
+      << md;
   EXPECT_NE(md.find("no converged trial"), std::string::npos) << md;
 }
 
@@ -222,6 +232,7 @@ TEST(HandeyeExperiment, NearTargetsConvergeWithRenderedCorners) {
   for (int trial = 0; trial < 2; ++trial) {
     const TrialOutcome o = run_handeye_trial(c, 25, HeadMode::static_cameras, trial);
     ASSERT_EQ(o.status, handeye::ServoStatus::converged) << "trial " << trial << ": " << o.reason;
-    for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(o.error_mm[i]), 2 * bound[i]) << "trial " << trial << " axis " << i;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_LT(std::abs(o.error_mm[i]), 2 * bound[i]) << "trial " << trial << " axis " << i;
   }
 }

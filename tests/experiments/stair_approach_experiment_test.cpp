@@ -2,9 +2,9 @@
 // statistics, and the paper's claim that staged correction beats open loop.
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace stereoguide::experiments {
 namespace {
@@ -77,7 +77,8 @@ TEST(StairApproachExperiment, TriangulationSourceAlsoRuns) {
   c.strategies = {MeasurementStrategy::staged};
   c.source = StairMeasurementSource::triangulation;
   const StairApproachExperimentResult r = run_stair_approach_experiment(c);
-  for (const auto& o : r.trials) EXPECT_NE(o.status, navigation::ApproachStatus::stair_not_found) << o.detail;
+  for (const auto& o : r.trials)
+    EXPECT_NE(o.status, navigation::ApproachStatus::stair_not_found) << o.detail;
 }
 
 TEST(StairApproachExperiment, RenderedLoopStepsUpWithinTolerance) {

@@ -1,8 +1,8 @@
 #include "stereoguide/features/edges.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace sgf = stereoguide::features;
@@ -34,7 +34,8 @@ TEST(Edges, RegionMatchesFullFrameCanny) {
   const cv::Mat e = sgf::canny_edges_in_region(img, roi);
   sgf::EdgeOptions o;
   cv::Mat s, full;
-  cv::GaussianBlur(img, s, cv::Size(0, 0), o.gaussian_sigma_px, o.gaussian_sigma_px, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(img, s, cv::Size(0, 0), o.gaussian_sigma_px, o.gaussian_sigma_px,
+                   cv::BORDER_REPLICATE);
   cv::Canny(s, full, o.canny_low, o.canny_high, 3, true);
   const cv::Mat inner_diff = e(roi) != full(roi);
   EXPECT_EQ(cv::countNonZero(inner_diff), 0);
@@ -78,7 +79,8 @@ TEST(Edges, OnePassCannyAndSubpixelEqualTheTwoSteps) {
   ASSERT_EQ(pts.size(), ref.size());
   ASSERT_GT(pts.size(), 100u);
   double max_d = 0;
-  for (std::size_t k = 0; k < pts.size(); ++k) max_d = std::max(max_d, (pts[k].q_px - ref[k].q_px).norm());
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    max_d = std::max(max_d, (pts[k].q_px - ref[k].q_px).norm());
   // Same positions (the gradients differ only in the border mode, outside the region's margin).
   EXPECT_LT(max_d, 1e-6);
 }

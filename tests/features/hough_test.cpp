@@ -1,11 +1,11 @@
 #include "stereoguide/features/hough.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-#include <random>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "stereoguide/features/line_fit.hpp"
 
@@ -14,7 +14,8 @@ namespace sgf = stereoguide::features;
 namespace {
 
 // Points of the segment u cos θ + v sin θ = ρ inside a w × h image, one per pixel of length.
-std::vector<Eigen::Vector2d> line_points(double rho, double theta, int w, int h, double noise = 0, unsigned seed = 1) {
+std::vector<Eigen::Vector2d> line_points(double rho, double theta, int w, int h, double noise = 0,
+                                         unsigned seed = 1) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0, noise > 0 ? noise : 1);
   const Eigen::Vector2d nrm(std::cos(theta), std::sin(theta)), dir(-nrm.y(), nrm.x());
@@ -29,7 +30,8 @@ std::vector<Eigen::Vector2d> line_points(double rho, double theta, int w, int h,
   return pts;
 }
 
-int count_near(const std::vector<sgf::HoughLine>& lines, double rho, double theta, double rho_tol, double th_tol) {
+int count_near(const std::vector<sgf::HoughLine>& lines, double rho, double theta, double rho_tol,
+               double th_tol) {
   sgf::HoughLine ref;
   ref.rho_px = rho;
   ref.theta_rad = theta;
@@ -109,7 +111,8 @@ TEST(Hough, EnhancedSeparatesCloseParallelLinesAtLeastAsWellAsNms) {
       a.insert(a.end(), b.begin(), b.end());
       acc.vote(a);
       const auto peaks = enhanced ? acc.peaks_enhanced() : acc.peaks_nms();
-      const bool both = count_near(peaks, rho, theta, 0.75, 0.01) >= 1 && count_near(peaks, rho + d, theta, 0.75, 0.01) >= 1;
+      const bool both = count_near(peaks, rho, theta, 0.75, 0.01) >= 1 &&
+                        count_near(peaks, rho + d, theta, 0.75, 0.01) >= 1;
       if (both) return d;
     }
     return 99.0;
@@ -168,7 +171,8 @@ TEST(LineFit, FamiliesGroupParallelLinesAcrossTheSeam) {
 
 TEST(Hough, GradientWindowVotingFindsTheSamePeaks) {
   // Three lines (one near the θ seam); each point's gradient is its line's normal, with 3° noise.
-  const std::vector<std::pair<double, double>> truth{{120, 0.3}, {-80, 1.9}, {60, std::numbers::pi - 0.004}};
+  const std::vector<std::pair<double, double>> truth{
+      {120, 0.3}, {-80, 1.9}, {60, std::numbers::pi - 0.004}};
   std::vector<Eigen::Vector2d> pts, grads;
   std::mt19937 rng(5);
   std::normal_distribution<double> ang(0, 3.0 * std::numbers::pi / 180);
@@ -177,7 +181,8 @@ TEST(Hough, GradientWindowVotingFindsTheSamePeaks) {
     const Eigen::Vector2d nrm(std::cos(theta), std::sin(theta)), dir(-nrm.y(), nrm.x());
     for (double t = -150; t <= 150; t += 1.0) {
       pts.push_back(rho * nrm + t * dir);
-      const double a = theta + ang(rng) + (t > 0 ? std::numbers::pi : 0.0);  // either sign of the gradient
+      const double a =
+          theta + ang(rng) + (t > 0 ? std::numbers::pi : 0.0);  // either sign of the gradient
       grads.emplace_back(std::cos(a), std::sin(a));
     }
   }

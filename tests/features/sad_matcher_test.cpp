@@ -1,13 +1,13 @@
 #include "stereoguide/features/sad_matcher.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-#include <random>
-
-#include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "support/test_support.hpp"
 
@@ -52,8 +52,9 @@ struct Scores {
 
 // SAD sub-pixel matching at corner-like points of a rectified real pair against ground truth,
 // and OpenCV StereoBM / StereoSGBM disparities read at the same points.
-void evaluate_real_pair(const std::string& name, const cv::Mat& L, const cv::Mat& R, const cv::Mat& gt_disp,
-                        const cv::Mat* gt_right, int num_disp, double min_half, double min_one) {
+void evaluate_real_pair(const std::string& name, const cv::Mat& L, const cv::Mat& R,
+                        const cv::Mat& gt_disp, const cv::Mat* gt_right, int num_disp,
+                        double min_half, double min_one) {
   const double f = 500, b = 0.1;
   const StereoRig rig = rectified_rig(f, L.cols, L.rows, b);
   sgf::SadOptions o;
@@ -66,7 +67,8 @@ void evaluate_real_pair(const std::string& name, const cv::Mat& L, const cv::Mat
   cv::Mat bm_disp, sgbm_disp;
   auto bm = cv::StereoBM::create(num_disp, 11);
   bm->compute(L, R, bm_disp);
-  auto sgbm = cv::StereoSGBM::create(0, num_disp, 5, 8 * 25, 32 * 25, 1, 0, 10, 100, 2, cv::StereoSGBM::MODE_SGBM_3WAY);
+  auto sgbm = cv::StereoSGBM::create(0, num_disp, 5, 8 * 25, 32 * 25, 1, 0, 10, 100, 2,
+                                     cv::StereoSGBM::MODE_SGBM_3WAY);
   sgbm->compute(L, R, sgbm_disp);
   Scores sad, obm, osgbm;
   const int margin = num_disp + 8;
@@ -85,9 +87,10 @@ void evaluate_real_pair(const std::string& name, const cv::Mat& L, const cv::Mat
     obm.add(db > 0 ? std::abs(db / 16.0 - d_true) : 1e9);
     osgbm.add(ds > 0 ? std::abs(ds / 16.0 - d_true) : 1e9);
   }
-  std::printf("%s: %d points | SAD ROI %.3f / %.3f | StereoBM %.3f / %.3f | StereoSGBM %.3f / %.3f "
-              "(fraction within 0.5 px / 1 px)\n",
-              name.c_str(), sad.n, sad.half(), sad.one(), obm.half(), obm.one(), osgbm.half(), osgbm.one());
+  std::printf(
+      "%s: %d points | SAD ROI %.3f / %.3f | StereoBM %.3f / %.3f | StereoSGBM %.3f / %.3f "
+      "(fraction within 0.5 px / 1 px)\n",
+      name.c_str(), sad.n, sad.half(), sad.one(), obm.half(), obm.one(), osgbm.half(), osgbm.one());
   ASSERT_GT(sad.n, 100);
   EXPECT_GE(sad.half(), min_half);
   EXPECT_GE(sad.one(), min_one);
@@ -129,10 +132,14 @@ TEST(SadMatcher, RejectsPointsWithoutRoomForTheBlock) {
 
 TEST(SadMatcherRealData, MiddleburyCones) {
   using stereoguide::testing::data_path;
-  const cv::Mat L = cv::imread(data_path("middlebury-cones/left.png").string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat R = cv::imread(data_path("middlebury-cones/right.png").string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat DL = cv::imread(data_path("middlebury-cones/disp_left.tif").string(), cv::IMREAD_UNCHANGED);
-  const cv::Mat DR = cv::imread(data_path("middlebury-cones/disp_right.tif").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat L =
+      cv::imread(data_path("middlebury-cones/left.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat R =
+      cv::imread(data_path("middlebury-cones/right.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat DL =
+      cv::imread(data_path("middlebury-cones/disp_left.tif").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat DR =
+      cv::imread(data_path("middlebury-cones/disp_right.tif").string(), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(L.empty() || R.empty() || DL.empty() || DR.empty());
   ASSERT_EQ(DL.type(), CV_32F);
   evaluate_real_pair("Cones", L, R, DL, &DR, 64, 0.60, 0.80);

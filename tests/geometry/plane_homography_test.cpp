@@ -24,7 +24,8 @@ TEST(PlaneHomography, FloorFrameIsOnThePlaneWithNormalUp) {
 TEST(PlaneHomography, FloorPointsProjectThroughHAsThroughThePinhole) {
   const StereoRig rig = humanoid_rig();
   const FloorHomographies h = floor_homographies(rig);
-  const BrownCamera ideal_l = rig.left.without_distortion(), ideal_r = rig.right.without_distortion();
+  const BrownCamera ideal_l = rig.left.without_distortion(),
+                    ideal_r = rig.right.without_distortion();
   for (double X : {1.0, 2.0, 3.5})
     for (double Y : {-1.0, 0.0, 0.7}) {
       const Eigen::Vector3d p_left = h.T_left_floor * Eigen::Vector3d(X, Y, 0);
@@ -39,7 +40,8 @@ TEST(PlaneHomography, FloorPointsProjectThroughHAsThroughThePinhole) {
 TEST(PlaneHomography, KrtFormAgreesWithClassicPlaneInducedHomography) {
   const StereoRig rig = humanoid_rig();
   const Eigen::Matrix3d H_rl = floor_homographies(rig).H_right_to_left;
-  const Eigen::Matrix3d H_lr = plane_induced_homography_left_to_right(rig, rig.ground->normal_left, rig.ground->d_m);
+  const Eigen::Matrix3d H_lr =
+      plane_induced_homography_left_to_right(rig, rig.ground->normal_left, rig.ground->d_m);
   Eigen::Matrix3d product = H_rl * H_lr;
   product /= product(2, 2);
   EXPECT_LT((product - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-10);
@@ -57,13 +59,14 @@ TEST(PlaneHomography, FloorConstraintRecoversAFloorPointFromOneDistortedPixel) {
 TEST(PlaneHomography, RayAboveTheHorizonMissesTheFloor) {
   const StereoRig rig = humanoid_rig();
   // Straight down hits the floor d below; straight up (along n) and parallel to it do not.
-  const auto below = intersect_ray_plane(Eigen::Vector3d::Zero(), -rig.ground->normal_left, rig.ground->normal_left,
-                                         rig.ground->d_m);
+  const auto below = intersect_ray_plane(Eigen::Vector3d::Zero(), -rig.ground->normal_left,
+                                         rig.ground->normal_left, rig.ground->d_m);
   ASSERT_TRUE(below);
   EXPECT_NEAR(below->norm(), rig.ground->d_m, 1e-12);
-  EXPECT_FALSE(intersect_ray_plane(Eigen::Vector3d::Zero(), rig.ground->normal_left, rig.ground->normal_left,
-                                   rig.ground->d_m));
-  EXPECT_FALSE(intersect_ray_plane(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0).cross(rig.ground->normal_left),
+  EXPECT_FALSE(intersect_ray_plane(Eigen::Vector3d::Zero(), rig.ground->normal_left,
+                                   rig.ground->normal_left, rig.ground->d_m));
+  EXPECT_FALSE(intersect_ray_plane(Eigen::Vector3d::Zero(),
+                                   Eigen::Vector3d(1, 0, 0).cross(rig.ground->normal_left),
                                    rig.ground->normal_left, rig.ground->d_m));
 }
 

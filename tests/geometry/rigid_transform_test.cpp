@@ -1,8 +1,8 @@
 #include "stereoguide/geometry/rigid_transform.hpp"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "stereoguide/geometry/poses.hpp"
 
@@ -48,7 +48,8 @@ TEST(RigidTransform, ExpLogRoundTripIncludingNearSingularAngles) {
     xi.head<3>() = Eigen::Vector3d(0.4, -0.2, 1.1);
     xi.tail<3>() = angle * Eigen::Vector3d(0.36, 0.48, 0.8);
     const Eigen::Matrix<double, 6, 1> back = se3_log(se3_exp(xi));
-    EXPECT_LT((back - xi).norm(), 1e-6 * std::max(1.0, 1 / (M_PI - angle + 1e-3))) << "angle " << angle;
+    EXPECT_LT((back - xi).norm(), 1e-6 * std::max(1.0, 1 / (M_PI - angle + 1e-3)))
+        << "angle " << angle;
     EXPECT_TRUE(is_rotation(se3_exp(xi).linear(), 1e-12));
   }
 }
@@ -74,7 +75,8 @@ TEST(Poses, ForwardCameraLooksAlongWorldX) {
   EXPECT_NEAR((T.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitX()).norm(), 0, 1e-15);
   EXPECT_NEAR((T.linear() * Eigen::Vector3d::UnitY() + Eigen::Vector3d::UnitZ()).norm(), 0, 1e-15);
   // Pitched down 30°, yawed 90° left: the optical axis points to +y and down.
-  const Eigen::Isometry3d P = T_world_camera_from_angles(Eigen::Vector3d(0, 0, 1.6), M_PI / 2, M_PI / 6);
+  const Eigen::Isometry3d P =
+      T_world_camera_from_angles(Eigen::Vector3d(0, 0, 1.6), M_PI / 2, M_PI / 6);
   const Eigen::Vector3d axis = P.linear() * Eigen::Vector3d::UnitZ();
   EXPECT_NEAR(axis.y(), std::cos(M_PI / 6), 1e-12);
   EXPECT_NEAR(axis.z(), -std::sin(M_PI / 6), 1e-12);

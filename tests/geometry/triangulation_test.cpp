@@ -1,8 +1,8 @@
 #include "stereoguide/geometry/triangulation.hpp"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "geometry/test_rigs.hpp"
 
@@ -21,7 +21,7 @@ Pixels observe(const StereoRig& rig, const Eigen::Vector3d& p_left) {
 TEST(Triangulation, ExactPixelsGiveTheExactPointBothWays) {
   const StereoRig rig = humanoid_rig();
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.1, 0.2, 1.0), Eigen::Vector3d(-0.8, 0.5, 3.0),
-                                  Eigen::Vector3d(0.4, -0.3, 6.0)}) {
+                                   Eigen::Vector3d(0.4, -0.3, 6.0)}) {
     const auto q = observe(rig, p);
     const auto lin = triangulate_linear(rig, q.left, q.right);
     const auto mid = triangulate_midpoint(rig, q.left, q.right);

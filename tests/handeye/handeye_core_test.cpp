@@ -1,9 +1,9 @@
 // Unit tests of the hand-eye core: rsd (B Eq. 1), the image-to-robot map (B Eq. 3–5) and its
 // updates, and the sub-pixel plate-corner refiner against rendered plates.
-#include <random>
-
 #include <gtest/gtest.h>
+
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "stereoguide/handeye/corner_refiner.hpp"
 #include "stereoguide/handeye/image_robot_map.hpp"
@@ -41,7 +41,8 @@ TEST(RelativeDisparity, PerPointMatchesEquationOne) {
 }
 
 TEST(RelativeDisparity, IllConditionedRatioIsRefusedNotGuessed) {
-  const StereoPixel t = px(500, 288, 300, 289), f = px(480, 380, 290, 395);  // target on the centre row
+  const StereoPixel t = px(500, 288, 300, 289),
+                    f = px(480, 380, 290, 395);  // target on the centre row
   RsdOptions o;
   o.ratio = RatioMode::per_point;
   const auto e = pseudo_image_error(t, f, {}, kCentres, o);
@@ -134,12 +135,14 @@ TEST(CornerRefiner, RenderedRoundedPlateCornerMatchesTruth) {
   scene.background_rgb = {0.72, 0.72, 0.70};
   sim::Plate plate;
   plate.thickness_m = 0.001;
-  plate.T_world_plate.linear() << 0, 0, -1, -1, 0, 0, 0, 1, 0;  // facing the head (at the origin, looking +x)
+  plate.T_world_plate.linear() << 0, 0, -1, -1, 0, 0, 0, 1,
+      0;  // facing the head (at the origin, looking +x)
   plate.T_world_plate.translation() = Eigen::Vector3d(2.0, 0.05, -0.05);
   scene.plates.push_back(plate);
   sim::ActiveHead head(hc, [&] { return scene; });
-  const Eigen::Vector3d corners[2] = {plate.T_world_plate * Eigen::Vector3d(0, 0, 0),
-                                      plate.T_world_plate * Eigen::Vector3d(plate.width_m, plate.height_m, 0)};
+  const Eigen::Vector3d corners[2] = {
+      plate.T_world_plate * Eigen::Vector3d(0, 0, 0),
+      plate.T_world_plate * Eigen::Vector3d(plate.width_m, plate.height_m, 0)};
   for (auto cam : {robot::HeadCamera::left, robot::HeadCamera::right})
     head.set_pan_tilt(cam, head.pan_tilt_toward(cam, Eigen::Vector3d(2.0, 0, 0)));
   std::mt19937_64 rng(5);
@@ -152,14 +155,16 @@ TEST(CornerRefiner, RenderedRoundedPlateCornerMatchesTruth) {
       for (auto cam : {robot::HeadCamera::left, robot::HeadCamera::right}) {
         const Eigen::Vector2d q = *head.project(cam, c);
         const Eigen::Vector2d guess = q + Eigen::Vector2d(off(rng), off(rng));
-        const cv::Rect rect(static_cast<int>(guess.x()) - 14, static_cast<int>(guess.y()) - 14, 29, 29);
-        const auto patches = head.capture_patches(cam == robot::HeadCamera::left ? std::vector<cv::Rect>{rect}
-                                                                                  : std::vector<cv::Rect>{},
-                                                  cam == robot::HeadCamera::right ? std::vector<cv::Rect>{rect}
-                                                                                   : std::vector<cv::Rect>{});
+        const cv::Rect rect(static_cast<int>(guess.x()) - 14, static_cast<int>(guess.y()) - 14, 29,
+                            29);
+        const auto patches = head.capture_patches(
+            cam == robot::HeadCamera::left ? std::vector<cv::Rect>{rect} : std::vector<cv::Rect>{},
+            cam == robot::HeadCamera::right ? std::vector<cv::Rect>{rect}
+                                            : std::vector<cv::Rect>{});
         const auto& p = cam == robot::HeadCamera::left ? patches.left[0] : patches.right[0];
         const CornerOutcome o = refine_corner(p.image, p.rect, guess);
-        ASSERT_TRUE(o) << "focal " << focal << " " << to_string(*o.failure) << " q " << q.transpose() << " mean " << cv::mean(p.image)[0];
+        ASSERT_TRUE(o) << "focal " << focal << " " << to_string(*o.failure) << " q "
+                       << q.transpose() << " mean " << cv::mean(p.image)[0];
         const double err = (o.value->q_px - q).norm();
         EXPECT_LT(err, 0.5) << "focal " << focal;
         sum2 += err * err;

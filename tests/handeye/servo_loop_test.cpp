@@ -1,9 +1,10 @@
 // Servo loop (METHODS B2–B3) on a linear stand-in world: stopping rules and faults.
-#include <set>
+#include "stereoguide/handeye/servo_loop.hpp"
 
 #include <gtest/gtest.h>
 
-#include "stereoguide/handeye/servo_loop.hpp"
+#include <set>
+
 #include "stereoguide/sim/active_head.hpp"
 #include "stereoguide/sim/cartesian_arm.hpp"
 
@@ -20,7 +21,8 @@ class LinearWorld final : public StereoCornerSource {
   MeasurementOutcome measure(PointSet) override {
     ++calls;
     MeasurementOutcome o;
-    if (head && zoom_at_call && calls == *zoom_at_call) head->set_focal_mm(zoom_to_mm);  // an operator zooms
+    if (head && zoom_at_call && calls == *zoom_at_call)
+      head->set_focal_mm(zoom_to_mm);  // an operator zooms
     if (lose_calls.count(calls)) {
       o.failure = MeasurementFailure::lost_in_left;
       o.detail = to_string(*o.failure);
@@ -36,7 +38,9 @@ class LinearWorld final : public StereoCornerSource {
     const Eigen::Vector2d c(383.5, 287.5);
     // Image scale follows the zoom (about the image centre) when a head is attached.
     const double k = head ? head->focal_mm() / 25.0 : 1.0;
-    auto pix = [&](const Eigen::Vector3d& p) { return StereoPixel{c + k * Kl_ * p, c + k * Kr_ * p}; };
+    auto pix = [&](const Eigen::Vector3d& p) {
+      return StereoPixel{c + k * Kl_ * p, c + k * Kr_ * p};
+    };
     m.reference = pix(arm_.true_position());
     m.target = pix(T_);
     o.value = m;
@@ -44,7 +48,7 @@ class LinearWorld final : public StereoCornerSource {
   }
   int calls = 0;
   std::optional<int> lose_after;
-  std::set<int> lose_calls;            // transient loss: these calls fail (in the left image)
+  std::set<int> lose_calls;  // transient loss: these calls fail (in the left image)
   robot::ActiveStereoHead* head = nullptr;
   std::optional<int> zoom_at_call;
   double zoom_to_mm = 35;

@@ -3,12 +3,12 @@
 // correction round trip.
 #include "stereoguide/navigation/gait_calibration.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace stereoguide::navigation {
 namespace {

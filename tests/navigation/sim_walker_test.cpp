@@ -1,11 +1,11 @@
 // The simulated walker (sim/walker.hpp): odometry integrates commands, truth drifts by the stated
 // error model, limits clamp, the head sits at eye height, seeds reproduce.
-#include "stereoguide/sim/walker.hpp"
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include <gtest/gtest.h>
+#include "stereoguide/sim/walker.hpp"
 
 namespace stereoguide::sim {
 namespace {
@@ -145,8 +145,11 @@ TEST(SimWalker, HeadSwayHasTheStatedSpreadAndIsRedrawnByEveryHeadCommand) {
     previous = w.T_world_camera_true();
   }
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(std::sqrt(rot_sq[k]), c.sway.rotation_sigma_rad, 0.06 * c.sway.rotation_sigma_rad) << "axis " << k;
-    EXPECT_NEAR(std::sqrt(trans_sq[k]), c.sway.translation_sigma_m, 0.06 * c.sway.translation_sigma_m) << "axis " << k;
+    EXPECT_NEAR(std::sqrt(rot_sq[k]), c.sway.rotation_sigma_rad, 0.06 * c.sway.rotation_sigma_rad)
+        << "axis " << k;
+    EXPECT_NEAR(std::sqrt(trans_sq[k]), c.sway.translation_sigma_m,
+                0.06 * c.sway.translation_sigma_m)
+        << "axis " << k;
   }
   EXPECT_EQ(changed, n);
 }

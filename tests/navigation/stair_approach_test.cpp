@@ -2,12 +2,12 @@
 // (issue 6): success rates, strategies compared, fault handling. Truth comes from sim::SimWalker.
 #include "stereoguide/navigation/stair_approach.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "navigation/synthetic_sensor.hpp"
 #include "stereoguide/sim/walker.hpp"
@@ -22,14 +22,17 @@ using testing::SyntheticStairTruth;
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-sim::SimWalkerConfig walker_at(double distance_m, double bearing_rad, double yaw_offset_rad, std::uint64_t seed) {
+sim::SimWalkerConfig walker_at(double distance_m, double bearing_rad, double yaw_offset_rad,
+                               std::uint64_t seed) {
   // Stair at the world origin facing +x (the robot approaches from −x).
   sim::SimWalkerConfig c;
-  const Eigen::Vector2d p = -distance_m * Eigen::Vector2d(std::cos(bearing_rad), std::sin(bearing_rad));
+  const Eigen::Vector2d p =
+      -distance_m * Eigen::Vector2d(std::cos(bearing_rad), std::sin(bearing_rad));
   const double yaw = std::atan2(-p.y(), -p.x()) + yaw_offset_rad;
   c.T_world_body_start = Eigen::Isometry3d::Identity();
   c.T_world_body_start.translation() = Eigen::Vector3d(p.x(), p.y(), 0);
-  c.T_world_body_start.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  c.T_world_body_start.linear() =
+      Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   c.seed = seed;
   return c;
 }
@@ -40,14 +43,17 @@ struct Outcome {
   bool success = false;
 };
 
-Outcome run(const sim::SimWalkerConfig& wc, const StairApproachConfig& cc, const SyntheticSensorOptions& so) {
+Outcome run(const sim::SimWalkerConfig& wc, const StairApproachConfig& cc,
+            const SyntheticSensorOptions& so) {
   sim::SimWalker walker(wc);
   SyntheticStairTruth truth;
   SyntheticStairSensor sensor(walker, truth, so);
   Outcome o;
-  o.result = approach_stair(walker, [&](const FloorInCamera& f) { return sensor(f); }, cc);
+  o.result = approach_stair(
+      walker, [&](const FloorInCamera& f) { return sensor(f); }, cc);
   o.truth = approach_truth(walker, truth, cc.target_clearance_m);
-  o.success = o.result.status == ApproachStatus::stepped_up && std::abs(o.truth.clearance_error_m) <= 0.015 &&
+  o.success = o.result.status == ApproachStatus::stepped_up &&
+              std::abs(o.truth.clearance_error_m) <= 0.015 &&
               std::abs(o.truth.yaw_error_rad) <= 2 * kDeg;
   return o;
 }
@@ -96,8 +102,8 @@ TEST(PlanStep, LastStepsAreShortenedToLandOnTheGoal) {
 TEST(StairApproach, StagedSucceedsWithNoisyWalkingAndOpenLoopIsWorse) {
   // Random starts 2–6 m, ±30° yaw, drifting walker, swaying head (defaults of sim::SimWalker).
   std::mt19937_64 rng(2024);
-  std::uniform_real_distribution<double> dist(2, 6), bearing(-20 * kDeg, 20 * kDeg), yaw(-30 * kDeg, 30 * kDeg),
-      scale(0.94, 1.06), bias(-0.6 * kDeg, 0.6 * kDeg);
+  std::uniform_real_distribution<double> dist(2, 6), bearing(-20 * kDeg, 20 * kDeg),
+      yaw(-30 * kDeg, 30 * kDeg), scale(0.94, 1.06), bias(-0.6 * kDeg, 0.6 * kDeg);
   const int trials = 30;
   int staged_ok = 0, open_ok = 0;
   std::vector<double> staged_err, open_err;
@@ -121,7 +127,8 @@ TEST(StairApproach, StagedSucceedsWithNoisyWalkingAndOpenLoopIsWorse) {
   std::sort(open_err.begin(), open_err.end());
   EXPECT_GE(staged_ok, 28) << "staged success " << staged_ok << "/" << trials;
   EXPECT_LT(staged_err[trials * 95 / 100], 0.015);
-  EXPECT_GT(open_err[trials / 2], 3 * staged_err[trials / 2]) << "open-loop median " << open_err[trials / 2];
+  EXPECT_GT(open_err[trials / 2], 3 * staged_err[trials / 2])
+      << "open-loop median " << open_err[trials / 2];
   EXPECT_LT(open_ok, staged_ok);
 }
 
@@ -149,7 +156,9 @@ TEST(StairApproachFaults, StairNeverFoundStopsWithoutStepping) {
   EXPECT_FALSE(o.success);
   EXPECT_FALSE(o.result.detail.empty());
   const StairApproachConfig defaults;
-  EXPECT_EQ(o.result.sensor_calls, static_cast<int>(defaults.scan_pan_rad.size() * defaults.scan_tilt_rad.size() * defaults.scan_looks));
+  EXPECT_EQ(o.result.sensor_calls,
+            static_cast<int>(defaults.scan_pan_rad.size() * defaults.scan_tilt_rad.size() *
+                             defaults.scan_looks));
 }
 
 TEST(StairApproachFaults, StairOutsideTheInitialViewIsFoundByScanning) {
@@ -157,7 +166,8 @@ TEST(StairApproachFaults, StairOutsideTheInitialViewIsFoundByScanning) {
   sim::SimWalkerConfig wc = walker_at(3.0, 0, 55 * kDeg, 3);
   const Outcome o = run(wc, StairApproachConfig{}, SyntheticSensorOptions{});
   EXPECT_GT(o.result.sensor_calls, o.result.measurements);  // the straight-ahead look missed
-  EXPECT_TRUE(o.success) << to_string(o.result.status) << " clearance error " << o.truth.clearance_error_m;
+  EXPECT_TRUE(o.success) << to_string(o.result.status) << " clearance error "
+                         << o.truth.clearance_error_m;
 }
 
 TEST(StairApproachFaults, LostStairStopsTheRobotAndNeverClaimsSuccess) {
@@ -167,7 +177,8 @@ TEST(StairApproachFaults, LostStairStopsTheRobotAndNeverClaimsSuccess) {
   StairApproachConfig cc;
   sim::SimWalker walker(wc);
   SyntheticStairSensor sensor(walker, SyntheticStairTruth{}, so);
-  const StairApproachResult r = approach_stair(walker, [&](const FloorInCamera& f) { return sensor(f); }, cc);
+  const StairApproachResult r = approach_stair(
+      walker, [&](const FloorInCamera& f) { return sensor(f); }, cc);
   EXPECT_EQ(r.status, ApproachStatus::stair_lost);
   EXPECT_FALSE(walker.stepped_up());
   EXPECT_GT(r.reacquisitions, 0);
@@ -240,7 +251,8 @@ TEST(StairApproach, NeverMeasuresCloserThanTheDetectorCanAndFinishesBlindAndAccu
     sim::SimWalker walker(wc);
     SyntheticStairTruth truth;
     SyntheticStairSensor sensor(walker, truth, so);
-    const StairApproachResult r = approach_stair(walker, [&](const FloorInCamera& f) { return sensor(f); }, cc);
+    const StairApproachResult r = approach_stair(
+        walker, [&](const FloorInCamera& f) { return sensor(f); }, cc);
     const testing::ApproachTruth at = approach_truth(walker, truth, cc.target_clearance_m);
     ASSERT_EQ(r.status, ApproachStatus::stepped_up) << r.detail;
     // No look from inside the detector's blind zone (last look within its tolerance + sway).

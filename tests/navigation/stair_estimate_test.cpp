@@ -1,11 +1,11 @@
 // Step-wise fractional averaging (METHODS A6), motion compensation, gating.
 #include "stereoguide/navigation/stair_estimate.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "stereoguide/geometry/poses.hpp"
 
@@ -33,7 +33,8 @@ TEST(WrapAngle, MapsIntoHalfOpenInterval) {
 TEST(BaselineFromEndpoints, NormalPointsAwayFromViewerForEitherOrder) {
   const Eigen::Vector3d a(3, 0.4, 0), b(3, -0.4, 0), eye(0, 0, 1.6);
   for (bool swap : {false, true}) {
-    const StairBaseline s = swap ? baseline_from_endpoints(b, a, eye) : baseline_from_endpoints(a, b, eye);
+    const StairBaseline s =
+        swap ? baseline_from_endpoints(b, a, eye) : baseline_from_endpoints(a, b, eye);
     EXPECT_NEAR(s.mid_m.x(), 3, 1e-12);
     EXPECT_NEAR(s.mid_m.y(), 0, 1e-12);
     EXPECT_NEAR(s.width_m, 0.8, 1e-12);
@@ -41,12 +42,14 @@ TEST(BaselineFromEndpoints, NormalPointsAwayFromViewerForEitherOrder) {
   }
   // A stair seen from its side at 45°.
   const Eigen::Vector3d c(1, 0, 0), d(0, 1, 0);
-  EXPECT_NEAR(baseline_from_endpoints(c, d, Eigen::Vector3d(0, 0, 0)).normal_yaw_rad, 45 * kDeg, 1e-12);
+  EXPECT_NEAR(baseline_from_endpoints(c, d, Eigen::Vector3d(0, 0, 0)).normal_yaw_rad, 45 * kDeg,
+              1e-12);
 }
 
 TEST(BaselineInBody, CameraMeasurementMapsThroughHeadKinematics) {
   // Camera 1.6 m up, pitched 30° down, panned 10° left; the stair baseline ends are floor points.
-  const Eigen::Isometry3d T_body_camera = T_world_camera_from_angles({0.08, 0.06, 1.6}, 10 * kDeg, 30 * kDeg);
+  const Eigen::Isometry3d T_body_camera =
+      T_world_camera_from_angles({0.08, 0.06, 1.6}, 10 * kDeg, 30 * kDeg);
   const Eigen::Vector3d a_body(2.5, 0.9, 0), b_body(2.9, 0.2, 0);
   StairMeasurement m;
   m.endpoint_a_left = T_body_camera.inverse() * a_body;
@@ -159,7 +162,8 @@ TEST(FractionalAveraging, AveragingInBodyFrameEqualsAveragingInOdom) {
       body_estimate = m_body;
     } else {
       body_estimate->mid_m += 0.4 * (m_body.mid_m - body_estimate->mid_m);
-      body_estimate->normal_yaw_rad += 0.4 * wrap_angle_rad(m_body.normal_yaw_rad - body_estimate->normal_yaw_rad);
+      body_estimate->normal_yaw_rad +=
+          0.4 * wrap_angle_rad(m_body.normal_yaw_rad - body_estimate->normal_yaw_rad);
     }
     const robot::StepCommand step{0.2, 0.02 * (k % 3 - 1), 3 * kDeg};
     T_odom_body = T_odom_body * robot::step_transform(step);
@@ -213,7 +217,7 @@ TEST(Gating, OutlierIsRejectedAndEstimateUnchanged) {
   f.update(stair_at(3, 0, 0), 3, 1.6);
   f.update(stair_at(3.02, 0.01, 0.01), 3, 1.6);
   const StairBaseline before = *f.estimate_odom();
-  EXPECT_EQ(f.update(stair_at(4.5, 0.3, 0), 3, 1.6), UpdateOutcome::gated);  // 1.5 m off
+  EXPECT_EQ(f.update(stair_at(4.5, 0.3, 0), 3, 1.6), UpdateOutcome::gated);         // 1.5 m off
   EXPECT_EQ(f.update(stair_at(3.01, 0, 40 * kDeg), 3, 1.6), UpdateOutcome::gated);  // yaw 40° off
   EXPECT_EQ(f.gated(), 2);
   EXPECT_EQ(f.estimate_odom()->mid_m, before.mid_m);

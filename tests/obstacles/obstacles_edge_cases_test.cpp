@@ -1,8 +1,8 @@
 // Off-plane segmentation outside the usual head poses (black-box testing, session 4): a level
 // camera, and obstacles cut by the image border.
-#include <sstream>
-
 #include <gtest/gtest.h>
+
+#include <sstream>
 
 #include "stairs/stair_scene_support.hpp"
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
@@ -34,7 +34,8 @@ TEST(OffPlaneEdgeCases, LevelCamera) {
   const auto img = sg::testing::render(scene, head, 1);
   const auto res = sg::obstacles::segment_off_plane(head.rig, img.left, img.right);
   bool at_box = false;
-  for (const auto& r : res.regions) at_box = at_box || (r.nearest_distance_m > 1.95 && r.nearest_distance_m < 2.3);
+  for (const auto& r : res.regions)
+    at_box = at_box || (r.nearest_distance_m > 1.95 && r.nearest_distance_m < 2.3);
   EXPECT_TRUE(at_box);
 }
 
@@ -47,7 +48,8 @@ TEST(OffPlaneEdgeCases, RegionCutByTheImageBorderIsFlagged) {
     auto scene = sg::sim::default_stair_scene(2.0, 0.0, 3);
     scene.stairs.clear();
     scene.spheres.clear();
-    scene.boxes.push_back(cut ? solid_box(1.5, 0.0, {0.6, 0.6, 0.5}) : solid_box(2.2, 0.0, {0.4, 0.4, 0.3}));
+    scene.boxes.push_back(cut ? solid_box(1.5, 0.0, {0.6, 0.6, 0.5})
+                              : solid_box(2.2, 0.0, {0.4, 0.4, 0.3}));
     const auto img = sg::testing::render(scene, head, 2);
     sg::obstacles::OffPlaneOptions o;
     o.region = cv::Rect(0, 120, 640, 360);  // below the wall
@@ -78,6 +80,7 @@ TEST(OffPlaneEdgeCases, RegionCutByTheImageBorderIsFlagged) {
     EXPECT_TRUE(r.cut_by_image_border) << r.bbox_px;
   }
   std::ostringstream listed;
-  for (const auto& r : res.regions) listed << r.bbox_px << " area " << r.area_px << " cut " << r.cut_by_image_border << "; ";
+  for (const auto& r : res.regions)
+    listed << r.bbox_px << " area " << r.area_px << " cut " << r.cut_by_image_border << "; ";
   EXPECT_TRUE(any_left) << "no region at the left border: " << listed.str();
 }

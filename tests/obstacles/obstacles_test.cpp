@@ -1,15 +1,15 @@
 // Floor warp, off-plane segmentation and the stereo floor-plane fit against simulator truth.
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
-#include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
-
+#include "stairs/stair_scene_support.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
 #include "stereoguide/obstacles/floor_plane_fit.hpp"
 #include "stereoguide/obstacles/floor_warp.hpp"
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
-#include "stairs/stair_scene_support.hpp"
 
 namespace sg = stereoguide;
 
@@ -19,7 +19,8 @@ TEST(FloorWarp, MapsFloorPointsToTheirRightPixels) {
   std::mt19937 rng(3);
   int checked = 0;
   for (int k = 0; k < 200; ++k) {
-    const int u = std::uniform_int_distribution<int>(0, 639)(rng), v = std::uniform_int_distribution<int>(200, 479)(rng);
+    const int u = std::uniform_int_distribution<int>(0, 639)(rng),
+              v = std::uniform_int_distribution<int>(200, 479)(rng);
     const auto p = sg::floor_point_from_left_pixel(head.rig, Eigen::Vector2d(u, v));
     ASSERT_TRUE(p);
     const auto q = head.rig.right.project_if_in_front(head.rig.T_right_left * *p);
@@ -39,7 +40,8 @@ TEST(OffPlane, FindsStairAndBallNotTheEmptyFloor) {
   const auto res = sg::obstacles::segment_off_plane(head.rig, img.left, img.right);
   ASSERT_GE(res.regions.size(), 1u);
   // Every region's nearest footprint lies between the camera and the wall, and one is at the stair.
-  const auto truth = sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
+  const auto truth =
+      sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
   bool at_stair = false;
   for (const auto& r : res.regions) {
     EXPECT_GT(r.nearest_distance_m, 0.5);
@@ -63,10 +65,12 @@ TEST(FloorPlaneFit, AgreesWithTheTruePlane) {
   auto scene = sg::sim::default_stair_scene(3.0, 0.0, 3);
   const auto img = sg::testing::render(scene, head, 3);
   sg::obstacles::FloorFitFailure why;
-  const auto fit = sg::obstacles::estimate_floor_plane_from_stereo(head.rig, img.left, img.right, {}, &why);
+  const auto fit =
+      sg::obstacles::estimate_floor_plane_from_stereo(head.rig, img.left, img.right, {}, &why);
   ASSERT_TRUE(fit) << why.reason;
-  std::printf("floor fit: %d matched, %d inliers, rms %.4f m, angle %.3f deg, height diff %.4f m\n", fit->matched_points,
-              fit->inliers, fit->rms_m, *fit->normal_angle_deg, *fit->height_difference_m);
+  std::printf("floor fit: %d matched, %d inliers, rms %.4f m, angle %.3f deg, height diff %.4f m\n",
+              fit->matched_points, fit->inliers, fit->rms_m, *fit->normal_angle_deg,
+              *fit->height_difference_m);
   EXPECT_GT(fit->inliers, 30);
   EXPECT_LT(*fit->normal_angle_deg, 1.0);
   EXPECT_LT(std::abs(*fit->height_difference_m), 0.02);
@@ -84,8 +88,11 @@ TEST(FloorWarp, GridInterpolatedMapsMatchTheExactOnes) {
     for (int y = 0; y < region.height; ++y)
       for (int x = 0; x < region.width; ++x) {
         if (exact.map_u.at<float>(y, x) < 0) continue;
-        max_err = std::max({max_err, static_cast<double>(std::abs(exact.map_u.at<float>(y, x) - grid.map_u.at<float>(y, x))),
-                            static_cast<double>(std::abs(exact.map_v.at<float>(y, x) - grid.map_v.at<float>(y, x)))});
+        max_err = std::max({max_err,
+                            static_cast<double>(
+                                std::abs(exact.map_u.at<float>(y, x) - grid.map_u.at<float>(y, x))),
+                            static_cast<double>(std::abs(exact.map_v.at<float>(y, x) -
+                                                         grid.map_v.at<float>(y, x)))});
       }
     EXPECT_LT(max_err, 0.05) << "seed " << seed;
     // The full-size map is the cropped one placed in the image.
@@ -121,7 +128,8 @@ TEST(OffPlane, FlatMatFillingTheRegionWithUnequalExposures) {
   scene.stairs.clear();
   scene.spheres.clear();
   sg::sim::Box mat;
-  mat.T_world_box = Eigen::Translation3d(2.2, 0.0, 0.001) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
+  mat.T_world_box =
+      Eigen::Translation3d(2.2, 0.0, 0.001) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
   mat.size_m = {0.6, 0.8, 0.002};
   mat.material.albedo_rgb = {0.15, 0.65, 0.2};
   mat.material.texture = sg::sim::Texture::solid;
@@ -142,11 +150,13 @@ TEST(OffPlane, FlatMatFillingTheRegionWithUnequalExposures) {
       }
     const cv::Rect box = cv::boundingRect(corners);
     sg::obstacles::OffPlaneOptions o;
-    o.region = cv::Rect(box.x - 10, box.y - 10, box.width + 20, box.height + 20) & cv::Rect(0, 0, 640, 480);
+    o.region = cv::Rect(box.x - 10, box.y - 10, box.width + 20, box.height + 20) &
+               cv::Rect(0, 0, 640, 480);
     o.find_regions = false;
     o.full_size_outputs = false;
     const auto res = sg::obstacles::segment_off_plane(head.rig, img.left, brighter, o);
-    const double frac = static_cast<double>(cv::countNonZero(res.mask)) / static_cast<double>(res.mask.total());
+    const double frac =
+        static_cast<double>(cv::countNonZero(res.mask)) / static_cast<double>(res.mask.total());
     EXPECT_LT(frac, 0.005) << "head " << i;
   }
 }

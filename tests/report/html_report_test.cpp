@@ -1,9 +1,9 @@
 #include "stereoguide/report/html_report.hpp"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/report/vega_charts.hpp"
@@ -49,7 +49,9 @@ TEST(HtmlReport, ChartJsonCannotCloseTheScriptElement) {
   // Only the page's own script elements close; the title inside the spec is written \u003c/script>.
   EXPECT_NE(html.find("\\u003c/script>"), std::string::npos);
   std::size_t closes = 0;
-  for (auto pos = html.find("</script>"); pos != std::string::npos; pos = html.find("</script>", pos + 1)) ++closes;
+  for (auto pos = html.find("</script>"); pos != std::string::npos;
+       pos = html.find("</script>", pos + 1))
+    ++closes;
   EXPECT_EQ(closes, 4u);  // vega, vega-lite, vega-embed, the page script
 }
 

@@ -1,10 +1,10 @@
 // Rendered chessboards checked by an independent tool: OpenCV's findChessboardCorners +
 // cornerSubPix must find the inner corners within 0.05 px RMS of the projected truth (issue 2),
 // with the humanoid head's mild distortion and with strong barrel distortion.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <iostream>
-
-#include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -23,8 +23,9 @@ struct CornerResult {
 
 // Detects the board and compares with the truth in both of OpenCV's possible orderings (it may
 // return the corners starting from either end).
-CornerResult detect_and_compare(const cv::Mat& bgr, const Chessboard& board, const BrownCamera& camera,
-                                const Eigen::Isometry3d& T_world_camera, const Scene& scene) {
+CornerResult detect_and_compare(const cv::Mat& bgr, const Chessboard& board,
+                                const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera,
+                                const Scene& scene) {
   cv::Mat gray;
   cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
   std::vector<cv::Point2f> corners;
@@ -74,7 +75,8 @@ TEST(ChessboardRender, CornersMatchTruthWithMildDistortion) {
   for (const auto& view : views) {
     for (int side = 0; side < 2; ++side) {
       const BrownCamera& camera = side == 0 ? rig.left : rig.right;
-      const Eigen::Isometry3d T = side == 0 ? view.T_world_left : view.T_world_left * rig.T_left_right();
+      const Eigen::Isometry3d T =
+          side == 0 ? view.T_world_left : view.T_world_left * rig.T_left_right();
       const cv::Mat image = render_view(view.scene, camera, T, corner_options());
       const auto r = detect_and_compare(image, view.scene.chessboards[0], camera, T, view.scene);
       ASSERT_TRUE(r.found);
@@ -100,34 +102,38 @@ TEST(ChessboardRender, CornersMatchTruthWithStrongDistortion) {
   scene.lighting.ambient = 0.75;
   scene.lighting.diffuse = 0.25;
   const Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d center_board((board.cols - 1) * board.square_m / 2, (board.rows - 1) * board.square_m / 2, 0);
+  const Eigen::Vector3d center_board((board.cols - 1) * board.square_m / 2,
+                                     (board.rows - 1) * board.square_m / 2, 0);
   double sum_sq = 0, bow_px = 0;
   int count = 0;
-  for (const auto& [tilt_deg, x_m, z_m] : {std::tuple{0.0, -0.08, 0.42}, std::tuple{25.0, 0.07, 0.5},
-                                          std::tuple{-20.0, 0.0, 0.38}}) {
+  for (const auto& [tilt_deg, x_m, z_m] :
+       {std::tuple{0.0, -0.08, 0.42}, std::tuple{25.0, 0.07, 0.5}, std::tuple{-20.0, 0.0, 0.38}}) {
     Eigen::Isometry3d T_cam_board = Eigen::Isometry3d::Identity();
     T_cam_board.linear() = (Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitY()) *
                             Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()))
                                .toRotationMatrix();
-    T_cam_board.translation() = Eigen::Vector3d(x_m, 0.02, z_m) - T_cam_board.linear() * center_board;
+    T_cam_board.translation() =
+        Eigen::Vector3d(x_m, 0.02, z_m) - T_cam_board.linear() * center_board;
     scene.chessboards = {board};
     scene.chessboards[0].T_world_board = T_world_camera * T_cam_board;
     // How far the distortion moves the corners from where a pinhole would put them.
     for (const auto& p : chessboard_corners_world(scene.chessboards[0])) {
       const Eigen::Vector3d pc = T_world_camera.inverse() * p;
-      bow_px = std::max(bow_px, (camera.project(pc) - camera.without_distortion().project(pc)).norm());
+      bow_px =
+          std::max(bow_px, (camera.project(pc) - camera.without_distortion().project(pc)).norm());
     }
     const cv::Mat image = render_view(scene, camera, T_world_camera, corner_options());
     const auto r = detect_and_compare(image, scene.chessboards[0], camera, T_world_camera, scene);
     ASSERT_TRUE(r.found) << "tilt " << tilt_deg;
-    std::cerr << "strong distortion view corner RMS " << r.rms_px << " px, max " << r.max_px << " px\n";
+    std::cerr << "strong distortion view corner RMS " << r.rms_px << " px, max " << r.max_px
+              << " px\n";
     EXPECT_LE(r.rms_px, 0.05);
     sum_sq += r.rms_px * r.rms_px;
     ++count;
   }
   EXPECT_GT(bow_px, 10.0) << "the test distortion must be strong";
-  std::cerr << "[sim-result] strong distortion (corners moved up to " << bow_px << " px by the lens): corner RMS "
-            << std::sqrt(sum_sq / count) << " px\n";
+  std::cerr << "[sim-result] strong distortion (corners moved up to " << bow_px
+            << " px by the lens): corner RMS " << std::sqrt(sum_sq / count) << " px\n";
 }
 
 }  // namespace

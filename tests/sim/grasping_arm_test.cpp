@@ -1,7 +1,7 @@
 // sim::GraspingArm: reach, latency, speed and acceleration limits, gripper time.
-#include <gtest/gtest.h>
-
 #include "stereoguide/sim/grasping_arm.hpp"
+
+#include <gtest/gtest.h>
 
 namespace stereoguide::sim {
 namespace {
@@ -9,7 +9,8 @@ namespace {
 TEST(GraspingArm, RefusesTargetsOutOfReach) {
   GraspingArm arm(GraspingArmConfig{}, Eigen::Vector3d(0.4, 0, 0.9));
   EXPECT_EQ(arm.move_to(Eigen::Vector3d(3.0, 0, 0.9)), robot::ArmRefusal::outside_workspace);
-  EXPECT_EQ(arm.move_to(Eigen::Vector3d(0.1, 0.0, 1.05)), robot::ArmRefusal::outside_workspace);  // the shoulder
+  EXPECT_EQ(arm.move_to(Eigen::Vector3d(0.1, 0.0, 1.05)),
+            robot::ArmRefusal::outside_workspace);  // the shoulder
   EXPECT_EQ(arm.commanded_position(), Eigen::Vector3d(0.4, 0, 0.9));
   const Eigen::Vector3d far(1.05, 0.55, 0.65);  // inside the box, beyond max reach
   EXPECT_FALSE(arm.reachable(far));

@@ -1,9 +1,10 @@
-// sim::NeckHead: kinematics (pan left, tilt up, looking along +x at zero), joint/rate/acceleration limits.
-#include <cmath>
+// sim::NeckHead: kinematics (pan left, tilt up, looking along +x at zero), joint/rate/acceleration
+// limits.
+#include "stereoguide/sim/neck_head.hpp"
 
 #include <gtest/gtest.h>
 
-#include "stereoguide/sim/neck_head.hpp"
+#include <cmath>
 
 namespace stereoguide::sim {
 namespace {

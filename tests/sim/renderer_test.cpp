@@ -2,11 +2,11 @@
 // determinism, ROI equivalence, the ray-table cache and thread safety.
 #include "stereoguide/sim/renderer.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "stereoguide/geometry/poses.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
@@ -62,7 +62,8 @@ TEST(Renderer, BoxEdgeLandsWhereThePinholeProjectsIt) {
     const double u_edge = cam.cx + cam.fx * x_edge_m / 2.0;
     const int v = 120, u0 = 100, u1 = 220;
     double frac_box = 0;
-    for (int u = u0; u <= u1; ++u) frac_box += (image.at<cv::Vec3b>(v, u)[1] - 51.0) / (204.0 - 51.0);
+    for (int u = u0; u <= u1; ++u)
+      frac_box += (image.at<cv::Vec3b>(v, u)[1] - 51.0) / (204.0 - 51.0);
     const double measured = u0 - 0.5 + frac_box;
     // n² sub-columns: the coverage is a multiple of 1/16 (±1/32), 8-bit rounding adds < 0.004.
     EXPECT_NEAR(measured, u_edge, 1.0 / 32 + 0.005) << "edge at " << u_edge;
@@ -84,7 +85,8 @@ TEST(Renderer, SphereSilhouetteAreaAndCentreMatchTheAnalyticEllipse) {
   const cv::Mat image = render_view(scene, cam, Eigen::Isometry3d::Identity(), o);
   const SphereView view = sphere_view(ball, cam, Eigen::Isometry3d::Identity());
   ASSERT_TRUE(view.ellipse_axes_px && view.ellipse_center_px && view.center_px);
-  const double analytic_area = std::numbers::pi * view.ellipse_axes_px->x() * view.ellipse_axes_px->y();
+  const double analytic_area =
+      std::numbers::pi * view.ellipse_axes_px->x() * view.ellipse_axes_px->y();
   double area = 0, su = 0, sv = 0;
   for (int v = 0; v < image.rows; ++v)
     for (int u = 0; u < image.cols; ++u) {
@@ -110,8 +112,10 @@ TEST(Renderer, RoundedPlateAreaMatchesAnalytic) {
   plate.height_m = 0.094;
   plate.corner_radius_m = 0.012;
   plate.material.albedo_rgb = Eigen::Vector3d(0.8, 0.8, 0.8);
-  // Plate frame: front face z = 0 with normal +z toward the camera at the origin → plate z = −camera z.
-  plate.T_world_plate.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // Plate frame: front face z = 0 with normal +z toward the camera at the origin → plate z =
+  // −camera z.
+  plate.T_world_plate.linear() =
+      Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const double Z = 0.25;
   plate.T_world_plate.translation() = Eigen::Vector3d(-0.04, 0.05, Z);
   scene.plates.push_back(plate);
@@ -119,10 +123,12 @@ TEST(Renderer, RoundedPlateAreaMatchesAnalytic) {
   o.supersample = 4;
   const cv::Mat image = render_view(scene, cam, Eigen::Isometry3d::Identity(), o);
   const double r = plate.corner_radius_m;
-  const double analytic = std::pow(cam.fx / Z, 2) * (plate.width_m * plate.height_m - (4 - std::numbers::pi) * r * r);
+  const double analytic =
+      std::pow(cam.fx / Z, 2) * (plate.width_m * plate.height_m - (4 - std::numbers::pi) * r * r);
   const double sharp = std::pow(cam.fx / Z, 2) * plate.width_m * plate.height_m;
   const double area = coverage_sum(image, 51.0, 204.0);
-  EXPECT_NEAR(area / analytic, 1.0, 0.003) << area << " vs " << analytic << " (sharp corners: " << sharp << ")";
+  EXPECT_NEAR(area / analytic, 1.0, 0.003)
+      << area << " vs " << analytic << " (sharp corners: " << sharp << ")";
 }
 
 TEST(Renderer, StairRisersAndTreadsFollowLambert) {
@@ -136,7 +142,8 @@ TEST(Renderer, StairRisersAndTreadsFollowLambert) {
   const Eigen::Vector3d l = scene.lighting.direction_to_light_world.normalized();
   auto expected = [&](const Eigen::Vector3d& n_stair) {
     const Eigen::Vector3d n = s.T_world_stair.linear() * n_stair;
-    return 255.0 * s.material.albedo_rgb.y() * (scene.lighting.ambient + scene.lighting.diffuse * std::max(0.0, n.dot(l)));
+    return 255.0 * s.material.albedo_rgb.y() *
+           (scene.lighting.ambient + scene.lighting.diffuse * std::max(0.0, n.dot(l)));
   };
   auto green_at = [&](const Eigen::Vector3d& p_stair) {
     const auto q = project_point(scene, rig.left, T_world_left, s.T_world_stair * p_stair);
@@ -166,7 +173,8 @@ TEST(Renderer, DeterministicForASeed) {
   const StereoImages c = render_stereo(scene, rig, humanoid_head_pose(), o);
   EXPECT_GT(cv::norm(a.left, c.left, cv::NORM_L1), 0.0);
   // The right image of seed 7 uses seed 8: same noise field as the left image of seed 8 (only
-  // meaningful as a check of the documented seeding: both are noisy, they differ from seed 7's left).
+  // meaningful as a check of the documented seeding: both are noisy, they differ from seed 7's
+  // left).
   EXPECT_GT(cv::norm(a.left, a.right, cv::NORM_L1), 0.0);
 }
 
@@ -190,14 +198,16 @@ TEST(Renderer, RoiRenderEqualsFullRenderInsideTheRoi) {
   RenderOptions o = default_render_options(11);
   o.blur_sigma_px = 1.2;
   const cv::Mat full = render_view(scene, rig.left, humanoid_head_pose(), o);
-  for (const cv::Rect roi : {cv::Rect(230, 190, 150, 120), cv::Rect(0, 0, 64, 48), cv::Rect(600, 430, 40, 50)}) {
+  for (const cv::Rect roi :
+       {cv::Rect(230, 190, 150, 120), cv::Rect(0, 0, 64, 48), cv::Rect(600, 430, 40, 50)}) {
     o.roi = roi;
     const cv::Mat part = render_view(scene, rig.left, humanoid_head_pose(), o);
     EXPECT_EQ(cv::norm(part(roi), full(roi), cv::NORM_INF), 0.0) << roi;
     // outside: the background colour
     cv::Mat mask(full.size(), CV_8U, cv::Scalar(255));
     mask(roi).setTo(0);
-    cv::Scalar bg(std::lround(255 * scene.background_rgb.z()), std::lround(255 * scene.background_rgb.y()),
+    cv::Scalar bg(std::lround(255 * scene.background_rgb.z()),
+                  std::lround(255 * scene.background_rgb.y()),
                   std::lround(255 * scene.background_rgb.x()));
     cv::Mat expected(full.size(), CV_8UC3, bg);
     EXPECT_EQ(cv::norm(part, expected, cv::NORM_INF, mask), 0.0);

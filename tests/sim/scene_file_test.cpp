@@ -1,10 +1,10 @@
 // Scene files: round trip, the example files in scenes/, and malformed files naming file and key.
 #include "stereoguide/sim/scene_file.hpp"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
@@ -26,7 +26,8 @@ SceneFile rich_scene() {
   SceneFile sf = default_scene_file(5);
   Box box;
   box.T_world_box.translation() = Eigen::Vector3d(3, 1, 0.2);
-  box.T_world_box.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
+  box.T_world_box.linear() =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
   box.material.texture = Texture::checker;
   sf.scene.boxes.push_back(box);
   Plate plate;
@@ -83,7 +84,9 @@ TEST(SceneFile, ExampleScenesLoadAndRender) {
   const fs::path scenes = fs::path(SG_SOURCE_DIR) / "scenes";
   int count = 0;
   for (const auto& entry : fs::directory_iterator(scenes)) {
-    if (entry.path().extension() != ".yaml" || entry.path().stem().string().find("rig") != std::string::npos) continue;
+    if (entry.path().extension() != ".yaml" ||
+        entry.path().stem().string().find("rig") != std::string::npos)
+      continue;
     SCOPED_TRACE(entry.path().string());
     SceneFile sf = read_scene_file(entry.path());
     sf.render.supersample = 1;
@@ -97,7 +100,8 @@ TEST(SceneFile, ExampleScenesLoadAndRender) {
 
 // Writes `text` as a scene file and expects read_scene_file to throw an Error whose location
 // names the file and `key`.
-void expect_error(const std::string& text, const std::string& key, const std::string& ext = ".yaml") {
+void expect_error(const std::string& text, const std::string& key,
+                  const std::string& ext = ".yaml") {
   ScratchDir dir;
   const fs::path path = dir / ("bad" + ext);
   std::ofstream(path) << text;
@@ -120,7 +124,8 @@ const std::string kCamera = "camera:\n  position_m: [0, 0, 1.6]\n  pitch_down_de
 
 TEST(SceneFile, MinimalSceneWithFlatListsIsAccepted) {
   ScratchDir dir;
-  std::ofstream(dir / "s.yaml") << "%YAML:1.0\n---\n" << kRig << kCamera
+  std::ofstream(dir / "s.yaml") << "%YAML:1.0\n---\n"
+                                << kRig << kCamera
                                 << "stairs:\n  - { position_m: [2, 0, 0], steps: 2 }\n";
   const SceneFile sf = read_scene_file(dir / "s.yaml");
   EXPECT_EQ(sf.scene.stairs.size(), 1u);
@@ -130,25 +135,33 @@ TEST(SceneFile, MinimalSceneWithFlatListsIsAccepted) {
 
 TEST(SceneFile, MalformedScenesNameFileAndKey) {
   const std::string head = "%YAML:1.0\n---\n";
-  expect_error(head + kRig, "camera");                                                   // missing camera
-  expect_error(head + kCamera, "rig");                                                   // missing rig
-  expect_error(head + kRig + kCamera + "stairs:\n  - { position_m: [2, 0, 0], rise_m: -0.1 }\n", "stairs[0].rise_m");
-  expect_error(head + kRig + kCamera + "stairs:\n  - { position_m: [2, 0], steps: 2 }\n", "stairs[0].position_m");
-  expect_error(head + kRig + kCamera + "spheres:\n  - { center_m: [2, 0, 0.1], radius_m: 0.1, material: { texture: marble } }\n",
-               "spheres[0].material.texture");
-  expect_error(head + kRig + kCamera + "boxes:\n  - { position_m: [2, 0, 0], size: [1, 1, 1] }\n", "boxes[0].size");
+  expect_error(head + kRig, "camera");  // missing camera
+  expect_error(head + kCamera, "rig");  // missing rig
+  expect_error(head + kRig + kCamera + "stairs:\n  - { position_m: [2, 0, 0], rise_m: -0.1 }\n",
+               "stairs[0].rise_m");
+  expect_error(head + kRig + kCamera + "stairs:\n  - { position_m: [2, 0], steps: 2 }\n",
+               "stairs[0].position_m");
+  expect_error(
+      head + kRig + kCamera +
+          "spheres:\n  - { center_m: [2, 0, 0.1], radius_m: 0.1, material: { texture: marble } }\n",
+      "spheres[0].material.texture");
+  expect_error(head + kRig + kCamera + "boxes:\n  - { position_m: [2, 0, 0], size: [1, 1, 1] }\n",
+               "boxes[0].size");
   expect_error(head + kRig + kCamera + "render: { supersample: 0 }\n", "render.supersample");
-  expect_error(head + kRig + kCamera + "floor: { enabled: 1, material: { albedo_rgb: [2, 0, 0] } }\n",
-               "floor.material.albedo_rgb");
-  expect_error(head + kRig + kCamera + "wal: { offset_m: 3 }\n", "wal");                // typo: unknown key
-  expect_error(head + kRig + kCamera + "plates:\n  - { position_m: [1, 0, 1], width_m: 0.01, corner_radius_m: 0.02 }\n",
+  expect_error(
+      head + kRig + kCamera + "floor: { enabled: 1, material: { albedo_rgb: [2, 0, 0] } }\n",
+      "floor.material.albedo_rgb");
+  expect_error(head + kRig + kCamera + "wal: { offset_m: 3 }\n", "wal");  // typo: unknown key
+  expect_error(head + kRig + kCamera +
+                   "plates:\n  - { position_m: [1, 0, 1], width_m: 0.01, corner_radius_m: 0.02 }\n",
                "plates[0].corner_radius_m");
   std::string bad_rig = kRig;
   bad_rig.replace(bad_rig.find("R: [1, 0, 0"), 11, "R: [2, 0, 0");
-  expect_error(head + bad_rig + kCamera, "rig");                                        // R not a rotation
-  expect_error(head + kRig + "camera:\n  position_m: [0, 0, 1.6]\n  look_at_m: [0, 0, 1.6]\n", "camera.look_at_m");
-  expect_error(head + kRig + kCamera + "rig_file: other.yaml\n", "rig");                // both rig forms
-  expect_error("{ \"camera\": 3 ", "bad.json", ".json");                                // unparsable JSON
+  expect_error(head + bad_rig + kCamera, "rig");  // R not a rotation
+  expect_error(head + kRig + "camera:\n  position_m: [0, 0, 1.6]\n  look_at_m: [0, 0, 1.6]\n",
+               "camera.look_at_m");
+  expect_error(head + kRig + kCamera + "rig_file: other.yaml\n", "rig");  // both rig forms
+  expect_error("{ \"camera\": 3 ", "bad.json", ".json");                  // unparsable JSON
 }
 
 // Inputs the reader once let through: a repeated key (FileStorage reads the first, the second was
@@ -159,20 +172,25 @@ TEST(SceneFile, MalformedScenesNameFileAndKey) {
 TEST(SceneFile, RefusesInputsThatWereSilentlyMisreadOrFailedLate) {
   const std::string head = "%YAML:1.0\n---\n";
   expect_error(head + kRig + kCamera + "camera:\n  position_m: [0, 0, 5]\n", "camera");
-  expect_error(head + kRig + kCamera + "stairs:\n  - { position_m: [2, 0, 0], steps: 2, steps: 3 }\n",
-               "stairs[0].steps");
+  expect_error(
+      head + kRig + kCamera + "stairs:\n  - { position_m: [2, 0, 0], steps: 2, steps: 3 }\n",
+      "stairs[0].steps");
   expect_error(head + kRig + kCamera + "background_rgb: [2, -1, 0.5]\n", "background_rgb");
   expect_error(head + kRig + kCamera + "render: { blur_sigma_px: 1e9 }\n", "render.blur_sigma_px");
-  expect_error(head + kRig + kCamera + "wall: { normal: [1e308, 1e308, 0], offset_m: -5 }\n", "wall.normal");
+  expect_error(head + kRig + kCamera + "wall: { normal: [1e308, 1e308, 0], offset_m: -5 }\n",
+               "wall.normal");
   expect_error(head + kRig + kCamera + "render: { roi: [1000, 1000, 10, 10] }\n", "render.roi");
   expect_error(head + kRig + kCamera + "render: { roi: [10, 10, 0, 10] }\n", "render.roi");
-  expect_error(head + kRig + kCamera + "render: { roi: [600, 10, 100, 10] }\n", "render.roi");  // past the edge
-  expect_error(head + kRig + "camera:\n  position_m: [0, 0, -1]\n  pitch_down_deg: 28\n", "camera.position_m");
+  expect_error(head + kRig + kCamera + "render: { roi: [600, 10, 100, 10] }\n",
+               "render.roi");  // past the edge
+  expect_error(head + kRig + "camera:\n  position_m: [0, 0, -1]\n  pitch_down_deg: 28\n",
+               "camera.position_m");
   std::string huge = kRig;
   huge.replace(huge.find("image_width: 640"), 16, "image_width: 20000");
   huge.replace(huge.find("image_height: 480"), 17, "image_height: 20000");
   expect_error(head + huge + kCamera + "render: { supersample: 1 }\n", "rig.image_width");
-  expect_error(head + kRig + kCamera + "render: { supersample: 16 }\n", "render.supersample");  // 640x480x256
+  expect_error(head + kRig + kCamera + "render: { supersample: 16 }\n",
+               "render.supersample");  // 640x480x256
   ScratchDir empty_dir;
   std::ofstream(empty_dir / "empty.yaml").flush();
   try {
@@ -184,9 +202,11 @@ TEST(SceneFile, RefusesInputsThatWereSilentlyMisreadOrFailedLate) {
   expect_error(head + "rig_file: no_such_rig.yaml\n" + kCamera, "rig_file");
   // Still accepted: an ROI on the image edge, a camera under the floor when the floor is off.
   ScratchDir dir;
-  std::ofstream(dir / "ok.yaml") << head << kRig << kCamera << "render: { roi: [540, 380, 100, 100] }\n";
+  std::ofstream(dir / "ok.yaml") << head << kRig << kCamera
+                                 << "render: { roi: [540, 380, 100, 100] }\n";
   EXPECT_EQ(read_scene_file(dir / "ok.yaml").render.roi->width, 100);
-  std::ofstream(dir / "under.yaml") << head << kRig << "camera:\n  position_m: [0, 0, -1]\nfloor: { enabled: 0 }\n";
+  std::ofstream(dir / "under.yaml")
+      << head << kRig << "camera:\n  position_m: [0, 0, -1]\nfloor: { enabled: 0 }\n";
   EXPECT_NO_THROW(read_scene_file(dir / "under.yaml"));
 }
 
@@ -202,7 +222,8 @@ TEST(SceneFile, WriteFailureNamesTheTargetAndLeavesNothing) {
     write_rendered_scene(dir / "new" / "out", rendered);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(e.where().find((dir / "new" / "out" / "rig.yaml").string()), std::string::npos) << e.what();
+    EXPECT_NE(e.where().find((dir / "new" / "out" / "rig.yaml").string()), std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(fs::exists(dir / "new"));
   EXPECT_THROW(write_rendered_scene("", rendered), Error);
@@ -214,7 +235,8 @@ TEST(SceneFile, StairYawIsNullForACameraLookingStraightDown) {
   SceneFile sf = default_scene_file();
   sf.render.supersample = 1;
   sf.render.roi = cv::Rect(0, 0, 1, 1);
-  sf.T_world_left = T_world_camera_from_angles(Eigen::Vector3d(2, 0, 2), 0.0, std::numbers::pi / 2, 0.0);
+  sf.T_world_left =
+      T_world_camera_from_angles(Eigen::Vector3d(2, 0, 2), 0.0, std::numbers::pi / 2, 0.0);
   const auto down = render_scene_file(sf).truth["stairs"][0]["measurement"];
   EXPECT_TRUE(down["yaw_deg"].is_null()) << down.dump();
   EXPECT_TRUE(down["distance_m"].is_number());

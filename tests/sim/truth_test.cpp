@@ -1,9 +1,9 @@
 // Ground-truth helpers: stair measurements, occlusion, chessboard corner order, sphere ellipse.
 #include "stereoguide/sim/truth.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "stereoguide/geometry/poses.hpp"
@@ -22,7 +22,8 @@ TEST(Truth, StairMeasurementOfTheDefaultScene) {
     // The stair origin is 2 m ahead of the world origin, the camera is at y = 0.045: the
     // perpendicular floor distance to the (yawed) baseline line.
     const double yaw = yaw_deg * M_PI / 180;
-    const double expected = (Eigen::Vector2d(2.0, -0.045)).dot(Eigen::Vector2d(std::cos(yaw), std::sin(yaw)));
+    const double expected =
+        (Eigen::Vector2d(2.0, -0.045)).dot(Eigen::Vector2d(std::cos(yaw), std::sin(yaw)));
     EXPECT_NEAR(m.distance_m, expected, 1e-12);
     EXPECT_DOUBLE_EQ(m.step_height_m, 0.10);
     // Endpoints: on the floor (ground plane), 0.8 m apart, ordered by image u.
@@ -41,7 +42,9 @@ TEST(Truth, StairKeyPointsFollowTheStairFrame) {
   const auto k = stair_key_points(s);
   EXPECT_NEAR((k.baseline_left_world - Eigen::Vector3d(2, 0.1 + 0.4, 0)).norm(), 0, 1e-15);
   ASSERT_EQ(k.riser_top_edges_world.size(), 3u);
-  EXPECT_NEAR((k.riser_top_edges_world[2].second - Eigen::Vector3d(2 + 2 * 0.25, 0.1 - 0.4, 0.3)).norm(), 0, 1e-15);
+  EXPECT_NEAR(
+      (k.riser_top_edges_world[2].second - Eigen::Vector3d(2 + 2 * 0.25, 0.1 - 0.4, 0.3)).norm(), 0,
+      1e-15);
 }
 
 TEST(Truth, OcclusionAndImageBounds) {
@@ -81,7 +84,8 @@ TEST(Truth, SphereEllipseMatchesAFitToItsSilhouette) {
   const SphereView v = sphere_view(s, cam, Eigen::Isometry3d::Identity());
   ASSERT_TRUE(v.ellipse_center_px && v.ellipse_axes_px);
   std::vector<cv::Point2f> pts;
-  for (const auto& q : v.silhouette_px) pts.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+  for (const auto& q : v.silhouette_px)
+    pts.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
   const cv::RotatedRect fit = cv::fitEllipse(pts);
   EXPECT_NEAR(fit.center.x, v.ellipse_center_px->x(), 0.01);
   EXPECT_NEAR(fit.center.y, v.ellipse_center_px->y(), 0.01);

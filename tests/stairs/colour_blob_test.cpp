@@ -2,10 +2,10 @@
 // the largest-area choice gave (stairs/colour_blob.hpp): random and tie-constructed masks.
 #include "stereoguide/stairs/colour_blob.hpp"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 namespace sg = stereoguide;
 
@@ -15,10 +15,12 @@ namespace {
 // on ties (label 0 is the background).
 int opencv_choice(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats) {
   cv::Mat centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
+  const int n =
+      cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
   int best = -1;
   for (int l = 1; l < n; ++l)
-    if (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = l;
+    if (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA))
+      best = l;
   return best;
 }
 
@@ -29,8 +31,10 @@ void expect_same_choice(const cv::Mat& mask, const std::string& what) {
   ASSERT_EQ(best < 0, !blob.has_value()) << what;
   if (!blob) return;
   EXPECT_EQ(blob->area_px, stats.at<int>(best, cv::CC_STAT_AREA)) << what;
-  EXPECT_EQ(blob->bbox, cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
-                                 stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT)))
+  EXPECT_EQ(
+      blob->bbox,
+      cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+               stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT)))
       << what;
   cv::Mat painted = cv::Mat::zeros(mask.size(), CV_8U);
   sg::stairs::paint_blob(*blob, painted, {0, 0});

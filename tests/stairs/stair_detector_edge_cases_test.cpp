@@ -1,22 +1,20 @@
 // Stair scenes outside the accuracy test's envelope that once gave a wrong number, a misleading
 // reason or no detection (black-box testing through the CLI, session 4): a stair turned beyond 45°,
 // a red stair (hue range through 0), a stair wider than the view, a level camera.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 
-#include <gtest/gtest.h>
-
 #include "stairs/stair_scene_support.hpp"
-#include "support/test_support.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/sim/scene_file.hpp"
 #include "stereoguide/stairs/stair_detector.hpp"
+#include "support/test_support.hpp"
 
 namespace sg = stereoguide;
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 // Beyond ~45° of yaw the stair's side face is seen more squarely than its front: its bottom edge
 // is longer in the image and also has the colour above and the floor below, and the edge above it
@@ -31,7 +29,8 @@ TEST(StairDetectorEdgeCases, StairTurnedBeyond45DegreesIsMeasuredOnItsFront) {
     const auto img = sg::testing::render(scene, head, 3);
     const auto obs = sg::stairs::detect_stairs(head.rig, img.left, img.right);
     ASSERT_TRUE(obs.found) << yaw << ": " << obs.reason;
-    const auto truth = sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
+    const auto truth =
+        sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
     EXPECT_NEAR(obs.combined.yaw_deg, truth.yaw_deg, 0.5) << yaw;
     EXPECT_NEAR(obs.combined.distance_m, truth.distance_m, 0.005 * truth.distance_m) << yaw;
     ASSERT_TRUE(obs.combined.step_height_m);
@@ -52,7 +51,8 @@ TEST(StairDetectorEdgeCases, RedStairWithAHueRangeThroughZero) {
   o.hsv_high = {10, 255, 255};
   const auto obs = sg::stairs::detect_stairs(head.rig, img.left, img.right, o);
   ASSERT_TRUE(obs.found) << obs.reason;
-  const auto truth = sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
+  const auto truth =
+      sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
   EXPECT_NEAR(obs.combined.distance_m, truth.distance_m, 0.005 * truth.distance_m);
   EXPECT_NEAR(obs.combined.yaw_deg, truth.yaw_deg, 0.5);
 }
@@ -76,7 +76,8 @@ TEST(StairDetectorEdgeCases, StairWiderThanTheViewSaysWhyItIsNotConfirmed) {
   const auto unchecked = sg::stairs::detect_stairs(head.rig, img.left, img.right, o);
   ASSERT_TRUE(unchecked.found) << unchecked.reason;
   EXPECT_TRUE(unchecked.partial);
-  const auto truth = sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
+  const auto truth =
+      sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
   EXPECT_NEAR(unchecked.combined.distance_m, truth.distance_m, 0.005 * truth.distance_m);
   EXPECT_NEAR(unchecked.combined.yaw_deg, truth.yaw_deg, 0.5);
 }
@@ -90,7 +91,8 @@ TEST(StairDetectorEdgeCases, LevelCamera) {
   const auto img = sg::testing::render(scene, head, 6);
   const auto obs = sg::stairs::detect_stairs(head.rig, img.left, img.right);
   ASSERT_TRUE(obs.found) << obs.reason;
-  const auto truth = sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
+  const auto truth =
+      sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
   EXPECT_NEAR(obs.combined.distance_m, truth.distance_m, 0.005 * truth.distance_m);
   EXPECT_NEAR(obs.combined.yaw_deg, truth.yaw_deg, 0.5);
 }
@@ -102,15 +104,18 @@ TEST(StairDetectorEdgeCases, LevelCamera) {
 TEST(StairDetectorEdgeCases, NearStairInStrongPerspective) {
   const sg::testing::ScratchDir dir;  // not a fixed /tmp name: parallel test runs would collide
   const std::filesystem::path file = dir / "near_perspective_stair.json";
-  std::ofstream(file) << R"json({"rig": {"image_width": 1280, "image_height": 720, "M1": [1079.0, 0, 638.5, 0, 1079.0, 357.1, 0, 0, 1], "D1": [-0.21, 0.01184, 0.0003624, 0.002442, 0], "M2": [1079.0, 0, 638.5, 0, 1079.0, 357.1, 0, 0, 1], "D2": [-0.21, 0.01184, 0.0003624, 0.002442, 0], "R": [1, 0, 0, 0, 1, 0, 0, 0, 1], "T": [-0.1868, 0, 0]}, "camera": {"position_m": [0.0, 0.0, 0.7853], "yaw_deg": 0.0, "pitch_down_deg": 29.09, "roll_deg": 0.0}, "render": {"supersample": 2, "noise_sigma": 1.0, "blur_sigma_px": 0.5, "seed": 0}, "floor": {"enabled": 1, "material": {"albedo_rgb": [0.55, 0.5, 0.45], "texture": "noise", "texture_scale_m": 0.03, "texture_contrast": 0.5}}, "wall": {"normal": [-1.0, 0.0, 0.0], "offset_m": -8.0, "material": {"albedo_rgb": [0.7, 0.7, 0.72], "texture": "noise", "texture_scale_m": 0.08, "texture_contrast": 0.4}}, "stairs": [{"position_m": [0.9996, 0.0, 0.0], "rpy_deg": [0, 0, -51.41], "steps": 5, "rise_m": 0.1503, "tread_m": 0.25, "width_m": 0.8, "top_depth_m": 0.4, "material": {"albedo_rgb": [0.1, 0.2, 0.7], "texture": "solid"}}]})json";
+  std::ofstream(file)
+      << R"json({"rig": {"image_width": 1280, "image_height": 720, "M1": [1079.0, 0, 638.5, 0, 1079.0, 357.1, 0, 0, 1], "D1": [-0.21, 0.01184, 0.0003624, 0.002442, 0], "M2": [1079.0, 0, 638.5, 0, 1079.0, 357.1, 0, 0, 1], "D2": [-0.21, 0.01184, 0.0003624, 0.002442, 0], "R": [1, 0, 0, 0, 1, 0, 0, 0, 1], "T": [-0.1868, 0, 0]}, "camera": {"position_m": [0.0, 0.0, 0.7853], "yaw_deg": 0.0, "pitch_down_deg": 29.09, "roll_deg": 0.0}, "render": {"supersample": 2, "noise_sigma": 1.0, "blur_sigma_px": 0.5, "seed": 0}, "floor": {"enabled": 1, "material": {"albedo_rgb": [0.55, 0.5, 0.45], "texture": "noise", "texture_scale_m": 0.03, "texture_contrast": 0.5}}, "wall": {"normal": [-1.0, 0.0, 0.0], "offset_m": -8.0, "material": {"albedo_rgb": [0.7, 0.7, 0.72], "texture": "noise", "texture_scale_m": 0.08, "texture_contrast": 0.4}}, "stairs": [{"position_m": [0.9996, 0.0, 0.0], "rpy_deg": [0, 0, -51.41], "steps": 5, "rise_m": 0.1503, "tread_m": 0.25, "width_m": 0.8, "top_depth_m": 0.4, "material": {"albedo_rgb": [0.1, 0.2, 0.7], "texture": "solid"}}]})json";
   const auto rendered = sg::sim::render_scene_file(sg::sim::read_scene_file(file));
   sg::stairs::StairOptions o;
   o.hsv_low = {100, 70, 30};
   o.hsv_high = {130, 255, 255};
-  const auto obs = sg::stairs::detect_stairs(rendered.rig, rendered.images.left, rendered.images.right, o);
+  const auto obs =
+      sg::stairs::detect_stairs(rendered.rig, rendered.images.left, rendered.images.right, o);
   ASSERT_TRUE(obs.found) << obs.reason;
   const auto& t = rendered.truth["stairs"][0]["measurement"];
-  EXPECT_NEAR(obs.combined.distance_m, t["distance_m"].get<double>(), 0.005 * t["distance_m"].get<double>());
+  EXPECT_NEAR(obs.combined.distance_m, t["distance_m"].get<double>(),
+              0.005 * t["distance_m"].get<double>());
   EXPECT_NEAR(obs.combined.yaw_deg, t["yaw_deg"].get<double>(), 0.5);
   ASSERT_TRUE(obs.combined.step_height_m);
   EXPECT_NEAR(*obs.combined.step_height_m, t["step_height_m"].get<double>(), 0.005);

@@ -2,14 +2,14 @@
 // random humanoid heads, stair at 1–3.6 m and ±30°, distortion on, 1.5 grey-level noise.
 #include "stereoguide/stairs/stair_detector.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <future>
 #include <random>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "stairs/stair_scene_support.hpp"
 #include "stereoguide/core/error.hpp"
@@ -32,9 +32,11 @@ struct PositiveCase {
 
 // Distorted left-image segments of the stair's straight edges (baseline, then riser tops) with
 // both ends in view and unoccluded.
-std::vector<sg::stairs::LineSegmentPx> true_stair_edges_px(const sg::sim::Scene& scene, const HeadSample& h) {
+std::vector<sg::stairs::LineSegmentPx> true_stair_edges_px(const sg::sim::Scene& scene,
+                                                           const HeadSample& h) {
   const auto kp = sg::sim::stair_key_points(scene.stairs[0]);
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> edges{{kp.baseline_left_world, kp.baseline_right_world}};
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> edges{
+      {kp.baseline_left_world, kp.baseline_right_world}};
   for (const auto& e : kp.riser_top_edges_world) edges.push_back(e);
   std::vector<sg::stairs::LineSegmentPx> out;
   for (const auto& [a, b] : edges) {
@@ -53,10 +55,12 @@ bool on_edge(const sg::stairs::LineSegmentPx& det, const sg::stairs::LineSegment
   if (std::abs(d.x() * t.y() - d.y() * t.x()) > std::sin(2.0 * M_PI / 180)) return false;
   const Eigen::Vector2d m = 0.5 * (truth.a + truth.b) - det.a;
   const double along = m.dot(d);
-  return std::abs(m.x() * d.y() - m.y() * d.x()) < 1.5 && along > 0 && along < (det.b - det.a).norm();
+  return std::abs(m.x() * d.y() - m.y() * d.x()) < 1.5 && along > 0 &&
+         along < (det.b - det.a).norm();
 }
 
-std::vector<int> count_matches(const sg::stairs::StairObservation& o, const std::vector<sg::stairs::LineSegmentPx>& truth) {
+std::vector<int> count_matches(const sg::stairs::StairObservation& o,
+                               const std::vector<sg::stairs::LineSegmentPx>& truth) {
   std::vector<sg::stairs::LineSegmentPx> det = o.family_lines_px;
   if (o.baseline_px) det.push_back(*o.baseline_px);
   std::vector<int> n(truth.size(), 0);
@@ -79,11 +83,13 @@ PositiveCase make_positive(std::uint64_t i) {
     const auto kp = sg::sim::stair_key_points(c.scene.stairs[0]);
     bool visible = true;
     for (const auto& p : {kp.baseline_left_world, kp.baseline_right_world}) {
-      const auto pp = sg::sim::project_point(c.scene, c.head.rig.left, c.head.T_world_left, p, 1e-3);
+      const auto pp =
+          sg::sim::project_point(c.scene, c.head.rig.left, c.head.T_world_left, p, 1e-3);
       visible = visible && pp.q_px && c.head.rig.left.contains(*pp.q_px, 10);
     }
     if (!visible && attempt < 20) continue;
-    c.truth = sg::sim::stair_measurement_truth(c.scene.stairs[0], c.head.rig.left, c.head.T_world_left);
+    c.truth =
+        sg::sim::stair_measurement_truth(c.scene.stairs[0], c.head.rig.left, c.head.T_world_left);
     const auto img = sg::testing::render(c.scene, c.head, 100 + i);
     c.obs = sg::stairs::detect_stairs(c.head.rig, img.left, img.right);
     sg::stairs::StairOptions nms;
@@ -117,10 +123,12 @@ auto parallel_map(int n, F f) {
 // often a stair edge is missed or doubled by each detector.
 TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
   const int n = 24;
-  const auto cases = parallel_map(n, [](int i) { return make_positive(static_cast<std::uint64_t>(i)); });
+  const auto cases =
+      parallel_map(n, [](int i) { return make_positive(static_cast<std::uint64_t>(i)); });
   int found = 0;
   double z2[3] = {0, 0, 0};  // Σ (error / 1σ)² for distance, yaw, step height
-  double max_dist_rel = 0, max_yaw = 0, max_h = 0, max_ep_rel = 0, min_d = 1e9, max_d = 0, min_yaw = 1e9, max_yaw_t = -1e9;
+  double max_dist_rel = 0, max_yaw = 0, max_h = 0, max_ep_rel = 0, min_d = 1e9, max_d = 0,
+         min_yaw = 1e9, max_yaw_t = -1e9;
   for (int i = 0; i < n; ++i) {
     const auto& c = cases[i];
     const auto& o = c.obs;
@@ -128,10 +136,12 @@ TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
     max_d = std::max(max_d, c.truth.distance_m);
     min_yaw = std::min(min_yaw, c.truth.yaw_deg);
     max_yaw_t = std::max(max_yaw_t, c.truth.yaw_deg);
-    std::printf("scene %2d: f %.0f truth d %.3f yaw %6.2f | found %d %s | d %.4f yaw %7.3f h %.4f | tri %s | %.1f ms\n",
-                i, c.head.rig.left.fx, c.truth.distance_m, c.truth.yaw_deg, o.found, o.reason.c_str(),
-                o.combined.distance_m, o.combined.yaw_deg, o.combined.step_height_m.value_or(-1),
-                o.triangulation ? "yes" : "no", o.timing.total_ms);
+    std::printf(
+        "scene %2d: f %.0f truth d %.3f yaw %6.2f | found %d %s | d %.4f yaw %7.3f h %.4f | tri %s "
+        "| %.1f ms\n",
+        i, c.head.rig.left.fx, c.truth.distance_m, c.truth.yaw_deg, o.found, o.reason.c_str(),
+        o.combined.distance_m, o.combined.yaw_deg, o.combined.step_height_m.value_or(-1),
+        o.triangulation ? "yes" : "no", o.timing.total_ms);
     if (!o.found) continue;
     ++found;
     const double dr = std::abs(o.combined.distance_m - c.truth.distance_m) / c.truth.distance_m;
@@ -157,7 +167,8 @@ TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
     ASSERT_TRUE(o.uncertainty.step_height_m) << "scene " << i;
     z2[0] += std::pow((o.combined.distance_m - c.truth.distance_m) / o.uncertainty.distance_m, 2);
     z2[1] += std::pow((o.combined.yaw_deg - c.truth.yaw_deg) / o.uncertainty.yaw_deg, 2);
-    z2[2] += std::pow((*o.combined.step_height_m - c.truth.step_height_m) / *o.uncertainty.step_height_m, 2);
+    z2[2] += std::pow(
+        (*o.combined.step_height_m - c.truth.step_height_m) / *o.uncertainty.step_height_m, 2);
   }
   // The 1σ means what it says: errors divided by it have an RMS near 1 (0.25–2 allows for 23
   // samples and for the model's approximations; the height's was 5.5 while it ignored the
@@ -183,17 +194,23 @@ TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
     }
     if (!c.obs_nms.found) continue;
     ++found_nms;
-    max_d_nms = std::max(max_d_nms, std::abs(c.obs_nms.combined.distance_m - c.truth.distance_m) / c.truth.distance_m);
+    max_d_nms = std::max(max_d_nms, std::abs(c.obs_nms.combined.distance_m - c.truth.distance_m) /
+                                        c.truth.distance_m);
     if (c.obs_nms.combined.step_height_m)
-      max_h_nms = std::max(max_h_nms, std::abs(*c.obs_nms.combined.step_height_m - c.truth.step_height_m));
+      max_h_nms =
+          std::max(max_h_nms, std::abs(*c.obs_nms.combined.step_height_m - c.truth.step_height_m));
   }
-  std::printf("ranges covered: distance %.2f–%.2f m, yaw %.1f–%.1f deg\n", min_d, max_d, min_yaw, max_yaw_t);
-  std::printf("stair edges in view: %d | enhanced: missed %d, doubled %d | NMS: missed %d, doubled %d\n", edges,
-              missed_enh, doubled_enh, missed_nms, doubled_nms);
-  std::printf("NMS peaks: found %d/%d; max |distance err| %.3f %%, max |step err| %.1f mm\n", found_nms, n,
-              100 * max_d_nms, 1000 * max_h_nms);
-  std::printf("found %d/%d; max |distance err| %.3f %%, max |yaw err| %.3f deg, max |step err| %.1f mm, max endpoint %.2f %%\n",
-              found, n, 100 * max_dist_rel, max_yaw, 1000 * max_h, 100 * max_ep_rel);
+  std::printf("ranges covered: distance %.2f–%.2f m, yaw %.1f–%.1f deg\n", min_d, max_d, min_yaw,
+              max_yaw_t);
+  std::printf(
+      "stair edges in view: %d | enhanced: missed %d, doubled %d | NMS: missed %d, doubled %d\n",
+      edges, missed_enh, doubled_enh, missed_nms, doubled_nms);
+  std::printf("NMS peaks: found %d/%d; max |distance err| %.3f %%, max |step err| %.1f mm\n",
+              found_nms, n, 100 * max_d_nms, 1000 * max_h_nms);
+  std::printf(
+      "found %d/%d; max |distance err| %.3f %%, max |yaw err| %.3f deg, max |step err| %.1f mm, "
+      "max endpoint %.2f %%\n",
+      found, n, 100 * max_dist_rel, max_yaw, 1000 * max_h, 100 * max_ep_rel);
   EXPECT_GE(found, n - 1);  // ≥ 95 % of positives: with 24 scenes, at most one miss
   // The scenes span the ranges (so the test cannot pass on an easy subset).
   EXPECT_LT(min_d, 1.5);
@@ -209,10 +226,11 @@ TEST(StairDetector, AccuracyOnRandomHumanoidHeads) {
 // empty floors, a green mat lying on the floor, random non-green boxes — and two harder ones of
 // the stair's own colour: a green ball and a green pillar.
 TEST(StairDetector, NegativeScenesGiveNoStair) {
-  auto box = [](double x, double y, double sx, double sy, double sz, Eigen::Vector3d rgb, sg::sim::Texture tex,
-                double yaw_rad) {
+  auto box = [](double x, double y, double sx, double sy, double sz, Eigen::Vector3d rgb,
+                sg::sim::Texture tex, double yaw_rad) {
     sg::sim::Box b;
-    b.T_world_box = Eigen::Translation3d(x, y, sz / 2) * Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
+    b.T_world_box =
+        Eigen::Translation3d(x, y, sz / 2) * Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
     b.size_m = {sx, sy, sz};
     b.material.albedo_rgb = rgb;
     b.material.texture = tex;
@@ -223,15 +241,22 @@ TEST(StairDetector, NegativeScenesGiveNoStair) {
   // A colour of hue in [200°, 400°) (blue, purple, magenta, red, orange): never the stair's green.
   auto non_green = [](std::mt19937_64& rng) {
     const double h = std::fmod(std::uniform_real_distribution<double>(200, 400)(rng), 360.0) / 60.0;
-    const double s = std::uniform_real_distribution<double>(0.5, 0.9)(rng), v = std::uniform_real_distribution<double>(0.3, 0.8)(rng);
+    const double s = std::uniform_real_distribution<double>(0.5, 0.9)(rng),
+                 v = std::uniform_real_distribution<double>(0.3, 0.8)(rng);
     const double c = v * s, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
     Eigen::Vector3d rgb;
-    if (h < 1) rgb = {c, x, 0};
-    else if (h < 2) rgb = {x, c, 0};
-    else if (h < 3) rgb = {0, c, x};
-    else if (h < 4) rgb = {0, x, c};
-    else if (h < 5) rgb = {x, 0, c};
-    else rgb = {c, 0, x};
+    if (h < 1)
+      rgb = {c, x, 0};
+    else if (h < 2)
+      rgb = {x, c, 0};
+    else if (h < 3)
+      rgb = {0, c, x};
+    else if (h < 4)
+      rgb = {0, x, c};
+    else if (h < 5)
+      rgb = {x, 0, c};
+    else
+      rgb = {c, 0, x};
     return Eigen::Vector3d(rgb + Eigen::Vector3d::Constant(m));
   };
   const int n = 22;
@@ -243,28 +268,33 @@ TEST(StairDetector, NegativeScenesGiveNoStair) {
     auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
     using sg::sim::Texture;
     if (i < 4) {  // red boxes
-      s.boxes.push_back(box(U(1.4, 3.0), U(-0.4, 0.4), U(0.3, 0.6), U(0.4, 0.9), U(0.08, 0.3), {0.75, 0.1, 0.08},
-                            Texture::solid, U(-0.5, 0.5)));
+      s.boxes.push_back(box(U(1.4, 3.0), U(-0.4, 0.4), U(0.3, 0.6), U(0.4, 0.9), U(0.08, 0.3),
+                            {0.75, 0.1, 0.08}, Texture::solid, U(-0.5, 0.5)));
     } else if (i < 8) {  // blue boxes
-      s.boxes.push_back(box(U(1.4, 3.0), U(-0.4, 0.4), U(0.3, 0.6), U(0.4, 0.9), U(0.08, 0.3), {0.1, 0.15, 0.7},
-                            Texture::solid, U(-0.5, 0.5)));
+      s.boxes.push_back(box(U(1.4, 3.0), U(-0.4, 0.4), U(0.3, 0.6), U(0.4, 0.9), U(0.08, 0.3),
+                            {0.1, 0.15, 0.7}, Texture::solid, U(-0.5, 0.5)));
     } else if (i < 11) {  // a ball (red as in paper A, then blue, then orange)
       const Eigen::Vector3d colours[3] = {{0.8, 0.08, 0.06}, {0.1, 0.2, 0.75}, {0.85, 0.4, 0.05}};
       const double r = U(0.08, 0.15);
-      s.spheres.push_back(sg::sim::Sphere{{U(1.4, 2.8), U(-0.3, 0.3), r}, r, {colours[i - 8], Texture::solid, 0.05, 0.0}});
+      s.spheres.push_back(sg::sim::Sphere{
+          {U(1.4, 2.8), U(-0.3, 0.3), r}, r, {colours[i - 8], Texture::solid, 0.05, 0.0}});
     } else if (i < 15) {  // textured clutter
       for (int k = 0; k < 5; ++k)
-        s.boxes.push_back(box(U(1.4, 3.2), U(-0.8, 0.8), U(0.15, 0.35), U(0.15, 0.35), U(0.08, 0.35), non_green(rng),
+        s.boxes.push_back(box(U(1.4, 3.2), U(-0.8, 0.8), U(0.15, 0.35), U(0.15, 0.35),
+                              U(0.08, 0.35), non_green(rng),
                               k % 2 ? Texture::checker : Texture::noise, U(0, 3)));
-    } else if (i < 17) {  // empty floor
+    } else if (i < 17) {   // empty floor
     } else if (i == 17) {  // a green mat lying on the floor (flat: the floor constraint rejects it)
       s.boxes.push_back(box(2.0, 0.0, 0.5, 0.8, 0.002, {0.15, 0.65, 0.2}, Texture::solid, 0.1));
     } else if (i < 20) {  // random non-green boxes, solid and textured
       for (int k = 0; k < 8; ++k)
-        s.boxes.push_back(box(U(1.2, 3.5), U(-1.0, 1.0), U(0.1, 0.5), U(0.1, 0.5), U(0.05, 0.4), non_green(rng),
-                              k % 3 == 0 ? Texture::solid : Texture::noise, U(0, 3)));
-    } else if (i == 20) {  // harder: a ball of the stair's own green (off the floor, no straight edges)
-      s.spheres.push_back(sg::sim::Sphere{{2.0, 0.1, 0.15}, 0.15, {{0.15, 0.65, 0.2}, Texture::solid, 0.05, 0.0}});
+        s.boxes.push_back(box(U(1.2, 3.5), U(-1.0, 1.0), U(0.1, 0.5), U(0.1, 0.5), U(0.05, 0.4),
+                              non_green(rng), k % 3 == 0 ? Texture::solid : Texture::noise,
+                              U(0, 3)));
+    } else if (i ==
+               20) {  // harder: a ball of the stair's own green (off the floor, no straight edges)
+      s.spheres.push_back(
+          sg::sim::Sphere{{2.0, 0.1, 0.15}, 0.15, {{0.15, 0.65, 0.2}, Texture::solid, 0.05, 0.0}});
     } else {  // harder: a green pillar, far taller than a step
       s.boxes.push_back(box(2.2, 0.1, 0.3, 0.4, 0.9, {0.15, 0.65, 0.2}, Texture::solid, 0.2));
     }
@@ -307,7 +337,8 @@ TEST(StairDetector, StairPartlyOutsideTheImageIsPartial) {
   const auto obs = sg::stairs::detect_stairs(head.rig, img.left, img.right);
   ASSERT_TRUE(obs.found) << obs.reason;
   EXPECT_TRUE(obs.partial);
-  const auto truth = sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
+  const auto truth =
+      sg::sim::stair_measurement_truth(scene.stairs[0], head.rig.left, head.T_world_left);
   // Distance and yaw remain measurable from the visible part of the baseline.
   EXPECT_NEAR(obs.combined.distance_m, truth.distance_m, 0.005 * truth.distance_m);
   EXPECT_NEAR(obs.combined.yaw_deg, truth.yaw_deg, 0.5);
@@ -321,8 +352,10 @@ TEST(StairDetector, FloorLineMeasureMatchesDefinition) {
   const Eigen::Isometry3d T_world_left = head.T_world_left;
   const Eigen::Isometry3d T_left_world = T_world_left.inverse();
   const double yaw = 20.0 * M_PI / 180, d = 2.0;
-  const Eigen::Vector3d foot_world(T_world_left.translation().x(), T_world_left.translation().y(), 0);
-  const Eigen::Vector3d nrm(std::cos(yaw), std::sin(yaw), 0), along(-std::sin(yaw), std::cos(yaw), 0);
+  const Eigen::Vector3d foot_world(T_world_left.translation().x(), T_world_left.translation().y(),
+                                   0);
+  const Eigen::Vector3d nrm(std::cos(yaw), std::sin(yaw), 0),
+      along(-std::sin(yaw), std::cos(yaw), 0);
   const Eigen::Vector3d a = T_left_world * (foot_world + d * nrm - 0.3 * along);
   const Eigen::Vector3d b = T_left_world * (foot_world + d * nrm + 0.4 * along);
   const auto m = sg::stairs::measure_floor_line(g, b, a);
@@ -339,10 +372,13 @@ TEST(StairDetector, FarStairsThatOnceFailed) {
   const std::filesystem::path dir = std::filesystem::path(SG_TEST_DATA_DIR) / "stairs";
   for (const char* name : {"far_steep_yaw.yaml", "far_short_baseline.yaml"}) {
     const auto rendered = sg::sim::render_scene_file(sg::sim::read_scene_file(dir / name));
-    const auto o = sg::stairs::detect_stairs(rendered.rig, rendered.images.left, rendered.images.right);
+    const auto o =
+        sg::stairs::detect_stairs(rendered.rig, rendered.images.left, rendered.images.right);
     ASSERT_TRUE(o.found) << name << ": " << o.reason;
     const auto& t = rendered.truth["stairs"][0]["measurement"];
-    EXPECT_NEAR(o.combined.distance_m, t["distance_m"].get<double>(), 0.002 * t["distance_m"].get<double>()) << name;
+    EXPECT_NEAR(o.combined.distance_m, t["distance_m"].get<double>(),
+                0.002 * t["distance_m"].get<double>())
+        << name;
     EXPECT_NEAR(o.combined.yaw_deg, t["yaw_deg"].get<double>(), 0.1) << name;
     ASSERT_TRUE(o.combined.step_height_m) << name;
     EXPECT_NEAR(*o.combined.step_height_m, t["step_height_m"].get<double>(), 0.002) << name;
@@ -356,7 +392,8 @@ TEST(StairDetector, FarStairsThatOnceFailed) {
 TEST(StairDetector, StripedMatOnTheFloorIsNoStair) {
   auto flat_box = [](double x, double size_x, double z, Eigen::Vector3d rgb) {
     sg::sim::Box b;
-    b.T_world_box = Eigen::Translation3d(x, 0.0, z / 2) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
+    b.T_world_box =
+        Eigen::Translation3d(x, 0.0, z / 2) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
     b.size_m = {size_x, 0.8, z};
     b.material.albedo_rgb = rgb;
     b.material.texture = sg::sim::Texture::solid;
@@ -370,7 +407,8 @@ TEST(StairDetector, StripedMatOnTheFloorIsNoStair) {
     s.boxes.push_back(flat_box(x, 0.6, 0.002, {0.15, 0.65, 0.2}));
     s.boxes.push_back(flat_box(x - 0.1, 0.08, 0.003, {0.08, 0.35, 0.1}));  // the stripe, 8 cm wide
     auto head = sg::testing::random_head_for_lens(600 + i, i);
-    if (i >= 4) head.rig.T_right_left.translation() *= 0.06 / head.rig.T_right_left.translation().norm();
+    if (i >= 4)
+      head.rig.T_right_left.translation() *= 0.06 / head.rig.T_right_left.translation().norm();
     const auto img = sg::testing::render(s, head, 700 + i);
     const auto o = sg::stairs::detect_stairs(head.rig, img.left, img.right);
     std::printf("striped mat %d at %.1f m: found %d (%s)\n", i, x, o.found, o.reason.c_str());

@@ -49,9 +49,11 @@ inline HeadSample random_head_for_lens(std::uint64_t seed, int lens) {
   auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   HeadSample h;
   const int k = ((lens % kLenses) + kLenses) % kLenses;
-  const double k1_scale_left[kLenses] = {0.5, 1.0, 1.5, 2.0}, k1_scale_right[kLenses] = {1.6, 0.7, 2.0, 1.1};
+  const double k1_scale_left[kLenses] = {0.5, 1.0, 1.5, 2.0},
+               k1_scale_right[kLenses] = {1.6, 0.7, 2.0, 1.1};
   const double b = U(0.06, 0.12);
-  h.rig = sim::humanoid_head_rig(500.0 + 250.0 * k / (kLenses - 1), k1_scale_left[k], k1_scale_right[k], b);
+  h.rig = sim::humanoid_head_rig(500.0 + 250.0 * k / (kLenses - 1), k1_scale_left[k],
+                                 k1_scale_right[k], b);
   h.T_world_left = sim::humanoid_head_pose(U(1.4, 1.7), U(20, 35));
   h.rig.ground = sim::ground_plane_in_camera(h.T_world_left);
   return h;

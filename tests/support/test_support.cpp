@@ -1,11 +1,11 @@
 #include "support/test_support.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <random>
 #include <sstream>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace stereoguide::testing {
 
@@ -15,7 +15,8 @@ fs::path data_path(const std::string& relative) { return fs::path(SG_TEST_DATA_D
 
 ScratchDir::ScratchDir() {
   std::random_device rd;
-  path_ = fs::temp_directory_path() / ("stereoguide-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+  path_ = fs::temp_directory_path() /
+          ("stereoguide-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
   fs::create_directories(path_);
 }
 
@@ -44,7 +45,9 @@ CliResult run_cli(const std::vector<std::string>& args, const fs::path& cwd) {
     std::vector<std::string> copy = args;
     for (auto& a : copy) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (!std::freopen(out_path.c_str(), "w", stdout) || !std::freopen(err_path.c_str(), "w", stderr)) _exit(127);
+    if (!std::freopen(out_path.c_str(), "w", stdout) ||
+        !std::freopen(err_path.c_str(), "w", stderr))
+      _exit(127);
     if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) _exit(127);
     ::execv(exe.c_str(), argv.data());
     _exit(127);

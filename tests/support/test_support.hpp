@@ -33,7 +33,8 @@ struct CliResult {
 // in directory `cwd` when given (as a user outside the repository would).
 CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
 // The same with `extra` appended to `base` (a command's fixed arguments plus one case's).
-inline CliResult run_cli_with(std::vector<std::string> base, const std::vector<std::string>& extra) {
+inline CliResult run_cli_with(std::vector<std::string> base,
+                              const std::vector<std::string>& extra) {
   base.insert(base.end(), extra.begin(), extra.end());
   return run_cli(base);
 }

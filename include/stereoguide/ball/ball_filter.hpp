@@ -11,10 +11,9 @@
 // Measurement z = p + noise (covariance R from the stereo fit, floored at measurement_floor_m).
 // Gating: a measurement whose innovation ν = z − H x̂ has ν^T S⁻¹ ν > gate_chi2 (S = H P Hᵀ + R;
 // default 16.27 = χ²₃ at 99.9 %) is rejected — e.g. a second red object.
-#include <optional>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 
 namespace stereoguide::ball {
 

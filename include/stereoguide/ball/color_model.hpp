@@ -10,15 +10,14 @@
 //
 // Sub-pixel edges need a signal that is *linear* in the fraction of a pixel covered by the ball
 // (anti-aliasing, optical blur): hue and saturation are not. The model therefore also carries an
-// opponent-colour direction w (BGR weights summing to zero): contrast = w · (B, G, R). For a ball of
-// colour c_ball on a grey-ish background, w ∝ c_ball − mean(c_ball)·(1,1,1), which for red is
-// ≈ R − (G + B)/2. A mixed pixel α·ball + (1 − α)·background maps to α·w·ball + (1 − α)·w·bg, so the
+// opponent-colour direction w (BGR weights summing to zero): contrast = w · (B, G, R). For a ball
+// of colour c_ball on a grey-ish background, w ∝ c_ball − mean(c_ball)·(1,1,1), which for red is ≈
+// R − (G + B)/2. A mixed pixel α·ball + (1 − α)·background maps to α·w·ball + (1 − α)·w·bg, so the
 // half-level crossing of a radial profile is the silhouette edge (see blob_tracker.hpp).
 #include <array>
 #include <cstdint>
-#include <optional>
-
 #include <opencv2/core.hpp>
+#include <optional>
 
 namespace stereoguide::ball {
 
@@ -39,19 +38,22 @@ class ColorModel {
   // (red: R − (G + B)/2; blue: B − (G + R)/2), so a ball of any hue has silhouette edges. A hue
   // interval of 360° or more (0..360) admits every hue. Throws Error on non-finite bounds or a
   // saturation/value floor outside [0, 1].
-  explicit ColorModel(const HsvRange& range, const std::optional<std::array<double, 3>>& contrast_bgr = std::nullopt);
+  explicit ColorModel(const HsvRange& range,
+                      const std::optional<std::array<double, 3>>& contrast_bgr = std::nullopt);
 
   // Hue histogram (`bins` over 0..360°) of the pixels of `bgr` under `mask` (CV_8U, non-zero =
   // ball) that pass the saturation/value floor of `floor`; the contrast direction is taken from
   // the mean colour of those pixels. Returns nullopt if fewer than 20 pixels qualify.
-  static std::optional<ColorModel> learn_hue_histogram(const cv::Mat& bgr, const cv::Mat& mask, int bins = 30,
-                                                        const HsvRange& floor = {});
+  static std::optional<ColorModel> learn_hue_histogram(const cv::Mat& bgr, const cv::Mat& mask,
+                                                       int bins = 30, const HsvRange& floor = {});
 
   // The same from the disc of radius shrink · radius_px around center_px (full-image pixels): a
   // detected ball's silhouette teaches the histogram (the shrink keeps mixed edge pixels out).
-  static std::optional<ColorModel> learn_hue_histogram_from_disc(const cv::Mat& bgr, const cv::Point2d& center_px,
+  static std::optional<ColorModel> learn_hue_histogram_from_disc(const cv::Mat& bgr,
+                                                                 const cv::Point2d& center_px,
                                                                  double radius_px, int bins = 30,
-                                                                 const HsvRange& floor = {}, double shrink = 0.8);
+                                                                 const HsvRange& floor = {},
+                                                                 double shrink = 0.8);
 
   ColorModelKind kind() const { return kind_; }
   const HsvRange& range() const { return range_; }

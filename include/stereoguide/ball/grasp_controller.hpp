@@ -38,10 +38,9 @@
 //     position extrapolated with its velocity from the last two readings) and, with prediction,
 //     the hand moves with the ball (max_relative_speed_mps); while the gripper closes the hand
 //     keeps riding along (without prediction: goes to the current estimate).
-#include <optional>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 
 #include "stereoguide/ball/ball_filter.hpp"
 #include "stereoguide/robot/arm.hpp"
@@ -61,9 +60,9 @@ struct GraspControllerOptions {
     return f;
   }();
   double close_tolerance_m = 0.008;
-  double gripper_close_time_s = 0.1;   // the gripper's closing time (a robot parameter)
+  double gripper_close_time_s = 0.1;  // the gripper's closing time (a robot parameter)
   double max_intercept_horizon_s = 1.5;
-  double ride_along_radius_m = 0.10;   // the hand this close to the ball: ride along at once
+  double ride_along_radius_m = 0.10;  // the hand this close to the ball: ride along at once
   // Riding along, the target leads the ball by the arm latency plus this many frame intervals:
   // a target held for one frame is on average half a frame behind the ball, and the braking
   // approach √(2 a d) adds about a quarter (sim::GraspingArm, 0.1–0.8 m/s: 0.74 frames).
@@ -74,7 +73,7 @@ struct GraspControllerOptions {
   // let 1 in 600 trials miss at 0.1 and 0.5 m/s, 0.10 none; each step down costs grasps above
   // 0.7 m/s as timeouts).
   double max_relative_speed_mps = 0.10;
-  double lost_timeout_s = 0.5;         // coast this long without a measurement, then drop the track
+  double lost_timeout_s = 0.5;  // coast this long without a measurement, then drop the track
   // Search when the track is dropped: the head turns to where the ball was predicted to be (the
   // coasted estimate search_lead_s further on, folded into ball_region) for search_last_position_s,
   // then to the centre of ball_region (most of the table in view), until the perception finds the
@@ -95,8 +94,8 @@ struct GraspControllerOptions {
 // One frame's perception, as the ball tracker (or any sensor) delivers it.
 struct BallSighting {
   double capture_time_s = 0;
-  robot::PanTilt joints_at_capture;               // the head's readings when the images were taken
-  std::optional<Eigen::Vector3d> p_left;          // measured ball centre, left camera frame (m)
+  robot::PanTilt joints_at_capture;       // the head's readings when the images were taken
+  std::optional<Eigen::Vector3d> p_left;  // measured ball centre, left camera frame (m)
   Eigen::Matrix3d covariance_left = Eigen::Matrix3d::Identity() * 1e-6;
 };
 
@@ -105,11 +104,12 @@ const char* to_string(GraspPhase phase);
 
 struct GraspControlStep {
   GraspPhase phase = GraspPhase::searching;
-  std::optional<Eigen::Vector3d> ball_base;           // filtered ball position at now_s
+  std::optional<Eigen::Vector3d> ball_base;  // filtered ball position at now_s
   std::optional<Eigen::Vector3d> ball_velocity_base;
-  std::optional<Eigen::Vector3d> arm_target_base;     // what was commanded this frame
-  std::optional<double> intercept_s;                  // τ of the commanded intercept (prediction only)
-  std::optional<Eigen::Vector2d> image_error_rad;     // (atan(x/z), atan(y/z)) of the ball, left camera
+  std::optional<Eigen::Vector3d> arm_target_base;  // what was commanded this frame
+  std::optional<double> intercept_s;  // τ of the commanded intercept (prediction only)
+  std::optional<Eigen::Vector2d>
+      image_error_rad;  // (atan(x/z), atan(y/z)) of the ball, left camera
   bool measurement_used = false;
   // The close test of this frame (tracking phase): predicted |ball − hand| when the gripper would
   // have closed, and the relative speed |hand v − ball v|.
@@ -120,7 +120,8 @@ struct GraspControlStep {
 
 class GraspController {
  public:
-  GraspController(robot::PanTiltHead& head, robot::Arm& arm, const GraspControllerOptions& options = {});
+  GraspController(robot::PanTiltHead& head, robot::Arm& arm,
+                  const GraspControllerOptions& options = {});
 
   // One perception frame; now_s ≥ capture_time_s is when the commands go out.
   GraspControlStep update(const BallSighting& sighting, double now_s);
@@ -146,7 +147,7 @@ class GraspController {
   GraspPhase phase_ = GraspPhase::searching;
   std::optional<Eigen::Vector3d> last_hand_;
   std::optional<double> last_now_s_;
-  std::optional<double> intercept_at_s_;  // the committed intercept time (prediction)
+  std::optional<double> intercept_at_s_;         // the committed intercept time (prediction)
   std::optional<Eigen::Vector3d> lost_at_base_;  // where the search looks first
   std::optional<double> lost_since_s_;
 };

@@ -17,10 +17,9 @@
 // cameras' edge rays, r_i = (‖(X − o) × u_i‖ − R) / ‖X − o‖ (radians), Huber-weighted; started from
 // the midpoint triangulation of the two cone axes. This is the maximum-likelihood sphere for
 // isotropic angular edge noise, and it removes the off-axis bias exactly.
+#include <Eigen/Core>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "stereoguide/camera/brown_camera.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
@@ -30,17 +29,18 @@ namespace stereoguide::ball {
 struct SilhouetteCone {
   Eigen::Vector3d axis_camera;  // unit direction to the sphere centre, camera frame
   double half_angle_rad = 0;
-  double rms_rad = 0;           // RMS of (angle(u_i, axis) − α)
+  double rms_rad = 0;  // RMS of (angle(u_i, axis) − α)
   // Pixel where the sphere centre projects (≠ the silhouette's centre off-axis).
   Eigen::Vector2d center_projection_px;
 };
 
 // nullopt with fewer than 5 edge points, an edge pixel that cannot be undistorted, or a
 // degenerate fit.
-std::optional<SilhouetteCone> fit_silhouette_cone(const BrownCamera& camera, const std::vector<Eigen::Vector2d>& edge_px);
+std::optional<SilhouetteCone> fit_silhouette_cone(const BrownCamera& camera,
+                                                  const std::vector<Eigen::Vector2d>& edge_px);
 
 struct SphereEstimate {
-  Eigen::Vector3d center_left;      // metres, left camera frame
+  Eigen::Vector3d center_left;  // metres, left camera frame
   double radius_m = 0;
   double rms_rad = 0;               // RMS tangency residual (radians); × f ≈ pixels
   double rms_px = 0;                // rms_rad × mean focal length
@@ -54,7 +54,8 @@ struct SphereFitOptions {
   double huber_px = 0.5;  // Huber threshold of the tangency residual, pixels
 };
 
-std::optional<SphereEstimate> fit_sphere_stereo(const StereoRig& rig, const std::vector<Eigen::Vector2d>& edge_left_px,
+std::optional<SphereEstimate> fit_sphere_stereo(const StereoRig& rig,
+                                                const std::vector<Eigen::Vector2d>& edge_left_px,
                                                 const std::vector<Eigen::Vector2d>& edge_right_px,
                                                 const SphereFitOptions& options = {});
 

@@ -16,12 +16,11 @@
 //   6. Kalman update (or a new track); without a measurement the filter coasts for at most
 //      max_coast_frames and the frame reports found = false — never an invented position.
 // Frames: left camera (docs/conventions.md); pixels are the real (distorted) image's.
-#include <optional>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
 
 #include "stereoguide/ball/ball_filter.hpp"
 #include "stereoguide/ball/blob_tracker.hpp"
@@ -47,12 +46,12 @@ struct BallTrackerOptions {
   double min_depth_m = 0.3, max_depth_m = 8.0;
   double min_radius_m = 0.01, max_radius_m = 0.4;
   double max_fit_rms_px = 0.6;
-  double min_coverage = 0.35;        // fraction of silhouette rays with an edge, each image
+  double min_coverage = 0.35;  // fraction of silhouette rays with an edge, each image
   // Right-image candidates given a sphere fit, best first: a second ball at the same height shares
   // the epipolar band and can rank first. Each fit costs about a tracking step's edge work.
   int max_right_fits = 3;
-  double epipolar_band_px = 3.0;     // half-width of the band, plus 0.2 × radius
-  double radius_gate_ratio = 0.25;   // |R − R_track| / R_track
+  double epipolar_band_px = 3.0;    // half-width of the band, plus 0.2 × radius
+  double radius_gate_ratio = 0.25;  // |R − R_track| / R_track
   int max_coast_frames = 10;
   // When set (bins, e.g. 30): the first accepted measurement's left silhouette teaches a hue
   // histogram (ColorModel::learn_hue_histogram_from_disc with `color`'s saturation/value floor),
@@ -65,8 +64,8 @@ enum class BallStatus {
   found,
   no_candidate,     // no colour blob compact enough in the left image
   no_stereo_match,  // nothing in the right image's epipolar band
-  rejected_shape,   // silhouettes do not fit one sphere (edge coverage, tangency RMS, radius, depth)
-  rejected_gate,    // a sphere, but inconsistent with the track (second red object)
+  rejected_shape,  // silhouettes do not fit one sphere (edge coverage, tangency RMS, radius, depth)
+  rejected_gate,   // a sphere, but inconsistent with the track (second red object)
 };
 const char* to_string(BallStatus status);
 
@@ -80,11 +79,12 @@ struct BallFrame {
   int frame = 0;
   double time_s = 0;
   BallStatus status = BallStatus::no_candidate;
-  std::optional<BallMeasurement> measurement;           // present iff status == found
+  std::optional<BallMeasurement> measurement;             // present iff status == found
   std::optional<Eigen::Vector3d> filtered_position_left;  // filter after the update (found only)
   std::optional<Eigen::Vector3d> velocity_left_mps;       // idem
-  std::optional<Eigen::Vector3d> predicted_position_left; // the filter's coasting prediction when not found
-  bool redetected = false;  // the whole-image search was used
+  std::optional<Eigen::Vector3d>
+      predicted_position_left;  // the filter's coasting prediction when not found
+  bool redetected = false;      // the whole-image search was used
   // This frame's measurement began a new track: the velocity is the filter's prior (zero), not an
   // estimate — the CLI reports it as null.
   bool track_started = false;
@@ -126,9 +126,11 @@ class StereoBallTracker {
   };
   BallFrame process_impl(const cv::Mat& left, const cv::Mat& right, double time_s,
                          const Eigen::Isometry3d* T_current_previous);
-  Attempt evaluate(const cv::Mat& left, const cv::Mat& right, const BlobCandidate& seed, double time_s) const;
+  Attempt evaluate(const cv::Mat& left, const cv::Mat& right, const BlobCandidate& seed,
+                   double time_s) const;
   // Colour blobs of the right image in the left blob's epipolar band, best first.
-  std::vector<BlobCandidate> match_right(const cv::Mat& right, const BlobObservation& left_obs) const;
+  std::vector<BlobCandidate> match_right(const cv::Mat& right,
+                                         const BlobObservation& left_obs) const;
 
   StereoRig rig_;
   BallTrackerOptions options_;

@@ -2,9 +2,8 @@
 // Stereo frames from two cv::VideoCapture streams: two video files, or two camera indices
 // (robot/stereo_frame_source.hpp). Lives in `ball` because this module links opencv_videoio.
 #include <chrono>
-#include <string>
-
 #include <opencv2/videoio.hpp>
+#include <string>
 
 #include "stereoguide/robot/stereo_frame_source.hpp"
 
@@ -22,8 +21,8 @@ class VideoStereoSource final : public robot::StereoFrameSource {
   std::optional<int> size() const override;
 
  private:
-  VideoStereoSource(cv::VideoCapture left, cv::VideoCapture right, std::string left_name, std::string right_name,
-                    bool live);
+  VideoStereoSource(cv::VideoCapture left, cv::VideoCapture right, std::string left_name,
+                    std::string right_name, bool live);
   cv::VideoCapture left_, right_;
   std::string left_name_, right_name_;
   bool live_ = false;
@@ -36,7 +35,7 @@ class VideoStereoSource final : public robot::StereoFrameSource {
 // extension → image sequence (glob, natural order: l_2 before l_10); anything else → video file.
 // Throws Error (naming the option) when an argument is empty or a directory, when the two name
 // the same source, or when their kinds differ.
-std::unique_ptr<robot::StereoFrameSource> open_stereo_source(const std::string& left, const std::string& right,
-                                                             double fps);
+std::unique_ptr<robot::StereoFrameSource> open_stereo_source(const std::string& left,
+                                                             const std::string& right, double fps);
 
 }  // namespace stereoguide::ball

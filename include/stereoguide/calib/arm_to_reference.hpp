@@ -15,23 +15,22 @@
 // Degeneracy: the condition number of the centred move matrix (3 × n, singular values σ1 ≥ σ2 ≥ σ3)
 // σ1/σ3; coplanar or collinear moves leave R undetermined. With rotations, the condition number of
 // the (p_tool, t) normal matrix decides whether they separate.
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 namespace stereoguide::calib {
 
 struct ArmMove {
-  Eigen::Vector3d d_arm_m;                       // tool position in the arm frame (the known increment)
-  std::optional<Eigen::Matrix3d> R_arm_tool;     // tool orientation; nullopt = translation-only move
-  Eigen::Vector3d p_ref_m;                       // the tip point measured by stereo, reference frame
+  Eigen::Vector3d d_arm_m;  // tool position in the arm frame (the known increment)
+  std::optional<Eigen::Matrix3d> R_arm_tool;  // tool orientation; nullopt = translation-only move
+  Eigen::Vector3d p_ref_m;                    // the tip point measured by stereo, reference frame
 };
 
 struct ArmToReferenceOptions {
-  int min_moves = 4;                  // METHODS A2: four or more
-  double max_condition_number = 1e3;  // of the centred moves (σ1/σ3); above: degenerate
+  int min_moves = 4;                      // METHODS A2: four or more
+  double max_condition_number = 1e3;      // of the centred moves (σ1/σ3); above: degenerate
   double max_separation_condition = 1e6;  // of the (p_tool, t) normal matrix
   int max_iterations = 200;
   // Residual RMS above this fraction of the moves' RMS spread: the data are not one rigid motion
@@ -42,7 +41,8 @@ struct ArmToReferenceOptions {
 
 struct ArmToReference {
   Eigen::Matrix3d R_ref_arm = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d offset_ref_m = Eigen::Vector3d::Zero();  // R p_tool + t_ref_arm (always determined)
+  Eigen::Vector3d offset_ref_m =
+      Eigen::Vector3d::Zero();  // R p_tool + t_ref_arm (always determined)
   // Only when the moves include rotations that separate them:
   std::optional<Eigen::Vector3d> p_tool_m;
   std::optional<Eigen::Vector3d> t_ref_arm_m;

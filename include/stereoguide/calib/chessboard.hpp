@@ -3,11 +3,10 @@
 // images"). Pixels follow docs/conventions.md (pixel (0, 0) is the centre of the top-left pixel,
 // which is also OpenCV's convention for findChessboardCorners / cornerSubPix).
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoguide::calib {
 
@@ -24,13 +23,15 @@ struct BoardSpec {
 };
 
 // Parses "COLSxROWS" (e.g. "9x6"); throws Error naming `where` when malformed or < 2x2.
-BoardSpec parse_board(const std::string& text, double square_m, const std::string& where = "--board");
+BoardSpec parse_board(const std::string& text, double square_m,
+                      const std::string& where = "--board");
 
 // Files matching a glob (wildcards in the file-name part; cv::glob semantics), in natural order
 // (core/natural_order.hpp: left2 before left10), so 'left1..left12' pairs with
 // 'right01..right12' as a user means it. A pattern without wildcards names one file. Throws Error
 // when nothing matches.
-std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern, const std::string& where);
+std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,
+                                                     const std::string& where);
 
 // cornerSubPix's search window. `fixed`: half-window 11, as OpenCV's stereo_calib sample (its
 // reference numbers on the sample set come from it). `adaptive`: 11, shrunk to ⌊spacing/2⌋ − 1
@@ -42,12 +43,13 @@ std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,
 // at 320x240, `fixed` gave a 15 % baseline error. `fixed` reproduces OpenCV's sample numbers.
 enum class SubpixWindow { fixed, adaptive };
 // "fixed" | "adaptive"; throws Error naming `where` otherwise.
-SubpixWindow parse_subpix_window(const std::string& text, const std::string& where = "--subpix-window");
+SubpixWindow parse_subpix_window(const std::string& text,
+                                 const std::string& where = "--subpix-window");
 
 // findChessboardCorners (adaptive threshold + normalisation) then cornerSubPix (window above,
 // 30 iterations / 0.01 px, as OpenCV's stereo_calib sample). nullopt when the board is not found.
-std::optional<std::vector<cv::Point2f>> detect_chessboard(const cv::Mat& gray, const BoardSpec& board,
-                                                          SubpixWindow window = SubpixWindow::adaptive);
+std::optional<std::vector<cv::Point2f>> detect_chessboard(
+    const cv::Mat& gray, const BoardSpec& board, SubpixWindow window = SubpixWindow::adaptive);
 
 // Reorders q_right so that its corner k is the same board corner as q_left's corner k.
 // findChessboardCorners orders a board from its own image: for a board turned near 90° (or any

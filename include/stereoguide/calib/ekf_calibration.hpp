@@ -30,13 +30,12 @@
 // residuals (as OpenCV's calibrateCamera computes its stdDeviationsIntrinsics).
 // Extension (off by default, `estimate_tangential`): the state also holds p1, p2 (paper k3, k4),
 // 7·views + 9 entries, the same parameters as cv::calibrateCamera's default.
-#include <array>
-#include <optional>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
 
 #include "stereoguide/camera/brown_camera.hpp"
 
@@ -45,17 +44,17 @@ namespace stereoguide::calib {
 enum class PassCovariance { reinflate, reset, carry };
 
 struct EkfOptions {
-  // n of paper Fig. 2: an upper bound, the filter stops when the RMS settles (9–10 passes per filter
-  // on OpenCV's sample set; a strongly distorted start needs 20–30, and stopping at 12 left cx
-  // 2.8 px off on rendered boards). `converged` in the results says whether it settled.
+  // n of paper Fig. 2: an upper bound, the filter stops when the RMS settles (9–10 passes per
+  // filter on OpenCV's sample set; a strongly distorted start needs 20–30, and stopping at 12 left
+  // cx 2.8 px off on rendered boards). `converged` in the results says whether it settled.
   int passes = 100;
-  double pixel_sigma_px = 0.5;      // R for the first pass; later passes use the measured σ̂
-  double quaternion_sigma = 1e-4;   // R of the |q|² − 1 pseudo-observation
-  double process_noise = 0.0;       // Q = process_noise² I per point (static model)
+  double pixel_sigma_px = 0.5;     // R for the first pass; later passes use the measured σ̂
+  double quaternion_sigma = 1e-4;  // R of the |q|² − 1 pseudo-observation
+  double process_noise = 0.0;      // Q = process_noise² I per point (static model)
   PassCovariance pass_covariance = PassCovariance::reinflate;
-  double reinflation = 10.0;        // P_prior of pass k > 1 = reinflation × P of pass k − 1 (3 σ wide)
-  bool estimate_tangential = false; // extension: p1, p2 in the state too
-  double convergence_px = 1e-6;     // stop when the RMS changes less than this between passes
+  double reinflation = 10.0;  // P_prior of pass k > 1 = reinflation × P of pass k − 1 (3 σ wide)
+  bool estimate_tangential = false;  // extension: p1, p2 in the state too
+  double convergence_px = 1e-6;      // stop when the RMS changes less than this between passes
 };
 
 // Derivative of R(q) p, 3×4, for the paper's quaternion matrix (METHODS A1) as
@@ -84,29 +83,31 @@ struct InitialEstimate {
 };
 // Planar targets (z = 0 in the board frame): Zhang's closed form from the view homographies
 // (cv::initCameraMatrix2D), then each view's pose by cv::solvePnP (iterative) with that K.
-InitialEstimate initial_estimate_zhang(const std::vector<CalibrationView>& views, cv::Size image_size);
+InitialEstimate initial_estimate_zhang(const std::vector<CalibrationView>& views,
+                                       cv::Size image_size);
 // One view of ≥ 6 non-coplanar known 3-D points (the paper's regime): DLT for the 3×4 projection
 // matrix, RQ decomposition into K (skew dropped) and the pose. nullopt if degenerate.
-std::optional<InitialEstimate> initial_estimate_dlt(const CalibrationView& view, cv::Size image_size);
+std::optional<InitialEstimate> initial_estimate_dlt(const CalibrationView& view,
+                                                    cv::Size image_size);
 
 struct EkfCalibration {
-  BrownCamera camera;                              // p1 = p2 = 0, model k5
-  std::vector<Eigen::Isometry3d> T_camera_board;   // per view, q normalised on output
+  BrownCamera camera;                             // p1 = p2 = 0, model k5
+  std::vector<Eigen::Isometry3d> T_camera_board;  // per view, q normalised on output
   // σ of fx fy cx cy k1 k2 p1 p2 k3 (OpenCV order); nullopt for p1, p2 unless estimated.
   std::array<std::optional<double>, 9> sigma_intrinsics;
-  Eigen::MatrixXd covariance;                      // final P_data (7·views + 7 or + 9)
-  double rms_px = 0;                               // sqrt(mean ‖q − q̂‖²), as calibrateCamera
+  Eigen::MatrixXd covariance;  // final P_data (7·views + 7 or + 9)
+  double rms_px = 0;           // sqrt(mean ‖q − q̂‖²), as calibrateCamera
   std::vector<double> per_view_rms_px;
   std::vector<Eigen::Vector2d> mean_signed_error_px_per_view;
   Eigen::Vector2d mean_signed_error_px = Eigen::Vector2d::Zero();  // the paper's x / y numbers
-  double residual_sigma_px = 0;                    // σ̂
+  double residual_sigma_px = 0;                                    // σ̂
   int passes_run = 0;
-  bool converged = false;                          // the RMS settled before options.passes ran out
-  double max_quaternion_norm_error = 0;            // max | |q|² − 1 | before normalisation
+  bool converged = false;                // the RMS settled before options.passes ran out
+  double max_quaternion_norm_error = 0;  // max | |q|² − 1 | before normalisation
 };
 
-EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views, const InitialEstimate& init,
-                                    const EkfOptions& options = {});
+EkfCalibration calibrate_camera_ekf(const std::vector<CalibrationView>& views,
+                                    const InitialEstimate& init, const EkfOptions& options = {});
 
 // Stereo extrinsics with both cameras' intrinsics fixed (as stereoCalibrate CALIB_FIX_INTRINSIC):
 // state = left poses (7 per view) + (q, t) of T_right_left; each point observes
@@ -120,11 +121,10 @@ struct EkfStereoExtrinsics {
   int passes_run = 0;
   bool converged = false;
 };
-EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(const BrownCamera& left, const BrownCamera& right,
-                                                   const std::vector<CalibrationView>& views_left,
-                                                   const std::vector<CalibrationView>& views_right,
-                                                   const std::vector<Eigen::Isometry3d>& T_left_board_init,
-                                                   const std::vector<Eigen::Isometry3d>& T_right_board_init,
-                                                   const EkfOptions& options = {});
+EkfStereoExtrinsics estimate_stereo_extrinsics_ekf(
+    const BrownCamera& left, const BrownCamera& right,
+    const std::vector<CalibrationView>& views_left, const std::vector<CalibrationView>& views_right,
+    const std::vector<Eigen::Isometry3d>& T_left_board_init,
+    const std::vector<Eigen::Isometry3d>& T_right_board_init, const EkfOptions& options = {});
 
 }  // namespace stereoguide::calib

@@ -2,10 +2,9 @@
 // The floor plane in the left camera frame (docs/conventions.md: n · X + d = 0, |n| = 1, n from
 // the floor toward the camera, d = camera height), from a chessboard lying on the floor or from the
 // head's kinematics (issue 3, "Ground plane"; METHODS A3 uses it).
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
-
-#include <opencv2/core.hpp>
 
 #include "stereoguide/calib/chessboard.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
@@ -29,15 +28,16 @@ struct BoardGround {
   double offset_difference_m = 0;
   double rms_left_px = 0, rms_right_px = 0;  // PnP reprojection RMS
   std::optional<double> stereo_square_m;     // median adjacent-corner distance, triangulated
-  bool consistent = false;       // within BoardGroundOptions
+  bool consistent = false;                   // within BoardGroundOptions
 };
 
 // Board printed face up on the floor (its corners on the floor plane; board thickness ignored).
 // solvePnP (iterative) in each camera with the rig's intrinsics. Expected failures (board not found
 // in a view; the square size disagreeing with the stereo-triangulated corners) come back as nullopt
 // with the reason in *failure.
-std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left, const cv::Mat& right,
-                                             const BoardSpec& board, const BoardGroundOptions& options = {},
+std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left,
+                                             const cv::Mat& right, const BoardSpec& board,
+                                             const BoardGroundOptions& options = {},
                                              std::string* failure = nullptr);
 
 // From the head's kinematics: the left camera `height_m` above the floor, pitched down by

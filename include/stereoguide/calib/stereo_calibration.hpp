@@ -14,7 +14,8 @@ namespace stereoguide::calib {
 
 enum class CalibrationMethod { opencv, ekf };
 // "opencv" | "ekf"; throws Error naming `where` otherwise.
-CalibrationMethod parse_calibration_method(const std::string& text, const std::string& where = "--method");
+CalibrationMethod parse_calibration_method(const std::string& text,
+                                           const std::string& where = "--method");
 
 // One intrinsic parameter with its standard deviation; sigma is nullopt for a parameter the
 // method holds fixed (the EKF's p1, p2), never 0 as a stand-in.
@@ -27,8 +28,8 @@ struct ParameterEstimate {
 struct CameraCalibration {
   BrownCamera camera;
   std::vector<ParameterEstimate> parameters;
-  double rms_px = 0;                      // sqrt(mean ‖e‖²), calibrateCamera's definition
-  std::vector<double> per_view_rms_px;    // from the single-camera calibration
+  double rms_px = 0;                    // sqrt(mean ‖e‖²), calibrateCamera's definition
+  std::vector<double> per_view_rms_px;  // from the single-camera calibration
 };
 
 struct ViewReport {
@@ -45,7 +46,7 @@ struct StereoCalibration {
   double rms_stereo_px = 0;  // stereoCalibrate's definition: sqrt(Σ both cameras ‖e‖² / (2N))
   std::vector<ViewReport> views;
   std::vector<SkippedPair> skipped;
-  int ekf_passes = 0;  // EKF only
+  int ekf_passes = 0;         // EKF only
   bool ekf_converged = true;  // EKF only: every filter settled within EkfOptions::passes
 };
 

@@ -3,9 +3,8 @@
 // keeps the target's extension (cv::FileStorage and cv::imwrite choose the format from it), then
 // rename. A temporary that was never committed is removed.
 #include <filesystem>
-#include <string_view>
-
 #include <opencv2/core.hpp>
+#include <string_view>
 
 namespace stereoguide {
 

@@ -29,5 +29,6 @@ namespace detail {
 
 }  // namespace stereoguide
 
-#define SG_EXPECTS(cond) \
-  ((cond) ? static_cast<void>(0) : ::stereoguide::detail::precondition_failed(#cond, __FILE__, __LINE__))
+#define SG_EXPECTS(cond)         \
+  ((cond) ? static_cast<void>(0) \
+          : ::stereoguide::detail::precondition_failed(#cond, __FILE__, __LINE__))

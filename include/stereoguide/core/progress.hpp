@@ -17,7 +17,8 @@ using ProgressCallback = std::function<void(int done, int total)>;
 class ProgressBar {
  public:
   // enabled: draw at all; by default only when stderr is a terminal.
-  ProgressBar(std::string label, int total, bool enabled = stderr_is_terminal(), std::ostream* out = nullptr);
+  ProgressBar(std::string label, int total, bool enabled = stderr_is_terminal(),
+              std::ostream* out = nullptr);
   ~ProgressBar();  // finishes the line if it was drawn
   ProgressBar(const ProgressBar&) = delete;
   ProgressBar& operator=(const ProgressBar&) = delete;

@@ -22,14 +22,13 @@
 // closed, within max_time_s. Trial i is seeded from (seed, i): start point, heading and the ball's
 // random pushes are the same at every speed and prediction mode (common random numbers); trials
 // run in parallel, results do not depend on the thread count.
+#include <Eigen/Core>
 #include <cstdint>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
 
 #include "stereoguide/ball/grasp_controller.hpp"
 #include "stereoguide/sim/ball_motion.hpp"
@@ -56,10 +55,11 @@ struct GraspExperimentConfig {
   double frame_rate_hz = 30;
   double processing_latency_s = 0.02;  // from capture to the commands going out
   double max_time_s = 8.0;
-  double capture_radius_m = 0.02;      // success: true |hand − ball| at closing
+  double capture_radius_m = 0.02;  // success: true |hand − ball| at closing
   double ball_radius_m = 0.04;
   double table_height_m = 0.70;
-  Eigen::Vector2d table_min_xy{0.35, -0.45}, table_max_xy{0.95, 0.45};  // region of the ball's centre
+  Eigen::Vector2d table_min_xy{0.35, -0.45},
+      table_max_xy{0.95, 0.45};  // region of the ball's centre
   // The controller knows the table's extent (its rim, as measured once): predictions bounce there.
   bool controller_knows_table = true;
   double accel_sigma_mps2 = 0.5;
@@ -68,17 +68,18 @@ struct GraspExperimentConfig {
   Eigen::Vector3d hand_start_m{0.35, -0.30, 0.95};
   ball::GraspControllerOptions controller{};  // use_prediction set per run
   sim::RenderOptions render{1, 2.0, 0.5, 0, std::nullopt};
-  double synthetic_pixel_sigma_px = 0.03;  // matches the rendered tracker's 3-D error (≈ 0.3 mm at 0.8 m)
+  double synthetic_pixel_sigma_px =
+      0.03;         // matches the rendered tracker's 3-D error (≈ 0.3 mm at 0.8 m)
   int threads = 0;  // 0: hardware_concurrency
 };
 
 // One frame of a trial (for the overlay picture and the tracking error).
 struct GraspFrameRecord {
   double time_s = 0;
-  Eigen::Vector3d ball_world;                     // truth
-  Eigen::Vector3d hand_world;                     // truth
-  robot::PanTilt joints;                          // at capture
-  std::optional<Eigen::Vector3d> ball_estimate;   // controller's filtered ball (base = world)
+  Eigen::Vector3d ball_world;                    // truth
+  Eigen::Vector3d hand_world;                    // truth
+  robot::PanTilt joints;                         // at capture
+  std::optional<Eigen::Vector3d> ball_estimate;  // controller's filtered ball (base = world)
   std::optional<Eigen::Vector3d> arm_target;
   bool found = false;
   double tracking_error_px = 0;  // true ball centre's projection − image centre (left camera)
@@ -88,14 +89,17 @@ struct GraspFrameRecord {
 // gripper had closed: where the hand–ball error at closing comes from.
 struct GraspCloseRecord {
   double decided_at_s = 0;
-  double predicted_distance_m = 0;         // the controller's close test
-  double relative_speed_mps = 0;           // the controller's |hand v − ball v|
-  Eigen::Vector3d ball_true = Eigen::Vector3d::Zero(), ball_velocity_true = Eigen::Vector3d::Zero();  // at the decision
+  double predicted_distance_m = 0;  // the controller's close test
+  double relative_speed_mps = 0;    // the controller's |hand v − ball v|
+  Eigen::Vector3d ball_true = Eigen::Vector3d::Zero(),
+                  ball_velocity_true = Eigen::Vector3d::Zero();  // at the decision
   Eigen::Vector3d hand_true = Eigen::Vector3d::Zero(), hand_velocity_true = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ball_estimate = Eigen::Vector3d::Zero(), ball_velocity_estimate = Eigen::Vector3d::Zero();  // the filter's
-  Eigen::Vector3d ball_at_close = Eigen::Vector3d::Zero(), hand_at_close = Eigen::Vector3d::Zero();  // truth, gripper closed
+  Eigen::Vector3d ball_estimate = Eigen::Vector3d::Zero(),
+                  ball_velocity_estimate = Eigen::Vector3d::Zero();  // the filter's
+  Eigen::Vector3d ball_at_close = Eigen::Vector3d::Zero(),
+                  hand_at_close = Eigen::Vector3d::Zero();  // truth, gripper closed
   double close_duration_s = 0;
-  bool ball_bounced = false;               // a rim bounce between decision and closed
+  bool ball_bounced = false;  // a rim bounce between decision and closed
 };
 
 enum class GraspStatus { grasped, missed, timeout };
@@ -107,12 +111,13 @@ struct GraspTrialOutcome {
   GraspPrediction prediction = GraspPrediction::on;
   GraspStatus status = GraspStatus::timeout;
   bool success = false;
-  std::optional<double> time_to_grasp_s;         // when the gripper had closed
-  std::optional<double> distance_at_close_m;     // true hand–ball distance then
-  double head_rms_error_px = 0;                  // frames after the first 0.5 s
+  std::optional<double> time_to_grasp_s;      // when the gripper had closed
+  std::optional<double> distance_at_close_m;  // true hand–ball distance then
+  double head_rms_error_px = 0;               // frames after the first 0.5 s
   double head_max_error_px = 0;
-  double mean_latency_ms = 0, p95_latency_ms = 0;  // perception per frame (thread CPU time, one core)
-  double perception_rms_mm = 0;                  // |measured − true ball centre| over found frames
+  double mean_latency_ms = 0,
+         p95_latency_ms = 0;     // perception per frame (thread CPU time, one core)
+  double perception_rms_mm = 0;  // |measured − true ball centre| over found frames
   int frames = 0, frames_found = 0;
   std::optional<GraspCloseRecord> close;
   std::vector<GraspFrameRecord> track;
@@ -127,8 +132,8 @@ struct GraspSummary {
   double median_distance_at_close_m = 0;  // of the trials that closed
   double head_rms_error_px = 0;           // RMS over all trials' frames
   double mean_latency_ms = 0;
-  double perception_rms_mm = 0;           // RMS over all trials' found frames
-  double found_rate = 0;                  // frames with a measurement
+  double perception_rms_mm = 0;  // RMS over all trials' found frames
+  double found_rate = 0;         // frames with a measurement
 };
 
 struct GraspExperimentResult {
@@ -153,7 +158,8 @@ nlohmann::json to_json(const GraspExperimentResult& result);
 // the other metrics); `command` reproduces it.
 std::string to_markdown(const GraspExperimentResult& result, const std::string& command);
 // Success rate against ball speed, one curve per prediction mode. BGR.
-cv::Mat success_rate_plot(const GraspExperimentResult& result, int width_px = 640, int height_px = 400);
+cv::Mat success_rate_plot(const GraspExperimentResult& result, int width_px = 640,
+                          int height_px = 400);
 // One trial's left camera view at its last frame (rendered, 1×1) with the ball's true path
 // (green), the controller's estimates (red), the arm targets (yellow) and the hand path (blue)
 // projected into it. `index` into result.trials. BGR 640×480.

@@ -16,11 +16,10 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "stereoguide/core/progress.hpp"
 #include "stereoguide/handeye/servo_loop.hpp"
@@ -39,12 +38,14 @@ struct HandeyeExperimentConfig {
   std::vector<double> focal_mm{25, 35, 45};
   std::vector<HeadMode> modes{HeadMode::static_cameras, HeadMode::fixating};
   double baseline_m = 0.94;
-  // The farthest target depth from the baseline (paper: up to 2050 mm). The world's start and target
-  // offsets are the paper's up to 2.05 m and shrink in proportion below it (the start stays in view).
+  // The farthest target depth from the baseline (paper: up to 2050 mm). The world's start and
+  // target offsets are the paper's up to 2.05 m and shrink in proportion below it (the start stays
+  // in view).
   double depth_m = 2.05;
   CornerMode corners = CornerMode::rendered;
   double analytic_noise_px = 0.05;
-  double start_focal_mm = 25;  // the servo zooms in from here; a shorter final focal starts at itself
+  double start_focal_mm =
+      25;  // the servo zooms in from here; a shorter final focal starts at itself
   double arm_repeatability_m = 20e-6;
   double plate_thickness_m = 0.001;
   double plate_corner_radius_m = 0.002;
@@ -57,8 +58,8 @@ struct HandeyeExperimentConfig {
   // target_focal_mm and fixate are set per setting; coarse_probe_m is scaled by
   // min(1, depth_m / 2.05) so the unpredicted probe moves stay inside the tracker's patches.
   handeye::ServoConfig servo{};
-  int threads = 0;               // 0: hardware_concurrency
-  ProgressCallback progress;     // (trials done, total over all settings), from worker threads
+  int threads = 0;            // 0: hardware_concurrency
+  ProgressCallback progress;  // (trials done, total over all settings), from worker threads
 };
 
 // What changed in the world after the head was calibrated (robustness comparison, issue 7): the
@@ -85,7 +86,7 @@ struct AxisStats {
 struct TrialOutcome {
   handeye::ServoStatus status = handeye::ServoStatus::iteration_limit;
   std::string reason;
-  Eigen::Vector3d error_mm = Eigen::Vector3d::Zero();  // signed (overshoot positive), X Y Z
+  Eigen::Vector3d error_mm = Eigen::Vector3d::Zero();      // signed (overshoot positive), X Y Z
   Eigen::Vector3d error_raw_mm = Eigen::Vector3d::Zero();  // F − T in the head frame X Y Z
   // Where vision sent the reference point: true F before the final move + the commanded final
   // move − T (head frame X Y Z, mm, overshoot-signed like error_mm), i.e. the error without the
@@ -103,7 +104,8 @@ struct TrialOutcome {
   int tracking_samples = 0;
   // Calibrated look-then-move positioning in the same trial (robustness runs only; corners
   // measured at start_focal_mm, where F and T are both in view): F − T in the head frame X Y Z (mm)
-  // after commanding the triangulated T (absolute) or moving by the triangulated T − F (relative). Empty if not run or if a corner was not measured.
+  // after commanding the triangulated T (absolute) or moving by the triangulated T − F (relative).
+  // Empty if not run or if a corner was not measured.
   std::optional<Eigen::Vector3d> calibrated_absolute_error_mm, calibrated_relative_error_mm;
 };
 
@@ -119,7 +121,8 @@ struct SettingResult {
   Eigen::Vector3d raw_mean_mm = Eigen::Vector3d::Zero(), raw_std_mm = Eigen::Vector3d::Zero();
   Eigen::Vector3d visual_std_mm = Eigen::Vector3d::Zero();
   // std of the side-face part and of the error without it (error_mm − side_face_error_mm).
-  Eigen::Vector3d side_face_std_mm = Eigen::Vector3d::Zero(), without_side_face_std_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d side_face_std_mm = Eigen::Vector3d::Zero(),
+                  without_side_face_std_mm = Eigen::Vector3d::Zero();
   std::map<std::string, int> status_counts;
   std::map<std::string, int> failure_reasons;  // why the trials that did not converge stopped
   double mean_iterations = 0, mean_moves = 0, mean_measurements = 0;
@@ -139,10 +142,12 @@ struct HandeyeExperimentResult {
 HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& config);
 
 // One trial (exposed for tests).
-TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& config, double focal_mm, HeadMode mode, int trial);
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& config, double focal_mm,
+                               HeadMode mode, int trial);
 
 // The same trial with the world changed after calibration; also runs the calibrated positioning.
-TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& config, double focal_mm, HeadMode mode, int trial,
+TrialOutcome run_handeye_trial(const HandeyeExperimentConfig& config, double focal_mm,
+                               HeadMode mode, int trial,
                                const CalibrationPerturbation& perturbation);
 
 // Final-error summary of one method under one perturbation: 3-D |error| (mm) over the trials that
@@ -156,9 +161,9 @@ struct ErrorSummary {
 struct RobustnessRow {
   CalibrationPerturbation perturbation;
   int trials = 0;
-  ErrorSummary uncalibrated;          // converged servo runs
-  ErrorSummary calibrated_absolute;   // triangulate T, move there
-  ErrorSummary calibrated_relative;   // triangulate F and T, move by T − F
+  ErrorSummary uncalibrated;         // converged servo runs
+  ErrorSummary calibrated_absolute;  // triangulate T, move there
+  ErrorSummary calibrated_relative;  // triangulate F and T, move by T − F
 };
 
 struct RobustnessResult {
@@ -170,8 +175,9 @@ struct RobustnessResult {
 
 // Static cameras at config.focal_mm.back(); trial i is the same world under every perturbation.
 // config.progress hears (done, trials × perturbations).
-RobustnessResult run_robustness_experiment(const HandeyeExperimentConfig& config,
-                                           const std::vector<CalibrationPerturbation>& perturbations);
+RobustnessResult run_robustness_experiment(
+    const HandeyeExperimentConfig& config,
+    const std::vector<CalibrationPerturbation>& perturbations);
 nlohmann::json to_json(const RobustnessResult& result);
 std::string to_markdown(const RobustnessResult& result, const std::string& command);
 

@@ -18,15 +18,14 @@
 // judged from the walker's truth at the moment of the step-up. Trial i is seeded from (seed, i);
 // every strategy of a trial sees the same start pose, walker errors and noise seeds; trials run in
 // parallel and results do not depend on the thread count.
+#include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
 
 #include "stereoguide/core/progress.hpp"
 #include "stereoguide/navigation/stair_approach.hpp"
@@ -51,9 +50,9 @@ bool rendered_stair_perception_available();
 struct StairApproachExperimentConfig {
   int trials = 20;
   std::uint64_t seed = 1;
-  std::vector<navigation::MeasurementStrategy> strategies{navigation::MeasurementStrategy::open_loop,
-                                                          navigation::MeasurementStrategy::staged,
-                                                          navigation::MeasurementStrategy::every_step};
+  std::vector<navigation::MeasurementStrategy> strategies{
+      navigation::MeasurementStrategy::open_loop, navigation::MeasurementStrategy::staged,
+      navigation::MeasurementStrategy::every_step};
   StairPerception perception = StairPerception::synthetic;
   StairMeasurementSource source = StairMeasurementSource::floor_constraint;
   // Start poses: distance from the stair's baseline midpoint to the body, bearing of the robot
@@ -66,15 +65,15 @@ struct StairApproachExperimentConfig {
   double turn_bias_spread_deg = 0.6;
   sim::SimWalkerConfig walker{};  // base; start pose, systematic errors and seed are set per trial
   navigation::StairApproachConfig controller{};  // strategy is set per run
-  double pixel_sigma_px = 0.4;   // synthetic perception
+  double pixel_sigma_px = 0.4;                   // synthetic perception
   // Rendered perception: 1×1 samples per pixel (speed; 2×2 was not more reliable for the
   // detector, docs/navigation.md), noise σ 1 grey level, blur σ 0.5 px; the seed is set per frame
   // and only the stair's neighbourhood is rendered.
   sim::RenderOptions render{1, 1.0, 0.5, 0, std::nullopt};
   double success_clearance_m = 0.015;
   double success_yaw_deg = 2.0;
-  int threads = 0;               // 0: hardware_concurrency
-  ProgressCallback progress;     // (runs done, total runs), from worker threads; may be empty
+  int threads = 0;            // 0: hardware_concurrency
+  ProgressCallback progress;  // (runs done, total runs), from worker threads; may be empty
 };
 
 struct StairTrialOutcome {
@@ -95,10 +94,11 @@ struct StairTrialOutcome {
   double blind_distance_m = 0;
   std::optional<double> last_look_error_m, blind_walk_error_m;
   // The walker's systematic errors and what the gait calibration learnt of them.
-  double forward_scale_true = 1, forward_scale_estimated = 1, turn_bias_true_deg = 0, turn_bias_estimated_deg = 0;
+  double forward_scale_true = 1, forward_scale_estimated = 1, turn_bias_true_deg = 0,
+         turn_bias_estimated_deg = 0;
   double render_seconds = 0, detect_seconds = 0;  // rendered perception: time in the sensor
-  std::vector<Eigen::Vector2d> true_path_world;  // body positions, start to stop
-  std::vector<Eigen::Vector2d> odom_path_world;  // what odometry believed (start pose anchored)
+  std::vector<Eigen::Vector2d> true_path_world;   // body positions, start to stop
+  std::vector<Eigen::Vector2d> odom_path_world;   // what odometry believed (start pose anchored)
 };
 
 struct StairStrategySummary {
@@ -106,7 +106,7 @@ struct StairStrategySummary {
   double success_rate = 0;
   double median_clearance_error_m = 0;  // of |clearance error|
   double p95_clearance_error_m = 0;
-  double p95_yaw_error_deg = 0;         // of |yaw error|
+  double p95_yaw_error_deg = 0;  // of |yaw error|
   double mean_steps = 0, mean_measurements = 0;
   std::map<std::string, int> status_counts;
   // Error budget over the trials with a blind finish (0 when none): p95 of |last-look error| and of
@@ -123,7 +123,8 @@ struct StairApproachExperimentResult {
   double seconds = 0;
 };
 
-StairApproachExperimentResult run_stair_approach_experiment(const StairApproachExperimentConfig& config);
+StairApproachExperimentResult run_stair_approach_experiment(
+    const StairApproachExperimentConfig& config);
 
 // One trial with one strategy (exposed for tests).
 StairTrialOutcome run_stair_approach_trial(const StairApproachExperimentConfig& config, int trial,
@@ -143,9 +144,11 @@ cv::Mat top_down_picture(const StairApproachExperimentResult& result, int trial,
 // Rendered perception only (else empty): re-runs one trial and strings `frames` of its detector
 // overlays (stairs::draw_stair_overlay: candidate box, line families, baseline, end points) side by
 // side, evenly spaced from the first to the last look, each labelled with its true distance. BGR.
-cv::Mat overlay_strip(const StairApproachExperimentConfig& config, int trial, navigation::MeasurementStrategy strategy,
-                      int frames = 4, int frame_width_px = 320);
+cv::Mat overlay_strip(const StairApproachExperimentConfig& config, int trial,
+                      navigation::MeasurementStrategy strategy, int frames = 4,
+                      int frame_width_px = 320);
 // Final |clearance error| against start distance, one colour per strategy. BGR.
-cv::Mat error_vs_distance_plot(const StairApproachExperimentResult& result, int width_px = 640, int height_px = 400);
+cv::Mat error_vs_distance_plot(const StairApproachExperimentResult& result, int width_px = 640,
+                               int height_px = 400);
 
 }  // namespace stereoguide::experiments

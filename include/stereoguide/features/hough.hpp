@@ -7,10 +7,9 @@
 // cell at θ = 0 with ρ mirrored. The ρ grid is symmetric (ρ_i = (i − c)Δρ, c = (N_ρ − 1)/2) so the
 // mirror of row i is row N_ρ − 1 − i; both detectors use this neighbourhood, and peaks closer than
 // the suppression window across the seam are one line.
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace stereoguide::features {
 
@@ -18,7 +17,7 @@ struct HoughLine {
   double rho_px = 0;
   double theta_rad = 0;  // [0, π)
   int votes = 0;
-  double score = 0;      // detector response (votes for NMS, r for the enhanced detector)
+  double score = 0;  // detector response (votes for NMS, r for the enhanced detector)
 
   Eigen::Vector2d normal() const;  // (cos θ, sin θ)
   // Signed distance of a point from the line (px).
@@ -54,8 +53,8 @@ class HoughAccumulator {
   // full voting for lines whose points' gradients lie within the window; the accumulator away
   // from them (the far arms of the butterflies) stays empty, and the cost drops by
   // π / (2 window). window_rad ≥ π/2 is the standard transform.
-  void vote(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& gradient_dirs,
-            double window_rad);
+  void vote(const std::vector<Eigen::Vector2d>& points,
+            const std::vector<Eigen::Vector2d>& gradient_dirs, double window_rad);
   // Every non-zero pixel of a CV_8U edge map votes at its integer (u, v).
   void vote_edge_map(const cv::Mat& edges);
 
@@ -84,7 +83,8 @@ class HoughAccumulator {
   // score(i, j): the detector's value at an in-range cell; candidates: cells (i·N_θ + j) with
   // votes ≥ min_votes, in raster order.
   template <class Score>
-  std::vector<HoughLine> select_peaks(const Score& score, double min_score, const std::vector<int>& candidates) const;
+  std::vector<HoughLine> select_peaks(const Score& score, double min_score,
+                                      const std::vector<int>& candidates) const;
   std::vector<int> cells_with_min_votes() const;
   cv::Mat enhanced_response(double* max_response) const;
   double response_at(int i, int j) const;  // enhanced response of one cell

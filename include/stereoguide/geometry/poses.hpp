@@ -17,8 +17,8 @@ Eigen::Isometry3d T_world_camera_from_angles(const Eigen::Vector3d& position_wor
 
 // Camera at `eye_world` whose optical axis passes through `target_world`; `up_world` fixes roll
 // (image y points away from it). Precondition: target != eye and not parallel to up.
-Eigen::Isometry3d T_world_camera_look_at(const Eigen::Vector3d& eye_world,
-                                         const Eigen::Vector3d& target_world,
-                                         const Eigen::Vector3d& up_world = Eigen::Vector3d::UnitZ());
+Eigen::Isometry3d T_world_camera_look_at(
+    const Eigen::Vector3d& eye_world, const Eigen::Vector3d& target_world,
+    const Eigen::Vector3d& up_world = Eigen::Vector3d::UnitZ());
 
 }  // namespace stereoguide

@@ -1,9 +1,8 @@
 #pragma once
 // Rigid motions over Eigen (Sophus-style names: T_a_b maps b → a; docs/conventions.md).
+#include <Eigen/Geometry>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace stereoguide {
 

@@ -9,10 +9,9 @@
 // corner estimate; split into the two edges by 2-means on the doubled gradient angle (edges are
 // orientations mod π); magnitude-weighted total-least-squares line per edge with one residual
 // rejection pass; intersection. Iterated from the initial guess. Pixels: docs/conventions.md.
-#include <optional>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 
 namespace stereoguide::handeye {
 
@@ -30,9 +29,10 @@ enum class CornerFailure { no_edges, one_edge_only, parallel_edges, moved_too_fa
 
 struct CornerEstimate {
   Eigen::Vector2d q_px = Eigen::Vector2d::Zero();  // full-image pixels
-  double sigma_px = 0;            // 1σ from the line fits' residuals (formal)
+  double sigma_px = 0;                             // 1σ from the line fits' residuals (formal)
   int points = 0;
-  Eigen::Vector2d edge_dir_a = Eigen::Vector2d::Zero(), edge_dir_b = Eigen::Vector2d::Zero();  // unit directions of the two fitted edges
+  Eigen::Vector2d edge_dir_a = Eigen::Vector2d::Zero(),
+                  edge_dir_b = Eigen::Vector2d::Zero();  // unit directions of the two fitted edges
 };
 
 struct CornerOutcome {
@@ -42,7 +42,8 @@ struct CornerOutcome {
 };
 
 // `patch` (CV_8UC3 BGR or CV_8UC1) covers `rect` of the full image; `guess_px` full-image pixels.
-CornerOutcome refine_corner(const cv::Mat& patch, const cv::Rect& rect, const Eigen::Vector2d& guess_px,
+CornerOutcome refine_corner(const cv::Mat& patch, const cv::Rect& rect,
+                            const Eigen::Vector2d& guess_px,
                             const CornerRefineOptions& options = {});
 
 const char* to_string(CornerFailure failure);

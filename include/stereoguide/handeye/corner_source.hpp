@@ -3,11 +3,10 @@
 // both images, plus auxiliary points (the plates' other corners) for the shared magnification
 // ratio (relative_disparity.hpp) and the image-size zoom factor. A measurement is all-or-nothing:
 // if F or T is missing in either image there is no measurement (never half of one).
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "stereoguide/handeye/relative_disparity.hpp"
 
@@ -36,7 +35,9 @@ struct ImageMotion {
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
   double scale = 1.0;
   Eigen::Vector2d shift_px = Eigen::Vector2d::Zero();
-  Eigen::Vector2d apply(const Eigen::Vector2d& q) const { return centre_px + scale * (q - centre_px) + shift_px; }
+  Eigen::Vector2d apply(const Eigen::Vector2d& q) const {
+    return centre_px + scale * (q - centre_px) + shift_px;
+  }
 };
 
 enum class PointGroup { reference, all };
@@ -52,7 +53,8 @@ class StereoCornerSource {
   virtual MeasurementOutcome measure(PointSet points) = 0;
   // A hint from the controller about how points will have moved by the next measurement (after an
   // arm move: the reference plate's corners; after pan/tilt/zoom: everything). Optional to use.
-  virtual void expect_motion(PointGroup, const ImageMotion& /*left*/, const ImageMotion& /*right*/) {}
+  virtual void expect_motion(PointGroup, const ImageMotion& /*left*/,
+                             const ImageMotion& /*right*/) {}
 };
 
 const char* to_string(MeasurementFailure failure);

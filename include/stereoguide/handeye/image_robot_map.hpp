@@ -13,11 +13,10 @@
 //  - zoom (B Eq. 5): after f → f′ every component of e scales by k = f′/f, so M ← k M.
 // Conditioning: the map refuses to invert itself when its reciprocal condition number
 // σ_min/σ_max is below `min_rcond` (a near-singular M would turn pixel noise into a wild move).
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace stereoguide::handeye {
 
@@ -25,21 +24,22 @@ enum class MapUpdate { none, broyden, rls };
 
 struct MapOptions {
   double min_rcond = 0.02;
-  double rls_forgetting = 0.9;   // λ
-  double huber_px = 1.0;         // RLS: prediction errors beyond this are down-weighted
+  double rls_forgetting = 0.9;             // λ
+  double huber_px = 1.0;                   // RLS: prediction errors beyond this are down-weighted
   double initial_covariance_per_m2 = 1e4;  // RLS: P = I · this (m⁻²; ≈ 1/(1 cm)²)
 };
 
 // One observed move of the reference point.
 struct MapMove {
-  Eigen::Vector3d d_base_m;   // commanded reference displacement (robot base frame)
-  Eigen::Vector3d de_px;      // observed change of the pseudo error e
+  Eigen::Vector3d d_base_m;  // commanded reference displacement (robot base frame)
+  Eigen::Vector3d de_px;     // observed change of the pseudo error e
 };
 
 class ImageRobotMap {
  public:
   // nullopt if fewer than three moves or if the moves do not span 3-D (or the result is singular).
-  static std::optional<ImageRobotMap> from_moves(const std::vector<MapMove>& moves, const MapOptions& options = {});
+  static std::optional<ImageRobotMap> from_moves(const std::vector<MapMove>& moves,
+                                                 const MapOptions& options = {});
   explicit ImageRobotMap(const Eigen::Matrix3d& M_px_per_m, const MapOptions& options = {});
 
   const Eigen::Matrix3d& M() const { return M_; }

@@ -18,14 +18,14 @@
 namespace stereoguide::handeye {
 
 struct TrackedCorner {
-  int id = 0;                     // stable name
-  bool reference_plate = false;   // moves with the arm
-  Eigen::Vector2d left_px = Eigen::Vector2d::Zero();   // current prediction / last measurement
+  int id = 0;                                         // stable name
+  bool reference_plate = false;                       // moves with the arm
+  Eigen::Vector2d left_px = Eigen::Vector2d::Zero();  // current prediction / last measurement
   Eigen::Vector2d right_px = Eigen::Vector2d::Zero();
 };
 
 struct PlateTrackerOptions {
-  int half_size_px = 14;          // patch = (2·half + 1)² around the prediction
+  int half_size_px = 14;  // patch = (2·half + 1)² around the prediction
   int retry_half_size_px = 22;
   CornerRefineOptions refine;
 };
@@ -33,8 +33,8 @@ struct PlateTrackerOptions {
 class PlateCornerTracker final : public StereoCornerSource {
  public:
   // `corners` holds the initial (acquired) positions; `reference_id` and `target_id` name F and T.
-  PlateCornerTracker(robot::ActiveStereoHead& head, std::vector<TrackedCorner> corners, int reference_id, int target_id,
-                     const PlateTrackerOptions& options = {});
+  PlateCornerTracker(robot::ActiveStereoHead& head, std::vector<TrackedCorner> corners,
+                     int reference_id, int target_id, const PlateTrackerOptions& options = {});
 
   MeasurementOutcome measure(PointSet points) override;
   void expect_motion(PointGroup group, const ImageMotion& left, const ImageMotion& right) override;

@@ -19,11 +19,10 @@
 // agree), so the ratio only sets the gain and noise of the third component; docs/handeye.md
 // reports the measured noise of each choice.
 // Pixels: docs/conventions.md.
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace stereoguide::handeye {
 
@@ -42,12 +41,14 @@ struct ImageCentres {
 enum class RatioMode { per_point, common_fit, unity };
 
 struct RsdOptions {
-  RatioMode ratio = RatioMode::unity;  // measured as accurate as common_fit and never ill-conditioned
+  RatioMode ratio =
+      RatioMode::unity;        // measured as accurate as common_fit and never ill-conditioned
   double min_abs_v_px = 20.0;  // |v_r| below this is not used for a ratio
 };
 
 enum class RsdFailure {
-  ratio_ill_conditioned,  // a point (per_point) or all points (common_fit) have |v_r| < min_abs_v_px
+  ratio_ill_conditioned,  // a point (per_point) or all points (common_fit) have |v_r| <
+                          // min_abs_v_px
 };
 
 // Either the value or the reason it could not be formed.
@@ -61,17 +62,19 @@ struct Outcome {
 // The magnification ratio s = v_l / v_r used for both points under `options` (auxiliary points
 // only matter for common_fit).
 Outcome<double> magnification_ratio(const StereoPixel& target, const StereoPixel& reference,
-                                    const std::vector<StereoPixel>& auxiliary, const ImageCentres& centres,
-                                    const RsdOptions& options);
+                                    const std::vector<StereoPixel>& auxiliary,
+                                    const ImageCentres& centres, const RsdOptions& options);
 
 // B Eq. 1 (per_point) or its shared-ratio form rsd = Δu_l − s Δu_r.
 Outcome<double> relative_stereo_disparity(const StereoPixel& target, const StereoPixel& reference,
-                                          const std::vector<StereoPixel>& auxiliary, const ImageCentres& centres,
+                                          const std::vector<StereoPixel>& auxiliary,
+                                          const ImageCentres& centres,
                                           const RsdOptions& options = {});
 
 // e = (u_lt − u_lf, v_lt − v_lf, rsd) in pixels (B Eq. 3).
 Outcome<Eigen::Vector3d> pseudo_image_error(const StereoPixel& target, const StereoPixel& reference,
-                                            const std::vector<StereoPixel>& auxiliary, const ImageCentres& centres,
+                                            const std::vector<StereoPixel>& auxiliary,
+                                            const ImageCentres& centres,
                                             const RsdOptions& options = {});
 
 const char* to_string(RatioMode mode);

@@ -6,8 +6,8 @@
 //                 `reacquire_attempts` times, then the loop stops with corner_lost).
 //  2. probe     — three orthogonal reference moves of coarse_probe_m give M (paper: "three
 //                 orthogonal movements"; frames_coarse per measurement, M only needs to be rough
-//                 here), and a 4×3 image Jacobian of F used only to predict where the tracker should
-//                 look after a move.
+//                 here), and a 4×3 image Jacobian of F used only to predict where the tracker
+//                 should look after a move.
 //  3. approach  — goal w* = (0, 0, −h): keep F a vertical offset h above T so it never occludes the
 //                 target corner; step d = M⁻¹e − w*, clipped to max_step_m and scaled by far_gain
 //                 while |d| > far_distance_m (e is only qualitative far away), then full steps
@@ -22,11 +22,10 @@
 // measurement or probe that straddles it is discarded and redone.
 // Stopping rules and faults give a status with its reason; the arm is never sent on a move computed
 // from a failed measurement or a near-singular map; divergence stops the loop where it is.
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "stereoguide/handeye/corner_source.hpp"
 #include "stereoguide/handeye/image_robot_map.hpp"
@@ -60,9 +59,9 @@ struct ServoConfig {
   double fine_trigger_m = 0.002;
   double fine_tolerance_m = 30e-6;
   // The fine stage must reach this to allow the final move. The final move d = M⁻¹e removes the
-  // residual with the offset, so the gate only guards against a long open-loop move on a bad M; with
-  // rendered corners the fine residual is noise-limited (0.1–0.5 mm at 45 mm) and a 0.3 mm gate
-  // failed 8–21 of 50 trials per setting that would have landed as well as the rest.
+  // residual with the offset, so the gate only guards against a long open-loop move on a bad M;
+  // with rendered corners the fine residual is noise-limited (0.1–0.5 mm at 45 mm) and a 0.3 mm
+  // gate failed 8–21 of 50 trials per setting that would have landed as well as the rest.
   double final_max_residual_m = 2e-3;
   int max_iterations = 40;
   int max_fine_iterations = 6;
@@ -87,7 +86,7 @@ enum class ServoStatus {
 
 struct ZoomRecord {
   double from_focal_mm = 0, to_focal_mm = 0;
-  double k_lens_model = 1;   // f′/f from the head's lens model
+  double k_lens_model = 1;             // f′/f from the head's lens model
   std::optional<double> k_image_size;  // ratio of image distances (static scene, before/after)
   double k_used = 1;
 };
@@ -95,13 +94,14 @@ struct ZoomRecord {
 struct ServoResult {
   ServoStatus status = ServoStatus::iteration_limit;
   std::string reason;
-  int iterations = 0;     // approach + fine steps
-  int moves = 0;          // arm moves, probes included
-  int measurements = 0;   // measure() calls
+  int iterations = 0;    // approach + fine steps
+  int moves = 0;         // arm moves, probes included
+  int measurements = 0;  // measure() calls
   std::optional<ZoomRecord> zoom;
   Eigen::Vector3d final_move_base_m = Eigen::Vector3d::Zero();
-  double final_residual_m = 0;   // |d| at the end of the fine stage
-  int unexpected_zoom_changes = 0;  // zoom changes the loop did not command (absorbed by k, B Eq. 5)
+  double final_residual_m = 0;  // |d| at the end of the fine stage
+  int unexpected_zoom_changes =
+      0;  // zoom changes the loop did not command (absorbed by k, B Eq. 5)
   std::vector<double> residual_history_m;
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
 };
@@ -109,7 +109,8 @@ struct ServoResult {
 class ServoLoop {
  public:
   explicit ServoLoop(const ServoConfig& config) : config_(config) {}
-  ServoResult run(robot::Arm& arm, robot::ActiveStereoHead& head, StereoCornerSource& corners) const;
+  ServoResult run(robot::Arm& arm, robot::ActiveStereoHead& head,
+                  StereoCornerSource& corners) const;
   const ServoConfig& config() const { return config_; }
 
  private:

@@ -37,7 +37,7 @@ struct GaitEstimate {
   double turn_bias_rad = 0.0;
   double forward_scale_sigma = 0;  // posterior 1σ
   double turn_bias_sigma_rad = 0;
-  int pairs = 0;                   // measurements used after the anchor
+  int pairs = 0;  // measurements used after the anchor
 };
 
 class GaitCalibration {

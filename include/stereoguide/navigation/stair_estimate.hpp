@@ -1,6 +1,7 @@
 #pragma once
 // The stair as the walking robot knows it, and the step-wise fractional averaging that stabilises
-// it (METHODS A6, paper A §I). Frames: docs/conventions.md and robot/walker.hpp (body, odom, camera).
+// it (METHODS A6, paper A §I). Frames: docs/conventions.md and robot/walker.hpp (body, odom,
+// camera).
 //
 // A stair is reduced to its baseline (the bottom edge of the first riser, on the floor): the
 // baseline midpoint, the riser normal pointing up the stair (away from the robot), and the width.
@@ -15,10 +16,9 @@
 // odometry frame (where a still stair does not move); StairFilter keeps ŝ in odom, and
 // compensate_motion() exists for the literal form (tests check both agree). Yaw is averaged on the
 // circle: ψ̂ ← ψ̂ + a_k wrap(ψ_k − ψ̂).
+#include <Eigen/Geometry>
 #include <cmath>
 #include <optional>
-
-#include <Eigen/Geometry>
 
 #include "stereoguide/robot/walker.hpp"
 
@@ -26,11 +26,13 @@ namespace stereoguide::navigation {
 
 struct StairBaseline {
   Eigen::Vector2d mid_m = Eigen::Vector2d::Zero();  // baseline midpoint (x, y), metres
-  double normal_yaw_rad = 0;                         // direction of the riser normal, up the stair
-  double width_m = 0;                                // distance between the end points
-  std::optional<double> step_height_m;               // rise of the first step, when measured
+  double normal_yaw_rad = 0;                        // direction of the riser normal, up the stair
+  double width_m = 0;                               // distance between the end points
+  std::optional<double> step_height_m;              // rise of the first step, when measured
 
-  [[nodiscard]] Eigen::Vector2d normal() const { return {std::cos(normal_yaw_rad), std::sin(normal_yaw_rad)}; }
+  [[nodiscard]] Eigen::Vector2d normal() const {
+    return {std::cos(normal_yaw_rad), std::sin(normal_yaw_rad)};
+  }
 };
 
 // One stereo measurement of the stair (what a stair detector returns), left camera frame.
@@ -57,7 +59,8 @@ StairBaseline transform_baseline(const Eigen::Isometry3d& T_A_B, const StairBase
 
 // Literal METHODS A6 compensation: the estimate in the body frame before a step, re-expressed in
 // the body frame after the commanded step: s_new = step_transform(step)⁻¹ · s_prev.
-StairBaseline compensate_motion(const StairBaseline& s_body_prev, const robot::StepCommand& commanded);
+StairBaseline compensate_motion(const StairBaseline& s_body_prev,
+                                const robot::StepCommand& commanded);
 
 // The floor plane in the left camera frame implied by the head kinematics (n·X + d = 0, n up).
 struct FloorInCamera {
@@ -83,10 +86,10 @@ struct AveragingConfig {
   // constraint's sensitivity to a head-pitch error at camera height h and floor range r).
   double odometry_sigma_per_m = 0.05;
   double odometry_sigma_floor_m = 0.002;
-  double odometry_yaw_sigma_rad = 0.01;   // per step
+  double odometry_yaw_sigma_rad = 0.01;  // per step
   double sigma_angle_rad = 0.004;
   double sigma_floor_m = 0.002;
-  double sigma_yaw_rad = 0.01;            // measured yaw σ
+  double sigma_yaw_rad = 0.01;  // measured yaw σ
 };
 
 // Innovation gate: a measurement whose midpoint is further than
@@ -107,7 +110,8 @@ enum class UpdateOutcome { initialized, accepted, gated, reset };
 
 class StairFilter {
  public:
-  StairFilter(const AveragingConfig& averaging, const GateConfig& gate) : averaging_(averaging), gate_(gate) {}
+  StairFilter(const AveragingConfig& averaging, const GateConfig& gate)
+      : averaging_(averaging), gate_(gate) {}
 
   // The robot walked one commanded step: the estimate in odom does not move, its uncertainty
   // grows (variance_weighted only). range_m: current distance from the robot to the stair.
@@ -120,7 +124,8 @@ class StairFilter {
   void apply_drift(const Eigen::Isometry3d& T_odom_drift);
 
   // Fuse one measurement already expressed in odom; range_m is the floor distance from the camera
-  // to the baseline midpoint (used for the gate and the default σ), camera_height_m for the σ model.
+  // to the baseline midpoint (used for the gate and the default σ), camera_height_m for the σ
+  // model.
   UpdateOutcome update(const StairBaseline& measured_odom, double range_m, double camera_height_m,
                        std::optional<double> sigma_position_m = std::nullopt);
 
@@ -138,7 +143,7 @@ class StairFilter {
   std::optional<StairBaseline> estimate_;
   double var_position_m2_ = 0;
   double var_yaw_rad2_ = 0;
-  int accepted_ = 0;            // since (re)initialisation
+  int accepted_ = 0;  // since (re)initialisation
   int consecutive_gated_ = 0;
   int gated_total_ = 0;
   double last_fraction_ = 1;

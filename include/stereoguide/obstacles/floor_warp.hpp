@@ -32,11 +32,12 @@ FloorWarpMaps floor_warp_maps(const StereoRig& rig, const cv::Rect& region, int 
 // sample_step_px = t > 1: only every t-th left pixel of the region in u and v (map index (y, x) ↔
 // left pixel (region.x + t·x, region.y + t·y); map size ⌈w/t⌉ × ⌈h/t⌉), for a reduced-resolution
 // segmentation; grid_step_px stays in left pixels.
-FloorWarpMaps floor_warp_maps_cropped(const StereoRig& rig, const cv::Rect& region, int grid_step_px = 1,
-                                      int sample_step_px = 1);
+FloorWarpMaps floor_warp_maps_cropped(const StereoRig& rig, const cv::Rect& region,
+                                      int grid_step_px = 1, int sample_step_px = 1);
 
 // Right image (any type) resampled into the left view by the floor homography; pixels whose floor
 // point falls outside the right image are 0 and cleared in `valid` (CV_8U, 255 = valid).
-cv::Mat warp_right_to_left(const FloorWarpMaps& maps, const cv::Mat& right, cv::Mat* valid = nullptr);
+cv::Mat warp_right_to_left(const FloorWarpMaps& maps, const cv::Mat& right,
+                           cv::Mat* valid = nullptr);
 
 }  // namespace stereoguide::obstacles

@@ -6,11 +6,10 @@
 // offline, and it records in the DOM whether every chart rendered and every image loaded
 // (body[data-report-status] = "ok" | "error", #report-errors), which the browser test reads.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace stereoguide::report {
 
@@ -30,7 +29,7 @@ struct Image {
 
 struct Panel {
   std::string title;
-  std::string text;                // a sentence or two: what it shows, how to read it
+  std::string text;  // a sentence or two: what it shows, how to read it
   std::optional<Chart> chart;
   std::optional<Image> image;
   std::optional<Table> table;
@@ -38,7 +37,7 @@ struct Panel {
 };
 
 struct Section {
-  std::string id;     // HTML anchor, [a-z0-9-]
+  std::string id;  // HTML anchor, [a-z0-9-]
   std::string title;
   std::string text;
   std::vector<Panel> panels;

@@ -8,11 +8,10 @@
 // above), tilt positive turns it up. The head reports only what a real head knows without
 // calibration: joint readings, the zoom lens' nominal focal length (its lens model) and the sensor
 // specification — never camera poses.
+#include <opencv2/core.hpp>
 #include <optional>
 #include <utility>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoguide::robot {
 
@@ -25,7 +24,7 @@ struct PanTilt {
 
 // The sensor as its data sheet states it.
 struct SensorSpec {
-  double width_mm = 8.8;   // 2/3" format
+  double width_mm = 8.8;  // 2/3" format
   double height_mm = 6.6;
   int width_px = 768;
   int height_px = 576;

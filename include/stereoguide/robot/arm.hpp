@@ -13,16 +13,15 @@
 // interleave perception frames and motion. A new command replaces the previous target.
 
 #include <Eigen/Core>
-
 #include <optional>
 
 namespace stereoguide::robot {
 
 // Kinematic limits of the reference point (Cartesian, per axis norm of the motion).
 struct ArmLimits {
-  double max_speed_mps = 0.5;     // |velocity| limit
-  double max_accel_mps2 = 2.0;    // |acceleration| limit
-  double latency_s = 0.0;         // delay between a command and the start of its execution
+  double max_speed_mps = 0.5;   // |velocity| limit
+  double max_accel_mps2 = 2.0;  // |acceleration| limit
+  double latency_s = 0.0;       // delay between a command and the start of its execution
 };
 
 // Axis-aligned box of reachable reference-point positions in the base frame (metres).
@@ -30,7 +29,8 @@ struct ArmWorkspace {
   Eigen::Vector3d min_base_m = Eigen::Vector3d::Constant(-1.0);
   Eigen::Vector3d max_base_m = Eigen::Vector3d::Constant(1.0);
   [[nodiscard]] bool contains(const Eigen::Vector3d& p_base) const {
-    return (p_base.array() >= min_base_m.array()).all() && (p_base.array() <= max_base_m.array()).all();
+    return (p_base.array() >= min_base_m.array()).all() &&
+           (p_base.array() <= max_base_m.array()).all();
   }
 };
 

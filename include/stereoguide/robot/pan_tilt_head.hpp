@@ -11,10 +11,9 @@
 //
 // Time: like robot::Arm, commands are non-blocking and `advance(dt_s)` lets time pass. A rate
 // command holds until replaced; a position target is approached at up to the rate limit.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "stereoguide/robot/active_stereo_head.hpp"  // robot::PanTilt
 
@@ -28,11 +27,12 @@ struct PanTiltRate {
 struct PanTiltHeadLimits {
   double min_pan_rad = -1.57, max_pan_rad = 1.57;
   double min_tilt_rad = -1.2, max_tilt_rad = 0.5;
-  double max_rate_radps = 3.0;      // per joint
-  double max_accel_radps2 = 20.0;   // per joint
+  double max_rate_radps = 3.0;     // per joint
+  double max_accel_radps2 = 20.0;  // per joint
   [[nodiscard]] PanTilt clamp(const PanTilt& q) const {
     auto clip = [](double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); };
-    return {clip(q.pan_rad, min_pan_rad, max_pan_rad), clip(q.tilt_rad, min_tilt_rad, max_tilt_rad)};
+    return {clip(q.pan_rad, min_pan_rad, max_pan_rad),
+            clip(q.tilt_rad, min_tilt_rad, max_tilt_rad)};
   }
 };
 
@@ -57,7 +57,8 @@ class PanTiltHead {
 // Joint angles (within the limits) that put p_base on the left camera's optical axis, from the
 // neck's own kinematics: a few Gauss–Newton steps on the angular image error (atan(x/z),
 // atan(y/z)) with the pan/tilt Jacobian's diagonal (pan moves the image by cos(tilt), tilt by 1).
-[[nodiscard]] inline PanTilt aim_left_camera_at(const PanTiltHead& head, const Eigen::Vector3d& p_base, PanTilt q) {
+[[nodiscard]] inline PanTilt aim_left_camera_at(const PanTiltHead& head,
+                                                const Eigen::Vector3d& p_base, PanTilt q) {
   const PanTiltHeadLimits l = head.limits();
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d p = head.T_base_left(q).inverse() * p_base;

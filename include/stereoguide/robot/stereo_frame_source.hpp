@@ -3,18 +3,17 @@
 // a time. Implemented here for image files (glob patterns), by ball/video_stereo_source.hpp for
 // video files and cameras (cv::VideoCapture), and by the simulator for rendered frames.
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 namespace stereoguide::robot {
 
 struct StereoFrame {
-  int index = 0;        // 0-based
-  double time_s = 0;    // capture time (monotonic, seconds from the first frame)
-  cv::Mat left, right;  // CV_8UC3 BGR, same size
+  int index = 0;                      // 0-based
+  double time_s = 0;                  // capture time (monotonic, seconds from the first frame)
+  cv::Mat left, right;                // CV_8UC3 BGR, same size
   std::string left_name, right_name;  // file name / "camera 0" for messages
 };
 
@@ -37,7 +36,8 @@ std::vector<std::filesystem::path> glob_files(const std::string& pattern, const 
 // Throws Error at construction when either pattern matches nothing or the counts differ.
 class ImageSequenceStereoSource final : public StereoFrameSource {
  public:
-  ImageSequenceStereoSource(const std::string& left_pattern, const std::string& right_pattern, double fps = 30.0);
+  ImageSequenceStereoSource(const std::string& left_pattern, const std::string& right_pattern,
+                            double fps = 30.0);
   std::optional<StereoFrame> next() override;
   std::optional<int> size() const override { return static_cast<int>(left_.size()); }
   // The matched files, in the order they are read (never empty).

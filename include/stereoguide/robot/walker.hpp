@@ -43,9 +43,9 @@ struct StepLimits {
 
 // The head's pan (about body z, + left) and tilt (+ looking down) range, radians.
 struct HeadLimits {
-  double max_pan_rad = 1.05;     // ±60°
-  double min_tilt_rad = 0.0;     // horizontal
-  double max_tilt_rad = 1.40;    // ≈ 80° down: the robot can look at its own toes
+  double max_pan_rad = 1.05;   // ±60°
+  double min_tilt_rad = 0.0;   // horizontal
+  double max_tilt_rad = 1.40;  // ≈ 80° down: the robot can look at its own toes
 };
 
 // Fixed geometry of the robot that a controller needs.
@@ -87,7 +87,8 @@ class Walker {
 
 inline StepCommand StepLimits::clamp(const StepCommand& s) const {
   auto clip = [](double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); };
-  return {clip(s.forward_m, -max_backward_m, max_forward_m), clip(s.lateral_m, -max_lateral_m, max_lateral_m),
+  return {clip(s.forward_m, -max_backward_m, max_forward_m),
+          clip(s.lateral_m, -max_lateral_m, max_lateral_m),
           clip(s.turn_rad, -max_turn_rad, max_turn_rad)};
 }
 

@@ -10,11 +10,10 @@
 // Head frame (docs/conventions.md world style): origin at the baseline midpoint, x forward,
 // y left (toward the left camera), z up. Pan turns a camera about the head's z axis (positive to
 // the left), tilt about its own horizontal axis (positive up).
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
 #include <random>
-
-#include <Eigen/Geometry>
 
 #include "stereoguide/camera/brown_camera.hpp"
 #include "stereoguide/robot/active_stereo_head.hpp"
@@ -32,16 +31,17 @@ struct ActiveHeadConfig {
   // General stereo configuration (right camera relative to the left), paper B §2.
   double cyclotorsion_rad = 0.4 * 3.14159265358979 / 180;     // roll about the right optical axis
   double tilt_difference_rad = 0.3 * 3.14159265358979 / 180;  // extra tilt of the right camera
-  double pan_difference_rad = 0;                              // extra pan of the right camera (vergence error)
-  double vertical_offset_m = 0.002;                           // right camera above the left
-  // Lens truth vs the lens model: f_true = f_nominal (1 + scale_error + zoom_error (f − f_min)/(f_max − f_min)).
+  double pan_difference_rad = 0;     // extra pan of the right camera (vergence error)
+  double vertical_offset_m = 0.002;  // right camera above the left
+  // Lens truth vs the lens model: f_true = f_nominal (1 + scale_error + zoom_error (f −
+  // f_min)/(f_max − f_min)).
   double focal_scale_error_left = 0.004;
   double focal_scale_error_right = -0.003;
   double focal_zoom_error = 0.008;
-  Eigen::Vector2d principal_offset_px{3.0, -2.0};        // principal point − image centre at f_min
+  Eigen::Vector2d principal_offset_px{3.0, -2.0};  // principal point − image centre at f_min
   Eigen::Vector2d principal_drift_px_per_mm{0.05, 0.04};  // with zoom
-  double k1 = -0.03;                                       // radial distortion (normalised units)
-  double pan_tilt_sigma_rad = 2e-5;                        // joint repeatability per command
+  double k1 = -0.03;                                      // radial distortion (normalised units)
+  double pan_tilt_sigma_rad = 2e-5;                       // joint repeatability per command
   // Supersample, noise σ (grey), blur σ. A real sensor integrates light over the pixel area; 2 × 2
   // samples (5 coverage levels) left a sub-pixel-phase error of 0.09 px (1σ per axis) in the
   // corner refiner as a plate moved, 4 × 4 (17 levels) 0.03 px, against 0.016 px of pure image
@@ -74,10 +74,13 @@ class ActiveHead final : public robot::ActiveStereoHead {
   // Joint angles that point a camera's (ideal, error-free) optical axis at p_world.
   robot::PanTilt pan_tilt_toward(robot::HeadCamera which, const Eigen::Vector3d& p_world) const;
   // Project a world point into a camera with the true model; nullopt if behind it.
-  std::optional<Eigen::Vector2d> project(robot::HeadCamera which, const Eigen::Vector3d& p_world) const;
+  std::optional<Eigen::Vector2d> project(robot::HeadCamera which,
+                                         const Eigen::Vector3d& p_world) const;
   const ActiveHeadConfig& config() const { return config_; }
   // Move the whole head (as if bumped after calibration).
-  void set_T_world_head(const Eigen::Isometry3d& T_world_head) { config_.T_world_head = T_world_head; }
+  void set_T_world_head(const Eigen::Isometry3d& T_world_head) {
+    config_.T_world_head = T_world_head;
+  }
 
  private:
   Eigen::Vector3d mount_head(robot::HeadCamera which) const;

@@ -7,10 +7,9 @@
 // random horizontal acceleration a ~ N(0, accel_sigma_mps2² I) is drawn; in addition a speed
 // regulator k (v_nominal − |v|) v̂ keeps the speed near `speed_mps`; the ball bounces
 // (elastically) off the edges of the rectangle [min_xy, max_xy].
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
-
-#include <Eigen/Core>
 
 namespace stereoguide::sim {
 

@@ -4,11 +4,10 @@
 // ends at the target plus a repeatability error (Gaussian, per axis) that the arm itself does not
 // know — it reports the commanded kinematics, the true position is only for ground truth.
 // Base frame = the simulator's world frame here (x forward, y left, z up; docs/conventions.md).
+#include <Eigen/Core>
 #include <cstdint>
 #include <deque>
 #include <random>
-
-#include <Eigen/Core>
 
 #include "stereoguide/robot/arm.hpp"
 

@@ -2,9 +2,8 @@
 // Embedded default scenes, shared by the demo, the tests and the experiments (no file needed).
 // The numbers follow paper A's humanoid (METHODS A1, A5, A7): a head-mounted stereo pair about
 // 1.6 m above the floor, pitched down toward a green stair about 2 m ahead, and a red ball.
-#include <vector>
-
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "stereoguide/camera/stereo_rig.hpp"
 #include "stereoguide/sim/renderer.hpp"
@@ -19,7 +18,8 @@ StereoRig humanoid_head_rig();
 // The same pair with another lens and baseline (random heads over the issues' ranges): both
 // cameras' focal lengths scaled so that the left one is focal_px, each camera's k1 scaled by its
 // factor, the baseline set to baseline_m along the same direction.
-StereoRig humanoid_head_rig(double focal_px, double k1_scale_left, double k1_scale_right, double baseline_m);
+StereoRig humanoid_head_rig(double focal_px, double k1_scale_left, double k1_scale_right,
+                            double baseline_m);
 
 // Left camera pose in the world for the head: at (0, baseline/2, height_m) so the rig's midpoint
 // is above the world origin, heading +x, pitched down by pitch_down_deg.

@@ -11,9 +11,8 @@
 // ≤ 1 ms. Retargeting every frame (a moving intercept point) keeps the current velocity: only
 // the acceleration limit shapes the turn. The kinematic model has no repeatability error, so the
 // reported position is the true one; the ball does not react to the hand (no contact model).
-#include <deque>
-
 #include <Eigen/Core>
+#include <deque>
 
 #include "stereoguide/robot/arm.hpp"
 

@@ -4,10 +4,11 @@
 // world frame here (x forward, y left, z up; docs/conventions.md).
 //
 // Kinematics (also the robot's belief: the simulated neck has no kinematic error):
-//   T_base_left(pan, tilt) = Trans(neck_base_m) · R_z(pan) · R_y(−tilt) · Trans(left_camera_offset_m) · R_fwd
-// with R_fwd = R_world_camera_forward() (camera z along the neck's x, image x to −y, image y to −z),
-// tilt positive up (a rotation about +y by −tilt lifts the x axis). The right camera follows from
-// the rig: T_base_right = T_base_left · T_left_right.
+//   T_base_left(pan, tilt) = Trans(neck_base_m) · R_z(pan) · R_y(−tilt) ·
+//   Trans(left_camera_offset_m) · R_fwd
+// with R_fwd = R_world_camera_forward() (camera z along the neck's x, image x to −y, image y to
+// −z), tilt positive up (a rotation about +y by −tilt lifts the x axis). The right camera follows
+// from the rig: T_base_right = T_base_left · T_left_right.
 #include <Eigen/Geometry>
 
 #include "stereoguide/robot/pan_tilt_head.hpp"

@@ -3,12 +3,11 @@
 // camera model, so straight edges bend exactly as the lens bends them. Lambert shading with
 // ambient light, optional Gaussian blur, additive Gaussian noise, 8-bit BGR output; deterministic
 // for a given seed.
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
-#include <optional>
-
-#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "stereoguide/camera/brown_camera.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
@@ -24,17 +23,18 @@ namespace stereoguide::sim {
 // then optional Gaussian blur (σ = blur_sigma_px), additive Gaussian noise (σ = noise_sigma grey
 // levels, independent per channel, row r of the image seeded from (seed, r) so an ROI render has
 // the same noise as the full render), rounding and clamping to 8 bits. The ray of a sample is
-// camera.unproject(q_s) (distortion inverted exactly), cached per camera (see clear_ray_table_cache).
+// camera.unproject(q_s) (distortion inverted exactly), cached per camera (see
+// clear_ray_table_cache).
 struct RenderOptions {
-  int supersample = 2;        // n × n samples per pixel
-  double noise_sigma = 0.0;   // grey levels (0–255 scale), Gaussian, per channel
-  double blur_sigma_px = 0.0; // optical blur before noise
-  std::uint64_t seed = 0;     // noise seed
-  std::optional<cv::Rect> roi; // render only this region (the rest is background); for speed
+  int supersample = 2;          // n × n samples per pixel
+  double noise_sigma = 0.0;     // grey levels (0–255 scale), Gaussian, per channel
+  double blur_sigma_px = 0.0;   // optical blur before noise
+  std::uint64_t seed = 0;       // noise seed
+  std::optional<cv::Rect> roi;  // render only this region (the rest is background); for speed
 };
 
 struct StereoImages {
-  cv::Mat left;   // CV_8UC3, BGR
+  cv::Mat left;  // CV_8UC3, BGR
   cv::Mat right;
 };
 
@@ -50,12 +50,13 @@ std::optional<RayHit> cast_ray(const Scene& scene, const Eigen::Vector3d& origin
 
 // Renders and its ray tables are thread-safe: several threads may render at once.
 // T_world_camera maps camera-frame points (OpenCV axes) to the world.
-cv::Mat render_view(const Scene& scene, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera,
-                    const RenderOptions& options = {});
+cv::Mat render_view(const Scene& scene, const BrownCamera& camera,
+                    const Eigen::Isometry3d& T_world_camera, const RenderOptions& options = {});
 
 // Left and right views; the right camera's pose is T_world_left · T_left_right. The right image
 // uses seed + 1 so the two noise fields are independent.
-StereoImages render_stereo(const Scene& scene, const StereoRig& rig, const Eigen::Isometry3d& T_world_left,
+StereoImages render_stereo(const Scene& scene, const StereoRig& rig,
+                           const Eigen::Isometry3d& T_world_left,
                            const RenderOptions& options = {});
 
 // The per-camera ray tables are cached (keyed on every camera parameter and the supersampling);

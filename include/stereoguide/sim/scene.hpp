@@ -2,11 +2,10 @@
 // The simulated world that stands in for the robot's surroundings: analytic primitives that the
 // renderer ray-casts. World frame: x forward, y left, z up, floor z = 0 (docs/conventions.md).
 // sim depends on camera/geometry/robot only, never on perception, so its truth is independent.
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace stereoguide::sim {
 

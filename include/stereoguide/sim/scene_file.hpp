@@ -3,12 +3,11 @@
 // the primitives of a Scene, a stereo rig (inline `rig` block with the rig-file keys, or a
 // `rig_file` path relative to the scene file), the left camera's pose in the world (`camera`) and
 // the render options (`render`). Everything is in SI units, angles in degrees where the key says.
+#include <Eigen/Geometry>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
 
 #include "stereoguide/camera/stereo_rig.hpp"
 #include "stereoguide/sim/renderer.hpp"

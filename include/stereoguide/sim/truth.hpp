@@ -2,12 +2,11 @@
 // Ground truth that comes with every rendered image: key points of the scene's primitives in the
 // world and projected into a camera (with visibility), and a JSON writer (truth.json of
 // `stereoguide sim render`). Frames and pixels: docs/conventions.md; JSON keys carry units.
+#include <Eigen/Geometry>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
 
 #include "stereoguide/camera/brown_camera.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
@@ -28,7 +27,8 @@ struct ProjectedPoint {
 // Projects p_world into `camera` at T_world_camera. Occlusion: a ray from the camera centre
 // toward the point hits something more than `occlusion_tolerance_m` before the point (so a point
 // lying on a surface is not occluded by that surface).
-ProjectedPoint project_point(const Scene& scene, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera,
+ProjectedPoint project_point(const Scene& scene, const BrownCamera& camera,
+                             const Eigen::Isometry3d& T_world_camera,
                              const Eigen::Vector3d& p_world, double occlusion_tolerance_m = 1e-6);
 std::vector<ProjectedPoint> project_points(const Scene& scene, const BrownCamera& camera,
                                            const Eigen::Isometry3d& T_world_camera,
@@ -73,19 +73,23 @@ std::vector<Eigen::Vector3d> plate_corners_world(const Plate& plate);
 // A = C Cᵀ − (|C|² − r²) I (C: centre in the camera frame), an ellipse whose centre lies farther
 // from the principal point than the projected centre when the sphere is off-axis.
 struct SphereView {
-  std::optional<Eigen::Vector2d> center_px;            // projection of the centre
-  std::optional<Eigen::Vector2d> ellipse_center_px;    // pinhole silhouette ellipse centre, then distorted
-  std::optional<Eigen::Vector2d> ellipse_axes_px;      // semi-axes (a ≥ b) of the pinhole ellipse (fx units)
-  double ellipse_angle_rad = 0;                        // major axis angle from the image u axis
-  std::vector<Eigen::Vector2d> silhouette_px;          // 72 boundary points through the real lens
-  bool fully_in_front = false;                         // the whole sphere is in front of the camera
+  std::optional<Eigen::Vector2d> center_px;  // projection of the centre
+  std::optional<Eigen::Vector2d>
+      ellipse_center_px;  // pinhole silhouette ellipse centre, then distorted
+  std::optional<Eigen::Vector2d>
+      ellipse_axes_px;           // semi-axes (a ≥ b) of the pinhole ellipse (fx units)
+  double ellipse_angle_rad = 0;  // major axis angle from the image u axis
+  std::vector<Eigen::Vector2d> silhouette_px;  // 72 boundary points through the real lens
+  bool fully_in_front = false;                 // the whole sphere is in front of the camera
 };
-SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera, const Eigen::Isometry3d& T_world_camera);
+SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera,
+                       const Eigen::Isometry3d& T_world_camera);
 
 // truth.json: poses (T_world_left, T_world_right as 4×4 row-major arrays), and per primitive its
 // parameters and key points in the world, in the left camera frame, and projected into both
 // images with visibility. Keys: docs/scene-format.md.
-nlohmann::json truth_json(const Scene& scene, const StereoRig& rig, const Eigen::Isometry3d& T_world_left);
+nlohmann::json truth_json(const Scene& scene, const StereoRig& rig,
+                          const Eigen::Isometry3d& T_world_left);
 void write_truth_json(const std::filesystem::path& path, const Scene& scene, const StereoRig& rig,
                       const Eigen::Isometry3d& T_world_left);
 

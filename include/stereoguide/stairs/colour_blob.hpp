@@ -4,10 +4,9 @@
 // cv::connectedComponentsWithStats (8-connectivity, ties to the lower label) picks, but from runs
 // of the rows instead of a label image and statistics of every pixel (about 8× faster on the
 // detector's masks; tests/stairs/colour_blob_test.cpp checks the equality).
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoguide::stairs {
 
