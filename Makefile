@@ -4,7 +4,7 @@ BUILD_TYPE ?= Release
 CMAKE_FLAGS ?=
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build test demo bench format clean
+.PHONY: deps configure build test demo bench format format-check clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -24,8 +24,14 @@ demo: build
 bench: build
 	$(BUILD_DIR)/bin/sg_bench --benchmark_counters_tabular=true
 
+FORMAT_FILES = git ls-files '*.cpp' '*.hpp' ':!:third_party/*'
+
 format:
-	find include src apps tests bench -name '*.[ch]pp' | xargs clang-format -i
+	$(FORMAT_FILES) | xargs clang-format -i
+
+# Fails (and names the files) when a C++ file is not as clang-format would write it; CI runs it.
+format-check: deps
+	$(FORMAT_FILES) | xargs clang-format --dry-run --Werror
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
+  clang-format         # make format-check (CI): one layout for every C++ file
   libopencv-dev        # image processing, calibration primitives, homographies, stereo baselines
   libeigen3-dev        # linear algebra
   libcli11-dev         # command line

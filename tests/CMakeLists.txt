@@ -4,6 +4,7 @@ add_library(sg_test_support STATIC ${support_srcs})
 target_include_directories(sg_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(sg_test_support PUBLIC sg_core GTest::gtest)
 target_compile_definitions(sg_test_support PUBLIC
+  SG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   SG_CLI_PATH="${PROJECT_BINARY_DIR}/bin/stereoguide")
 
