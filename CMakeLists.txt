@@ -21,6 +21,8 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 
+include(cmake/sanitizers.cmake)
+
 add_library(sg_warnings INTERFACE)
 target_compile_options(sg_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${SG_WERROR}>:-Werror>)
 
@@ -57,3 +59,4 @@ if(SG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(tests)
+add_subdirectory(fuzz)

@@ -4,7 +4,7 @@ BUILD_TYPE ?= Release
 CMAKE_FLAGS ?=
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build test demo bench format format-check clean
+.PHONY: deps configure build test demo bench format format-check clean test-sanitize test-tsan fuzz fuzz-build
 
 deps:
 	@bash scripts/install-deps.sh
@@ -32,6 +32,41 @@ format:
 # Fails (and names the files) when a C++ file is not as clang-format would write it; CI runs it.
 format-check: deps
 	$(FORMAT_FILES) | xargs clang-format --dry-run --Werror
+
+# Reliability (docs/reliability.md). Each in its own build folder; a sanitizer finding aborts the
+# test with its own exit code (86 ASan, 87 UBSan, 88 TSan), never one a test expects.
+SANITIZE_DIR ?= build-sanitize
+TSAN_DIR ?= build-tsan
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 30
+SANITIZER_ENV = ASAN_OPTIONS=exitcode=86:detect_leaks=1:abort_on_error=0 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0 \
+	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 TSAN_OPTIONS=exitcode=88:halt_on_error=1
+
+# AddressSanitizer + UndefinedBehaviorSanitizer over the whole test suite.
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DSG_SANITIZE=address,undefined \
+		-DSG_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	$(SANITIZER_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
+
+# ThreadSanitizer over what runs on several threads: the Monte-Carlo experiments, the progress bar.
+TSAN_TESTS = test_experiments test_core
+test-tsan: deps
+	cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Release -DSG_SANITIZE=thread \
+		-DSG_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TESTS)
+	for t in $(TSAN_TESTS); do $(SANITIZER_ENV) $(TSAN_DIR)/bin/$$t || exit 1; done
+
+# libFuzzer targets (fuzz/README.md), built with clang; each runs FUZZ_SECONDS from its corpus.
+fuzz-build: deps
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
+		-DSG_SANITIZE=fuzzer-no-link,address,undefined -DSG_BUILD_FUZZERS=ON -DSG_BUILD_BENCH=OFF \
+		$(CMAKE_FLAGS)
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target sg_fuzzers
+
+fuzz: fuzz-build
+	bash fuzz/run.sh $(FUZZ_DIR)/bin $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev  # unit and accuracy tests
   libbenchmark-dev     # make bench
   chromium             # browser test of the demo report
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev  # make fuzz: libFuzzer targets (ASan + UBSan with them)
 )
 
 missing=()

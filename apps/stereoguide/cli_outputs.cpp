@@ -1,49 +1,31 @@
 #include "cli_outputs.hpp"
 
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/image_file.hpp"
 
 namespace stereoguide::cli {
 
-std::unique_ptr<AtomicFile> pending_output(const std::string& path, const std::string& option,
-                                           bool image) {
-  if (path.empty() || (!image && path == "-")) return nullptr;
-  require_output_path(path, option);
-  if (image && !cv::haveImageWriter(path))
-    throw Error("cannot write an image with this extension (use .png or .jpg): " + path, option);
-  return std::make_unique<AtomicFile>(path);
+Output& add_json_output(OutputFiles& outputs, const std::string& path, const std::string& option) {
+  return outputs.add(path.empty() ? "-" : path, option);
 }
 
-void write_pending_image(const AtomicFile& file, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(file.temp_path().string(), image);
-  } catch (const cv::Exception& e) {
-    throw Error(std::string("cannot encode image: ") + e.what(), file.target().string());
-  }
-  if (!ok) throw Error("cannot write image", file.target().string());
+Output* add_image_output(OutputFiles& outputs, const std::string& path, const std::string& option) {
+  if (path.empty()) return nullptr;
+  return &outputs.add(path, option, {.format = OutputFormat::image});
 }
 
-void commit_outputs(const nlohmann::json& value, AtomicFile* overlay, AtomicFile* json) {
-  const std::string text = value.dump(2) + "\n";
-  if (json) {
-    std::ofstream out(json->temp_path(), std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw Error("cannot write file", json->target().string());
-  }
-  if (overlay) overlay->commit();
-  if (json)
-    json->commit();
-  else
-    std::cout << text << std::flush;
+void write_json(Output& out, const nlohmann::json& value) { out.write(value.dump(2) + "\n"); }
+
+void add_stereo_inputs(OutputFiles& outputs, const std::string& rig_path,
+                       const std::string& left_path, const std::string& right_path) {
+  outputs.add_input(rig_path, "--rig");
+  outputs.add_input(left_path, "--left");
+  outputs.add_input(right_path, "--right");
 }
 
 cv::Mat read_bgr_image(const std::string& path, bool& greyscale) {

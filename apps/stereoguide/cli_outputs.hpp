@@ -1,25 +1,36 @@
 #pragma once
-// Inputs and outputs of the commands that read a stereo pair and write several files (`stairs`,
-// `obstacles`: --json and --overlay). DESIGN.md "Errors": never a partial output file — each
-// output is checked before any work (its directory exists, it is not a directory; for an image,
-// OpenCV can encode its extension), written to a temporary, and all are renamed at the end.
-#include <memory>
+// Inputs and outputs shared by the commands. Every file a command writes goes through one
+// core/output_files.hpp OutputFiles, declared before any work (checked: not a directory, not a
+// disk, not one of the inputs, not another output), staged and committed together at the end:
+//
+//   OutputFiles outputs;
+//   outputs.add_input(args.rig, "--rig");
+//   Output& json = add_json_output(outputs, args.json);      // stdout when empty or "-"
+//   Output* overlay = add_image_output(outputs, args.overlay, "--overlay");  // null when empty
+//   ... work ...
+//   if (overlay) overlay->write_image(picture);
+//   write_json(json, result);
+//   outputs.commit();
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 
 #include "stereoguide/camera/stereo_rig.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 
 namespace stereoguide::cli {
 
-// nullptr when `path` is empty (or "-" for JSON: stdout). Throws Error naming `option`.
-std::unique_ptr<AtomicFile> pending_output(const std::string& path, const std::string& option,
-                                           bool image);
-void write_pending_image(const AtomicFile& file, const cv::Mat& image);
-// Writes `value` to `json` (stdout when null), then renames the overlay and the JSON into place.
-void commit_outputs(const nlohmann::json& value, AtomicFile* overlay, AtomicFile* json);
+// The JSON output: `path`, or stdout when it is empty or "-".
+Output& add_json_output(OutputFiles& outputs, const std::string& path,
+                        const std::string& option = "--json");
+// An image output, or nullptr when `path` is empty (the option was not given).
+Output* add_image_output(OutputFiles& outputs, const std::string& path, const std::string& option);
+// Pretty-printed, newline-terminated.
+void write_json(Output& out, const nlohmann::json& value);
+// The stereo pair and rig of read_floor_stereo_input, declared as inputs.
+void add_stereo_inputs(OutputFiles& outputs, const std::string& rig_path,
+                       const std::string& left_path, const std::string& right_path);
 
 // An image file as 8-bit BGR (any bit depth; alpha dropped; a greyscale file converted, and
 // `greyscale` set, so a command that needs colour can refuse it after its other checks).

@@ -23,8 +23,8 @@
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
 #include "stereoguide/ball/video_stereo_source.hpp"
 #include "stereoguide/camera/rig_file.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 
 namespace stereoguide::cli {
 namespace {
@@ -76,17 +76,22 @@ bool is_grey(const cv::Mat& bgr) {
   return cv::countNonZero(ch[0] != ch[1]) == 0 && cv::countNonZero(ch[1] != ch[2]) == 0;
 }
 
-void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tracker);
+void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tracker,
+           OutputFiles& outputs, Output& json);
 
 void run_ball(const BallArgs& a) {
+  // Every output declared before the sequence is read (core/output_files.hpp): JSON Lines stream
+  // to stdout (or a pipe) as they come; a --json FILE and the overlays are staged and appear
+  // together at the end, and a run that fails part-way leaves none of them, overwrites no earlier
+  // run's, and removes an --overlay-dir it created.
+  OutputFiles outputs;
+  outputs.add_input(a.rig, "--rig");
+  Output& json = add_json_output(outputs, a.json);
+  if (!a.overlay_dir.empty()) outputs.add_directory(a.overlay_dir, "--overlay-dir");
   const StereoRig rig = read_rig_file(a.rig);
   for (const auto& [value, option] : {std::pair{a.hsv.hue_min_deg, "--hue-min-deg"},
                                       std::pair{a.hsv.hue_max_deg, "--hue-max-deg"}})
     if (!std::isfinite(value)) throw Error("must be a hue in degrees", option);
-  check_json_target(a.json);  // before the sequence is read, not after
-  if (!a.overlay_dir.empty() && std::filesystem::exists(a.overlay_dir) &&
-      !std::filesystem::is_directory(a.overlay_dir))
-    throw Error("'" + a.overlay_dir + "' is a file, not a directory", "--overlay-dir");
   ball::BallTrackerOptions options;
   if (!(a.min_depth_m > 0 && a.max_depth_m > a.min_depth_m && std::isfinite(a.max_depth_m)))
     throw Error("need 0 < --min-depth-m < --max-depth-m (finite)", "--min-depth-m/--max-depth-m");
@@ -100,29 +105,13 @@ void run_ball(const BallArgs& a) {
                 "--color-model");
   }
   ball::StereoBallTracker tracker(rig, options);
-  // A run that fails part-way (a corrupt frame, a size change) leaves no overlays behind, and
-  // overwrites no earlier run's: overlays are staged as temporaries and renamed at the end, and a
-  // directory this run created is removed again.
-  std::filesystem::path created_root;
-  for (std::filesystem::path p = a.overlay_dir; !p.empty() && !std::filesystem::exists(p);
-       p = p.parent_path()) {
-    created_root = p;
-    if (p == p.parent_path()) break;
-  }
-  try {
-    track(a, rig, tracker);
-  } catch (...) {
-    std::error_code ec;
-    if (!created_root.empty()) std::filesystem::remove_all(created_root, ec);
-    throw;
-  }
+  track(a, rig, tracker, outputs, json);
+  outputs.commit();
 }
 
-void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tracker) {
+void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tracker,
+           OutputFiles& outputs, Output& json) {
   auto source = ball::open_stereo_source(a.left, a.right, a.fps);
-  if (!a.overlay_dir.empty()) std::filesystem::create_directories(a.overlay_dir);
-  std::ostringstream lines;  // for --json FILE: written whole at the end, or not at all
-  std::vector<std::unique_ptr<AtomicFile>> overlays;  // committed together at the end
   bool first = true;
   int frames = 0, found = 0, unmatched = 0;
   while (auto frame = source->next()) {
@@ -146,23 +135,20 @@ void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tra
     ++frames;
     found += f.found() ? 1 : 0;
     unmatched += f.status == ball::BallStatus::no_stereo_match ? 1 : 0;
-    const std::string line = frame_json(f).dump();
-    if (a.json.empty() || a.json == "-") {
-      std::cout << line << "\n" << std::flush;
-    } else {
-      lines << line << "\n";
-    }
+    json.write(frame_json(f).dump() + "\n");
     if (!a.overlay_dir.empty()) {
+      // The frames are inputs too: an overlay must never replace one of them.
+      outputs.add_input(frame->left_name, "--left");
+      outputs.add_input(frame->right_name, "--right");
       char name[64];
       std::snprintf(name, sizeof name, "ball_%06d.png", f.frame);
       const std::filesystem::path path = std::filesystem::path(a.overlay_dir) / name;
-      overlays.push_back(std::make_unique<AtomicFile>(path));
-      write_pending_image(*overlays.back(),
-                          ball::draw_ball_overlay(frame->left, f, rig, tracker.track_radius_m()));
+      outputs.add(path.string(), "--overlay-dir", {.format = OutputFormat::image})
+          .write_image(ball::draw_ball_overlay(frame->left, f, rig, tracker.track_radius_m()));
     }
   }
-  if (!a.json.empty() && a.json != "-") write_text_atomically(a.json, lines.str());
-  for (const auto& o : overlays) o->commit();
+  // An empty sequence still gives its (empty) --json file.
+  if (!json.written()) json.write("");
   // Seen on the left but never on the right's epipolar band: the usual cause is a swapped pair or
   // another rig's calibration, which otherwise only shows as no_stereo_match on every line.
   if (found == 0 && unmatched > 0)
@@ -190,9 +176,10 @@ void add_ball_command(CLI::App& app) {
                   "write the JSON Lines to FILE (atomically) instead of stdout");
   cmd->add_option("--overlay-dir", args->overlay_dir,
                   "write annotated left frames ball_NNNNNN.png here");
-  cmd->add_option("--fps", args->fps,
-                  "frame rate of image sequences (timestamps; videos use their own)")
-      ->check(positive_number())
+  cmd->add_option(
+         "--fps", args->fps,
+         "frame rate of image sequences (timestamps; videos use their own; 0.001 to 10000)")
+      ->check(number_in_range(1e-3, 1e4))
       ->capture_default_str();
   cmd->add_option(
          "--min-depth-m", args->min_depth_m,

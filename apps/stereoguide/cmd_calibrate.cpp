@@ -5,11 +5,13 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/calib/stereo_calibration.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/results_doc.hpp"
+#include "stereoguide/core/usage_error.hpp"
 
 namespace stereoguide::cli {
 
@@ -139,12 +141,19 @@ void add_calibrate_command(CLI::App& app) {
     double square_m = 0;
     int ekf_passes = 100;
     bool ekf_tangential = false;
+    bool allow_unusual_scale = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--board", args->board,
                   "Inner corners COLSxROWS as OpenCV counts them (e.g. 9x6)")
       ->required();
-  cmd->add_option("--square", args->square_m, "Square side in metres")->required();
+  cmd->add_option("--square", args->square_m,
+                  "Square side in metres (1 mm to 0.5 m unless --allow-unusual-scale; at most 10)")
+      ->required()
+      ->check(number_in_range(1e-6, 10));
+  cmd->add_flag("--allow-unusual-scale", args->allow_unusual_scale,
+                "Accept a square outside 1 mm to 0.5 m and a calibrated baseline outside 5 mm to "
+                "5 m (a square given in millimetres by mistake makes the baseline 1000x too long)");
   cmd->add_option("--left", args->left, "Left images (glob, quote it: 'left*.png')")->required();
   cmd->add_option("--right", args->right, "Right images (glob), paired with --left in sorted order")
       ->required();
@@ -176,16 +185,24 @@ void add_calibrate_command(CLI::App& app) {
     // second and never after the rig file was written.
     const auto method = calib::parse_calibration_method(args->method);
     const auto board = calib::parse_board(args->board, args->square_m);
+    if (!args->allow_unusual_scale && !(args->square_m >= 1e-3 && args->square_m <= 0.5))
+      throw UsageError("a " + fmt(args->square_m, "%g") +
+                           " m square is outside 1 mm to 0.5 m (millimetres by mistake? the size "
+                           "is in metres); --allow-unusual-scale to calibrate with it anyway",
+                       "--square");
     const auto window = calib::parse_subpix_window(args->subpix_window);
     calib::EkfOptions ekf;
     ekf.passes = args->ekf_passes;
     ekf.estimate_tangential = args->ekf_tangential;
     if (ekf.passes < 1) throw Error("must be at least 1", "--ekf-passes");
-    require_output_path(args->out, "-o");
-    check_json_target(args->json);
-    if (!args->results_doc.empty()) require_output_path(args->results_doc, "--results-doc");
+    OutputFiles outputs;
+    Output& rig_out = outputs.add(args->out, "-o");
+    Output& json = add_json_output(outputs, args->json);
+    if (!args->results_doc.empty()) classify_output_path(args->results_doc, "--results-doc");
     const auto left = calib::expand_image_glob(args->left, "--left");
     const auto right = calib::expand_image_glob(args->right, "--right");
+    for (const auto& p : left) outputs.add_input(p, "--left");
+    for (const auto& p : right) outputs.add_input(p, "--right");
     for (size_t i = 0; i < left.size() && i < right.size(); ++i)
       if (std::error_code ec; std::filesystem::equivalent(left[i], right[i], ec))
         throw Error("--left and --right name the same image " + left[i].string(), "--left/--right");
@@ -196,6 +213,11 @@ void add_calibrate_command(CLI::App& app) {
       std::cerr << "skipped " << s.left_name << " / " << s.right_name << ": " << s.reason << "\n";
     const auto cal = calib::calibrate_stereo(corners, board, method, ekf);
     if (const auto why = calib::stereo_inconsistency(cal)) throw Error(*why, "--left/--right");
+    if (const double b = cal.rig.baseline_m(); !args->allow_unusual_scale && !(b >= 5e-3 && b <= 5))
+      throw Error("the calibrated baseline " + fmt(b, "%g") +
+                      " m is outside 5 mm to 5 m: is --square in metres? (--allow-unusual-scale "
+                      "to write the rig anyway)",
+                  "--square");
     // The left camera is the reference and X_right = R X_left + T: a side-by-side rig has T_x < 0.
     const Eigen::Vector3d T = cal.rig.T_right_left.translation();
     if (T.x() > 0 && T.x() > std::abs(T.y()) && T.x() > std::abs(T.z()))
@@ -216,7 +238,7 @@ void add_calibrate_command(CLI::App& app) {
                   << " px): a mismatched pair, a moved board or a bad detection? If so, remove it "
                      "and rerun\n";
     validate_rig(cal.rig, "calibration result");
-    write_rig_file(args->out, cal.rig);
+    rig_out.write(rig_file_text(cal.rig, rig_out.extension(), args->out));
     if (!args->results_doc.empty()) {
       const auto other_method = method == calib::CalibrationMethod::opencv
                                     ? calib::CalibrationMethod::ekf
@@ -241,7 +263,8 @@ void add_calibrate_command(CLI::App& app) {
           args->results_doc, "calibration",
           comparison_markdown(cv_first ? cal : other, cv_first ? other : cal, command));
     }
-    emit_json(summary_json(cal, args->out), args->json);
+    write_json(json, summary_json(cal, args->out));
+    outputs.commit();
   });
 }
 

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/calib/arm_to_reference.hpp"
 #include "stereoguide/calib/hand_eye_study.hpp"
@@ -51,15 +52,20 @@ void add_calibrate_arm_command(CLI::App& app) {
   cmd->add_option("--trials", a->trials, "Study: trials")->capture_default_str();
   cmd->add_option("--poses", a->poses, "Study: poses per trial")->capture_default_str();
   cmd->add_option("--rotation-noise-deg", a->rot_noise_deg,
-                  "Study: camera-to-target rotation noise")
-      ->capture_default_str();
+                  "Study: camera-to-target rotation noise (at most 10)")
+      ->capture_default_str()
+      ->check(number_in_range(0, 10));
   cmd->add_option("--translation-noise-m", a->trans_noise_m,
-                  "Study: camera-to-target translation noise per axis")
-      ->capture_default_str();
+                  "Study: camera-to-target translation noise per axis (at most 0.1)")
+      ->capture_default_str()
+      ->check(number_in_range(0, 0.1));
   cmd->add_option("--seed", a->seed, "Study: seed")->capture_default_str();
   cmd->add_option("--results-doc,--results", a->results,
                   "Study: also write its section of this results markdown (docs/results.md)");
   cmd->callback([a] {
+    OutputFiles outputs;
+    if (!a->moves.empty()) outputs.add_input(a->moves, "--moves");
+    Output& json = add_json_output(outputs, a->json);
     if (a->study) {
       if (a->trials < 1) throw Error("must be at least 1", "--trials");
       if (a->poses < 3) throw Error("must be at least 3", "--poses");
@@ -97,7 +103,8 @@ void add_calibrate_arm_command(CLI::App& app) {
            << fmt(s.translation_std_m * 1000, "%.3f") << " | " << s.failures << " |\n";
       }
       if (!a->results.empty()) update_results_section(a->results, "hand_eye_study", md.str());
-      emit_json({{"hand_eye_study", j}}, a->json);
+      write_json(json, {{"hand_eye_study", j}});
+      outputs.commit();
       return;
     }
     if (a->moves.empty()) throw Error("--moves is required (or --hand-eye-study)", "--moves");
@@ -125,7 +132,8 @@ void add_calibrate_arm_command(CLI::App& app) {
       j["note"] =
           "translation-only moves: p_tool and t_ref_arm are not separable; offset_ref_m = R p_tool "
           "+ t_ref_arm";
-    emit_json(j, a->json);
+    write_json(json, j);
+    outputs.commit();
   });
 }
 

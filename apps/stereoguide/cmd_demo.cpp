@@ -1,13 +1,13 @@
 // `stereoguide demo`: the whole system on embedded default scenes, written as one HTML report
 // (report/demo_report.hpp does the work; this file parses and prints).
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <system_error>
 
 #include "commands.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 #include "stereoguide/core/progress.hpp"
 #include "stereoguide/report/demo_report.hpp"
 
@@ -29,10 +29,9 @@ void check_report_directory(const std::filesystem::path& dir) {
     if (ec) what += ": " + ec.message();
     throw Error(what, dir.string());
   }
-  const fs::path probe = dir / ".stereoguide_write_test";
-  const bool writable = static_cast<bool>(std::ofstream(probe) << "x");
-  fs::remove(probe, ec);
-  if (!writable) throw Error("the report directory is not writable", dir.string());
+  // The page it will write, checked by the output layer (writable, not a directory), without
+  // leaving a probe file in the user's directory.
+  classify_output_path((dir / "index.html").string(), "--out");
 }
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/calib/ground_plane.hpp"
 #include "stereoguide/camera/rig_file.hpp"
@@ -76,8 +77,13 @@ void add_ground_command(CLI::App& app) {
       throw Error("give either --board and --square, or --height and --pitch-deg",
                   "--board/--height");
     // Arguments and output paths first, so a typo fails before the images are read and fitted.
-    require_output_path(a->out, "-o");
-    check_json_target(a->json);
+    OutputFiles outputs;
+    outputs.add_input(a->rig, "--rig");
+    if (!a->left.empty()) outputs.add_input(a->left, "--left");
+    if (!a->right.empty()) outputs.add_input(a->right, "--right");
+    // `-o` may name the --rig it updates: the rig is read before the new one replaces it.
+    Output& rig_out = outputs.add(a->out, "-o", {.may_replace_input = "--rig"});
+    Output& json = add_json_output(outputs, a->json);
     std::optional<calib::BoardSpec> board;
     if (board_mode) {
       if (!a->square_m) throw Error("--square is required with --board", "--square");
@@ -178,9 +184,10 @@ void add_ground_command(CLI::App& app) {
       }
     }
     validate_rig(rig, "ground result");
-    write_rig_file(a->out, rig);
+    rig_out.write(rig_file_text(rig, rig_out.extension(), a->out));
     j["rig"] = a->out;
-    emit_json(j, a->json);
+    write_json(json, j);
+    outputs.commit();
   });
 }
 

@@ -2,7 +2,6 @@
 #include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
 
@@ -25,9 +24,11 @@ void add_obstacles_command(CLI::App& app) {
   cmd->add_option("--min-area", args->min_area_px, "Smallest region kept (pixels)")
       ->check(CLI::Range(1, 1 << 30));
   cmd->callback([args] {
-    // Outputs checked before any work, written to temporaries and renamed only when all are ready.
-    const auto overlay_file = pending_output(args->overlay, "--overlay", true);
-    const auto json_file = pending_output(args->json, "--json", false);
+    // Outputs checked before any work (core/output_files.hpp), staged, committed together.
+    OutputFiles outputs;
+    add_stereo_inputs(outputs, args->rig, args->left, args->right);
+    Output* overlay = add_image_output(outputs, args->overlay, "--overlay");
+    Output& json = add_json_output(outputs, args->json);
     // A monochrome camera's images are fine here (converted to BGR), unlike for `stairs`.
     const FloorStereoInput in = read_floor_stereo_input(args->rig, args->left, args->right);
     const StereoRig& rig = in.rig;
@@ -53,9 +54,9 @@ void add_obstacles_command(CLI::App& app) {
     }
     nlohmann::json j{
         {"count", res.regions.size()}, {"threshold", res.threshold}, {"regions", regions}};
-    if (overlay_file)
-      write_pending_image(*overlay_file, obstacles::draw_off_plane_overlay(left, res));
-    commit_outputs(j, overlay_file.get(), json_file.get());
+    if (overlay) overlay->write_image(obstacles::draw_off_plane_overlay(left, res));
+    write_json(json, j);
+    outputs.commit();
   });
 }
 

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 
@@ -55,6 +56,10 @@ nlohmann::json summarise(const StereoRig& rig) {
 }
 
 void run_rig(const RigOptions& options) {
+  OutputFiles outputs;
+  outputs.add_input(options.rig_path, "--rig");
+  if (!options.extrinsics_path.empty()) outputs.add_input(options.extrinsics_path, "--extrinsics");
+  Output& json = add_json_output(outputs, options.json_path);
   const StereoRig rig = options.extrinsics_path.empty()
                             ? read_rig_file(options.rig_path)
                             : read_opencv_stereo_calib(options.rig_path, options.extrinsics_path);
@@ -64,7 +69,8 @@ void run_rig(const RigOptions& options) {
            "image_height to "
         << options.rig_path << " or convert to a stereoguide rig file\n";
   }
-  emit_json(summarise(rig), options.json_path);
+  write_json(json, summarise(rig));
+  outputs.commit();
 }
 
 }  // namespace

@@ -6,9 +6,10 @@
 #include <memory>
 #include <sstream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 #include "stereoguide/core/results_doc.hpp"
 #include "stereoguide/experiments/grasp_experiment.hpp"
 
@@ -43,7 +44,8 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
   // Finite: a trial that never grasps runs until max_time_s.
   if (!(o.max_time_s > 0 && o.max_time_s <= 3600))
     throw Error("--max-time-s must lie in (0, 3600] s", "--max-time-s");
-  check_json_target(o.json_path);  // now, not after the whole Monte-Carlo run
+  OutputFiles outputs;  // checked now, not after the whole Monte-Carlo run
+  Output& json = add_json_output(outputs, o.json_path);
   cfg.trials = o.trials;
   cfg.seed = o.seed;
   cfg.speeds_mps = o.speeds;
@@ -62,7 +64,8 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
   const experiments::GraspExperimentResult result = experiments::run_grasp_experiment(cfg);
   std::cerr << "sim grasp: " << result.trials.size() << " runs in " << result.seconds << " s on "
             << result.threads_used << " threads\n";
-  emit_json(experiments::to_json(result), o.json_path);
+  write_json(json, experiments::to_json(result));
+  outputs.commit();
 
   if (results_doc) {
     const std::filesystem::path& md_path = *results_doc;
@@ -75,7 +78,7 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
     std::string overlay = "sim_grasp_track_";
     overlay += tag;
     overlay += ".png";
-    write_image_atomically(fig_dir / plot, experiments::success_rate_plot(result));
+    write_image_file(fig_dir / plot, experiments::success_rate_plot(result));
     // The trial shown: trial 0 at the fastest speed ≤ 0.5 m/s with the first prediction mode.
     std::size_t shown = 0;
     double best = -1;
@@ -87,7 +90,7 @@ void run(const SimGraspOptions& o, const std::string& command_line) {
         shown = i;
       }
     }
-    write_image_atomically(fig_dir / overlay, experiments::grasp_track_overlay(result, shown));
+    write_image_file(fig_dir / overlay, experiments::grasp_track_overlay(result, shown));
     std::string md = experiments::to_markdown(result, command_line);
     md += "\n![grasp success rate against ball speed](results/" + plot + ")\n\n";
     md += "![one trial's ball track in the left camera](results/" + overlay + ")\n";

@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/progress.hpp"
@@ -68,19 +69,19 @@ void add_sim_handeye_command(CLI::App& sim) {
   add_threads_option(*cmd, o->threads);
   add_results_doc_options(*cmd, o->results, "`sim-handeye` (or `sim-handeye-robustness`)");
   cmd->add_option("--arm-repeatability-m", o->arm_repeatability_m,
-                  "arm repeatability, 1σ per axis (m; default 2e-05)")
-      ->check(non_negative_number());
+                  "arm repeatability, 1σ per axis (m; default 2e-05, at most 0.01)")
+      ->check(number_in_range(0, 0.01));
   cmd->add_option("--plate-thickness-m", o->plate_thickness_m, "plate thickness (m; default 0.001)")
       ->check(CLI::Range(1e-5, 0.01));
   cmd->add_option("--image-noise", o->image_noise_grey,
-                  "rendered image noise σ, grey levels (default 1.5)")
-      ->check(non_negative_number());
+                  "rendered image noise σ, grey levels (default 1.5, at most 255)")
+      ->check(number_in_range(0, 255));
   cmd->add_option("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad,
-                  "pan/tilt repeatability per command, 1σ (rad; default 2e-05)")
-      ->check(non_negative_number());
+                  "pan/tilt repeatability per command, 1σ (rad; default 2e-05, at most 0.1)")
+      ->check(number_in_range(0, 0.1));
   cmd->add_option("--analytic-noise-px", o->analytic_noise_px,
-                  "corner noise σ with --corners analytic (px; default 0.05)")
-      ->check(non_negative_number());
+                  "corner noise σ with --corners analytic (px; default 0.05, at most 10)")
+      ->check(number_in_range(0, 10));
   cmd->add_flag(
       "--robustness", o->robustness,
       "instead: uncalibrated servoing vs calibrated triangulation under calibration errors (static "
@@ -127,7 +128,8 @@ void add_sim_handeye_command(CLI::App& sim) {
     knob("--pan-tilt-sigma-rad", o->pan_tilt_sigma_rad, c.pan_tilt_sigma_rad);
     knob("--analytic-noise-px", o->analytic_noise_px, c.analytic_noise_px);
     // Output paths are checked now, not after a run of minutes.
-    check_json_target(o->json);
+    OutputFiles outputs;
+    Output& json = add_json_output(outputs, o->json);
     const auto results_doc = results_doc_target(o->results);
     // What both reproduce lines need beyond trials, seed, focal and corners.
     std::ostringstream geometry;
@@ -144,7 +146,8 @@ void add_sim_handeye_command(CLI::App& sim) {
       const experiments::RobustnessResult rr =
           experiments::run_robustness_experiment(c, perturbations);
       bar.finish();
-      emit_json(experiments::to_json(rr), o->json);
+      write_json(json, experiments::to_json(rr));
+      outputs.commit();
       if (results_doc) {
         std::string cmdline = "stereoguide sim handeye --robustness --trials ";
         cmdline += std::to_string(c.trials);
@@ -168,7 +171,8 @@ void add_sim_handeye_command(CLI::App& sim) {
     c.progress = bar.callback();
     const experiments::HandeyeExperimentResult r = experiments::run_handeye_experiment(c);
     bar.finish();
-    emit_json(experiments::to_json(r), o->json);
+    write_json(json, experiments::to_json(r));
+    outputs.commit();
     if (results_doc) {
       std::ostringstream cmdline;
       cmdline << "stereoguide sim handeye --trials " << c.trials << " --seed " << c.seed

@@ -36,11 +36,16 @@ void add_sim_render_command(CLI::App& sim) {
   options->seed_option = cmd->add_option("--seed", options->seed,
                                          "Noise seed (overrides render.seed of the scene file)");
   cmd->callback([options] {
+    // All four outputs declared (checked) before the render, written together at the end.
+    OutputFiles outputs;
+    outputs.add_input(options->scene_path, "--scene");
+    const auto files = sim::add_rendered_scene_outputs(outputs, options->out_dir, "--out");
     sim::SceneFile scene = sim::read_scene_file(options->scene_path);
     if (options->seed_option->count() > 0) scene.render.seed = options->seed;
     const auto rendered = sim::render_scene_file(scene);
-    for (const auto& path : sim::write_rendered_scene(options->out_dir, rendered))
-      std::cerr << "wrote " << path.string() << "\n";
+    sim::write_rendered_scene(files, rendered);
+    outputs.commit();
+    for (const auto& path : files.paths) std::cerr << "wrote " << path.string() << "\n";
   });
 }
 

@@ -7,9 +7,10 @@
 #include <memory>
 #include <sstream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 #include "stereoguide/core/results_doc.hpp"
 #include "stereoguide/experiments/stair_accuracy_experiment.hpp"
 
@@ -38,17 +39,20 @@ void run(const SimStairAccuracyOptions& o, const std::string& command_line) {
   cfg.seed = o.seed;
   cfg.threads = o.threads;
   cfg.sgbm = !o.no_sgbm;
+  OutputFiles outputs;  // checked now, not after the run
+  Output& json = add_json_output(outputs, o.json_path);
   const auto results_doc = results_doc_target(o.results);
   const auto result = experiments::run_stair_accuracy_experiment(cfg);
   std::cerr << "sim stair-accuracy: " << result.trials.size() << " detections in " << result.seconds
             << " s\n";
-  emit_json(experiments::to_json(result), o.json_path);
+  write_json(json, experiments::to_json(result));
+  outputs.commit();
   if (results_doc) {
     const std::filesystem::path& md_path = *results_doc;
     const std::filesystem::path fig_dir = md_path.parent_path() / "results";
     std::filesystem::create_directories(fig_dir);
     const std::string plot = "stair_accuracy_vs_distance.png";
-    write_image_atomically(fig_dir / plot, experiments::error_vs_distance_plot(result));
+    write_image_file(fig_dir / plot, experiments::error_vs_distance_plot(result));
     std::string md = experiments::to_markdown(result, command_line);
     md += "\n![mean distance error against distance, three methods](results/" + plot + ")\n";
     update_results_section(md_path, "sim stair-accuracy", md);

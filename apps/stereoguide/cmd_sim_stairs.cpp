@@ -6,9 +6,10 @@
 #include <memory>
 #include <sstream>
 
+#include "cli_outputs.hpp"
 #include "commands.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 #include "stereoguide/core/progress.hpp"
 #include "stereoguide/core/results_doc.hpp"
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
@@ -64,7 +65,8 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
                 "--source");
   cfg.source = *src;
 
-  check_json_target(o.json_path);  // now, not after the run
+  OutputFiles outputs;  // checked now, not after the run
+  Output& json = add_json_output(outputs, o.json_path);
   const auto results_doc = results_doc_target(o.results);
   ProgressBar bar("sim stairs", cfg.trials * static_cast<int>(cfg.strategies.size()));
   cfg.progress = bar.callback();
@@ -72,7 +74,8 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
       experiments::run_stair_approach_experiment(cfg);
   bar.finish();
   std::cerr << "sim stairs: " << result.trials.size() << " runs in " << result.seconds << " s\n";
-  emit_json(experiments::to_json(result), o.json_path);
+  write_json(json, experiments::to_json(result));
+  outputs.commit();
 
   if (results_doc) {
     const std::filesystem::path& md_path = *results_doc;
@@ -95,8 +98,8 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
     const std::string strip = "sim_stairs_overlays" + suffix + ".png";
     // The trial shown: the first one (every strategy of it); the overlay strip re-runs its staged
     // (or only) strategy with the detector's overlays kept.
-    write_image_atomically(fig_dir / trajectory, experiments::top_down_picture(result, 0));
-    write_image_atomically(fig_dir / scatter, experiments::error_vs_distance_plot(result));
+    write_image_file(fig_dir / trajectory, experiments::top_down_picture(result, 0));
+    write_image_file(fig_dir / scatter, experiments::error_vs_distance_plot(result));
     std::string md = experiments::to_markdown(result, command_line);
     md += "\n![final error against start distance](results/" + scatter + ")\n\n";
     md += "![top-down trajectories of trial 0](results/" + trajectory + ")\n";
@@ -111,7 +114,7 @@ void run(const SimStairsOptions& o, const std::string& command_line) {
               : cfg.strategies.front();
       const cv::Mat overlays = experiments::overlay_strip(cfg, 0, shown, 4, 320);
       if (!overlays.empty()) {
-        write_image_atomically(fig_dir / strip, overlays);
+        write_image_file(fig_dir / strip, overlays);
         md += "\n![detector overlays along trial 0 (";
         md += navigation::to_string(shown);
         md += "), first to last look, true camera-to-baseline distance in the corner](results/" +

@@ -4,7 +4,6 @@
 #include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/stairs/stair_detector.hpp"
 
@@ -68,9 +67,11 @@ void add_stairs_command(CLI::App& app) {
   cmd->add_flag("--no-off-plane-check", args->no_off_plane,
                 "Do not require the colour region to stand off the floor");
   cmd->callback([args] {
-    // Outputs checked before any work, written to temporaries and renamed only when all are ready.
-    const auto overlay_file = pending_output(args->overlay, "--overlay", true);
-    const auto json_file = pending_output(args->json, "--json", false);
+    // Outputs checked before any work (core/output_files.hpp), staged, committed together.
+    OutputFiles outputs;
+    add_stereo_inputs(outputs, args->rig, args->left, args->right);
+    Output* overlay = add_image_output(outputs, args->overlay, "--overlay");
+    Output& json = add_json_output(outputs, args->json);
     stairs::StairOptions options;
     if (!args->hsv_low.empty()) options.hsv_low = parse_hsv(args->hsv_low, "--hsv-low");
     if (!args->hsv_high.empty()) options.hsv_high = parse_hsv(args->hsv_high, "--hsv-high");
@@ -133,8 +134,9 @@ void add_stairs_command(CLI::App& app) {
                       {"edges", t.edges_ms},   {"hough", t.hough_ms},
                       {"lines", t.lines_ms},   {"matching", t.matching_ms},
                       {"total", t.total_ms}};
-    if (overlay_file) write_pending_image(*overlay_file, stairs::draw_stair_overlay(left, obs));
-    commit_outputs(j, overlay_file.get(), json_file.get());
+    if (overlay) overlay->write_image(stairs::draw_stair_overlay(left, obs));
+    write_json(json, j);
+    outputs.commit();
   });
 }
 

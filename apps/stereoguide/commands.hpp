@@ -46,20 +46,23 @@ void add_results_doc_options(CLI::App& cmd, ResultsDocOption& option, const std:
 // Call before the experiment runs, so a bad path fails in a second, not after the run.
 std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& option);
 
-// JSON to stdout (json_path empty or "-") or atomically to a file; pretty-printed,
-// newline-terminated.
-void emit_json(const nlohmann::json& value, const std::string& json_path = {});
-
 // Option checks with a plain message ("must be positive, got -1"); CLI11's own print DBL_MAX.
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
+// A number in [lo, hi], with a plain message ("must be in [0.001, 10000], got 1e-308").
+CLI::Validator number_in_range(double lo, double hi);
+// One strict parse for every numeric option of every command (called once, after all commands are
+// registered): integers in decimal without a leading zero, range-checked as 64-bit before CLI11
+// narrows them (`--seed -1`, `--seed 18446744073709551616`, `--seed ""` and `--trials 010` are
+// refused); floating-point values finite and decimal.
+void harden_numeric_options(CLI::App& app);
+// Refuses an empty item in a value of any comma-separated list option of `app`
+// (`--speed-mps 0.1,,0.2`), which CLI11 drops silently. Throws UsageError naming the option.
+void check_list_arguments(const CLI::App& app, int argc, const char* const* argv);
+// Registers every command on the root app (main and the CLI fuzzer share it).
+void add_all_commands(CLI::App& app);
+
 // --threads for the Monte-Carlo commands: 0 = all cores; a negative count is a usage error.
 void add_threads_option(CLI::App& cmd, int& threads);
-
-// Checks an output file before any work, so a bad path fails before a long run and leaves nothing:
-// not empty, not a directory, its directory exists. Throws Error naming `option`.
-void require_output_path(const std::string& path, const std::string& option);
-// The same for a --json target, where empty or "-" (stdout) pass.
-void check_json_target(const std::string& json_path, const std::string& option = "--json");
 
 }  // namespace stereoguide::cli

@@ -1,16 +1,39 @@
 // stereoguide: stereo-vision guidance of robots. Subcommands are in cmd_*.cpp.
+#include <csignal>
 #include <iostream>
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
+#include "stereoguide/core/usage_error.hpp"
 
 namespace {
 constexpr int kExitRuntime = 1;
 constexpr int kExitUsage = 2;
 }  // namespace
 
+namespace {
+int run(int argc, char** argv);
+}  // namespace
+
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes write() fail with EFBIG, reported like a full disk,
+  // instead of killing the process half-way through a file.
+  std::signal(SIGXFSZ, SIG_IGN);
+  int code = run(argc, argv);
+  // What a command printed must have reached stdout: `stereoguide rig … > /dev/full` is a failure.
+  try {
+    stereoguide::flush_standard_output();
+  } catch (const stereoguide::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    if (code == 0) code = kExitRuntime;
+  }
+  return code;
+}
+
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{
       "stereoguide — stereo-vision guidance of robots: calibrate a stereo head, measure stairs,\n"
       "obstacles and a moving ball, close hand-eye loops, and simulate it all with exact truth.\n"
@@ -22,17 +45,10 @@ int main(int argc, char** argv) {
   app.fallthrough();
 
   using namespace stereoguide::cli;
-  add_rig_command(app);
-  add_calibrate_command(app);
-  add_calibrate_arm_command(app);
-  add_ground_command(app);
-  add_stairs_command(app);
-  add_obstacles_command(app);
-  add_ball_command(app);
-  add_sim_command(app);
-  add_demo_command(app);
+  add_all_commands(app);
 
   try {
+    check_list_arguments(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
@@ -42,6 +58,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "error: " << e.what() << "\n(run with --help for usage)\n";
+    return kExitUsage;
+  } catch (const stereoguide::UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
   } catch (const NotYetAvailable& e) {
     std::cerr << "error: " << e.what << "\n";
@@ -58,3 +77,4 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+}  // namespace

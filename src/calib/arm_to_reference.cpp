@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/json_document.hpp"
 #include "stereoguide/geometry/rigid_transform.hpp"
 
 namespace stereoguide::calib {
@@ -178,14 +179,8 @@ Eigen::Vector3d vec3_at(const nlohmann::json& j, const std::string& where) {
 }  // namespace
 
 std::vector<ArmMove> read_moves_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open moves file", path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in, nullptr, true, false);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("not valid JSON: ") + e.what(), path);
-  }
+  // Bounded (size, nesting), a repeated key refused (core/json_document.hpp).
+  const nlohmann::json j = read_json_document(path);
   if (!j.is_object() || !j.contains("moves") || !j["moves"].is_array())
     throw Error("missing array 'moves'", path + ":moves");
   std::vector<ArmMove> moves;

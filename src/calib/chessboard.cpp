@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/file_glob.hpp"
 #include "stereoguide/core/natural_order.hpp"
 
 namespace stereoguide::calib {
@@ -49,17 +50,7 @@ std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,
     out.emplace_back(pattern);
     return out;
   }
-  std::vector<cv::String> found;
-  try {
-    cv::glob(pattern, found, false);
-  } catch (const cv::Exception&) {
-    found.clear();
-  }
-  for (const auto& f : found) out.emplace_back(f);
-  std::sort(out.begin(), out.end(),
-            [](const auto& a, const auto& b) { return natural_less(a.string(), b.string()); });
-  if (out.empty()) throw Error("no files match '" + pattern + "'", where);
-  return out;
+  return match_files(pattern, where);  // POSIX glob(3): bracket classes, natural order
 }
 
 SubpixWindow parse_subpix_window(const std::string& text, const std::string& where) {

@@ -4,13 +4,13 @@
 
 #include <Eigen/LU>
 #include <cmath>
-#include <fstream>
 #include <opencv2/core/eigen.hpp>
 #include <sstream>
 #include <string>
 
-#include "stereoguide/core/atomic_file.hpp"
+#include "stereoguide/core/document_reader.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 
 namespace stereoguide {
 
@@ -30,31 +30,9 @@ std::string shape_of(const cv::Mat& m) {
   return std::to_string(m.rows) + "x" + std::to_string(m.cols);
 }
 
-// FileStorage reports parse errors as cv::Exception with a long text; keep OpenCV's own message.
-cv::FileStorage open_for_reading(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error("file not found", path.string());
-  if (!fs::is_regular_file(path, ec)) throw Error("not a regular file", path.string());
-  cv::FileStorage storage;
-  try {
-    storage.open(path.string(), cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    // OpenCV 4 requires YAML files to start with the "%YAML:1.0" directive; say so when it is
-    // absent.
-    std::ifstream in(path);
-    std::string first_line;
-    std::getline(in, first_line);
-    const bool yaml_extension = path.extension() == ".yaml" || path.extension() == ".yml";
-    const std::string hint = yaml_extension && first_line.rfind("%YAML", 0) != 0
-                                 ? " (the first line of a FileStorage YAML file must be %YAML:1.0)"
-                                 : "";
-    throw Error("malformed YAML, OpenCV FileStorage cannot parse it: " + e.err + hint,
-                path.string());
-  }
-  if (!storage.isOpened())
-    throw Error("cannot open as OpenCV FileStorage (YAML/XML/JSON)", path.string());
-  return storage;
-}
+// One validated reader (core/document_reader.hpp): bounded size and nesting, 32-bit integer
+// literals, no repeated key, before any value is read.
+cv::FileStorage open_for_reading(const fs::path& path) { return open_file_storage(path); }
 
 bool has_key(const cv::FileStorage& storage, const std::string& key) {
   const cv::FileNode node = storage[key];
@@ -62,37 +40,17 @@ bool has_key(const cv::FileStorage& storage, const std::string& key) {
 }
 
 // A matrix written by cv::FileStorage (!!opencv-matrix: rows, cols, dt, data) or a plain YAML
-// sequence of numbers (read as 1×N). Converted to CV_64F; non-finite entries refused.
+// sequence of numbers (read as 1×N), as CV_64F; its data must fit its dt exactly and be finite.
 cv::Mat read_matrix(const cv::FileStorage& storage, const std::string& key,
                     const std::string& file) {
   const std::string where = at(file, key);
   const cv::FileNode node = storage[key];
   if (node.empty() || node.isNone()) throw Error("missing key " + key, where);
-  cv::Mat m;
-  if (node.isSeq()) {
-    m.create(1, static_cast<int>(node.size()), CV_64F);
-    int i = 0;
-    for (const auto& element : node) {
-      if (!element.isReal() && !element.isInt())
-        throw Error(key + " must contain numbers only", where);
-      m.at<double>(0, i++) = static_cast<double>(element);
-    }
-  } else if (node.isMap()) {
-    try {
-      node >> m;
-    } catch (const cv::Exception& e) {
-      throw Error(key + " is not a valid OpenCV matrix: " + e.err, where);
-    }
-    if (m.empty())
-      throw Error(key + " is not an OpenCV matrix (!!opencv-matrix with rows, cols, dt, data)",
-                  where);
-    if (m.channels() != 1) throw Error(key + " must have one channel", where);
-    m.convertTo(m, CV_64F);
-  } else {
-    throw Error(key + " must be a matrix, got a scalar or string", where);
+  try {
+    return read_file_storage_matrix(node, where);
+  } catch (const Error& e) {
+    throw Error(key + ": " + e.problem(), e.where());
   }
-  if (!cv::checkRange(m)) throw Error(key + " has a non-finite value", where);
-  return m;
 }
 
 int read_positive_int(const cv::FileStorage& storage, const std::string& key,
@@ -103,6 +61,8 @@ int read_positive_int(const cv::FileStorage& storage, const std::string& key,
   if (!node.isInt()) throw Error(key + " must be an integer (pixels)", where);
   const int value = static_cast<int>(node);
   if (value <= 0) throw Error(key + " must be positive, got " + std::to_string(value), where);
+  if (value > 100000)
+    throw Error(key + " must be at most 100000 (pixels), got " + std::to_string(value), where);
   return value;
 }
 
@@ -314,48 +274,52 @@ StereoRig read_rig_file(const fs::path& path) {
   return rig;
 }
 
-void write_rig_file(const fs::path& path, const StereoRig& rig) {
-  validate_rig(rig, path.string());
+std::string rig_file_text(const StereoRig& rig, const std::string& extension,
+                          const std::string& where) {
+  validate_rig(rig, where);
   if (rig.left.width <= 0) {
     throw Error("a rig file needs the image size (image_width, image_height); the rig has none",
-                path.string());
+                where);
   }
-  AtomicFile out(path);
-  {
-    cv::FileStorage storage;
-    try {
-      storage.open(out.temp_path().string(), cv::FileStorage::WRITE);
-    } catch (const cv::Exception& e) {
-      throw Error("cannot write rig file: " + e.err, path.string());
-    }
-    if (!storage.isOpened()) throw Error("cannot write rig file", path.string());
-    const bool yaml = (storage.getFormat() == cv::FileStorage::FORMAT_YAML);
-    if (yaml) {
-      storage.writeComment(
-          "stereoguide rig file (docs/rig-file.md). Left camera = reference; X_right = R X_left + "
-          "T (metres);\n"
-          "distortion in OpenCV order (k1 k2 p1 p2 k3 [k4 k5 k6]); ground_plane [nx ny nz d], n.X "
-          "+ d = 0 in the\n"
-          "left camera frame, n toward the camera, d = camera height (m).",
-          false);
-    }
-    storage << "image_width" << rig.left.width << "image_height" << rig.left.height;
-    storage << "M1" << rig.left.camera_matrix() << "D1" << rig.left.dist_coeffs();
-    storage << "M2" << rig.right.camera_matrix() << "D2" << rig.right.dist_coeffs();
-    cv::Mat R, T;
-    const Eigen::Matrix3d R_e = rig.T_right_left.linear();
-    const Eigen::Vector3d T_e = rig.T_right_left.translation();
-    cv::eigen2cv(R_e, R);
-    cv::eigen2cv(T_e, T);
-    storage << "R" << R << "T" << T;
-    if (rig.ground) {
-      const cv::Mat g = (cv::Mat_<double>(1, 4) << rig.ground->normal_left.x(),
-                         rig.ground->normal_left.y(), rig.ground->normal_left.z(), rig.ground->d_m);
-      storage << "ground_plane" << g;
-    }
-    storage.release();
+  // FileStorage writes to memory; the bytes then go through the output layer (checked writes,
+  // atomic replacement), never straight to a file whose release() nobody checks.
+  const std::string ext =
+      extension == ".json" || extension == ".xml" || extension == ".yml" ? extension : ".yaml";
+  cv::FileStorage storage;
+  try {
+    storage.open(ext, cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  } catch (const cv::Exception& e) {
+    throw Error("cannot write rig file: " + e.err, where);
   }
-  out.commit();
+  if (!storage.isOpened()) throw Error("cannot write rig file", where);
+  if (storage.getFormat() == cv::FileStorage::FORMAT_YAML) {
+    storage.writeComment(
+        "stereoguide rig file (docs/rig-file.md). Left camera = reference; X_right = R X_left + "
+        "T (metres);\n"
+        "distortion in OpenCV order (k1 k2 p1 p2 k3 [k4 k5 k6]); ground_plane [nx ny nz d], n.X "
+        "+ d = 0 in the\n"
+        "left camera frame, n toward the camera, d = camera height (m).",
+        false);
+  }
+  storage << "image_width" << rig.left.width << "image_height" << rig.left.height;
+  storage << "M1" << rig.left.camera_matrix() << "D1" << rig.left.dist_coeffs();
+  storage << "M2" << rig.right.camera_matrix() << "D2" << rig.right.dist_coeffs();
+  cv::Mat R, T;
+  const Eigen::Matrix3d R_e = rig.T_right_left.linear();
+  const Eigen::Vector3d T_e = rig.T_right_left.translation();
+  cv::eigen2cv(R_e, R);
+  cv::eigen2cv(T_e, T);
+  storage << "R" << R << "T" << T;
+  if (rig.ground) {
+    const cv::Mat g = (cv::Mat_<double>(1, 4) << rig.ground->normal_left.x(),
+                       rig.ground->normal_left.y(), rig.ground->normal_left.z(), rig.ground->d_m);
+    storage << "ground_plane" << g;
+  }
+  return storage.releaseAndGetString();
+}
+
+void write_rig_file(const fs::path& path, const StereoRig& rig) {
+  write_file(path, rig_file_text(rig, path.extension().string(), path.string()));
 }
 
 }  // namespace stereoguide

@@ -1,19 +1,18 @@
 #include "stereoguide/core/results_doc.hpp"
 
-#include <fstream>
-#include <sstream>
-
-#include "stereoguide/core/atomic_file.hpp"
+#include "stereoguide/core/document_reader.hpp"
+#include "stereoguide/core/output_files.hpp"
 
 namespace stereoguide {
 
 void update_results_section(const std::filesystem::path& results_md, const std::string& section,
                             const std::string& markdown) {
   std::string text;
-  if (std::ifstream in(results_md); in) {
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
+  std::error_code ec;
+  // An existing document that cannot be read is an error, never a reason to start it afresh
+  // (that would replace the user's file by one section).
+  if (std::filesystem::is_regular_file(results_md, ec)) {
+    text = read_document_text(results_md, {.max_bytes = std::size_t{64} << 20});
   } else {
     text =
         "# Results\n\nEvery section below is written by the command it names; rerun it to "
@@ -33,7 +32,7 @@ void update_results_section(const std::filesystem::path& results_md, const std::
     if (!text.empty() && text.back() != '\n') text.push_back('\n');
     text.append("\n").append(block).append("\n");
   }
-  write_text_atomically(results_md, text);
+  write_file(results_md, text);
 }
 
 }  // namespace stereoguide

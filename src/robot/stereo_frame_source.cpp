@@ -2,56 +2,16 @@
 
 #include <algorithm>
 
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/file_glob.hpp"
+#include "stereoguide/core/image_file.hpp"
 #include "stereoguide/core/natural_order.hpp"
 
 namespace stereoguide::robot {
-namespace {
-
-// Shell-style match of `*` and `?` (no character classes).
-bool wildcard_match(const std::string& pattern, const std::string& name) {
-  std::size_t p = 0, n = 0, star = std::string::npos, mark = 0;
-  while (n < name.size()) {
-    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == name[n])) {
-      ++p, ++n;
-    } else if (p < pattern.size() && pattern[p] == '*') {
-      star = p++;
-      mark = n;
-    } else if (star != std::string::npos) {
-      p = star + 1;
-      n = ++mark;
-    } else {
-      return false;
-    }
-  }
-  while (p < pattern.size() && pattern[p] == '*') ++p;
-  return p == pattern.size();
-}
-
-}  // namespace
 
 std::vector<std::filesystem::path> glob_files(const std::string& pattern,
                                               const std::string& where) {
-  namespace fs = std::filesystem;
-  const fs::path path(pattern);
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  const std::string name = path.filename().string();
-  if (dir.string().find_first_of("*?") != std::string::npos)
-    throw Error("wildcards are only supported in the file name, not in directories: " + pattern,
-                where);
-  std::vector<fs::path> out;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error("directory does not exist: " + dir.string(), where);
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (entry.is_regular_file() && wildcard_match(name, entry.path().filename().string()))
-      out.push_back(entry.path());
-  }
-  if (out.empty()) throw Error("no file matches " + pattern, where);
-  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) {
-    return natural_less(a.filename().string(), b.filename().string());
-  });
-  return out;
+  return match_files(pattern, where);  // POSIX glob(3), natural order (core/file_glob.hpp)
 }
 
 void check_stereo_frame(const StereoFrame& f) {

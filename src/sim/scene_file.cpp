@@ -2,8 +2,6 @@
 // ("scene.yaml:stairs[0].rise_m") so a user can find what to fix.
 #include "stereoguide/sim/scene_file.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <numbers>
 #include <opencv2/core.hpp>
@@ -12,8 +10,9 @@
 #include <vector>
 
 #include "stereoguide/camera/rig_file.hpp"
-#include "stereoguide/core/atomic_file.hpp"
+#include "stereoguide/core/document_reader.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 #include "stereoguide/geometry/poses.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
 #include "stereoguide/sim/truth.hpp"
@@ -24,6 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+constexpr double kMaxMagnitude = 1e6;
 
 // Reads typed values from FileStorage nodes; `path` is the key path for messages.
 class Reader {
@@ -54,6 +55,9 @@ class Reader {
     if (!n.isReal() && !n.isInt()) fail("must be a number", path);
     const double v = static_cast<double>(n);
     if (!std::isfinite(v)) fail("must be finite", path);
+    // 1e308 is finite, but its squares are not: positions, sizes and angles beyond a million
+    // (metres, degrees) give infinities and nulls in the truth, never a scene.
+    if (std::abs(v) > kMaxMagnitude) fail("must be within ±1e6 (SI units)", path);
     return v;
   }
   double number(const cv::FileNode& map, const std::string& key, const std::string& path,
@@ -174,12 +178,22 @@ Material read_material(const Reader& r, const cv::FileNode& parent, const std::s
   return m;
 }
 
+constexpr std::size_t kMaxObjectsPerList = 1000;
+// truth.json lists every chessboard corner in both images (≈ 500 bytes each): 20 000 corners
+// ≈ 10 MB, where a 1000 × 1000 board wrote 542 MB.
+constexpr int kMaxChessboardCorners = 20000;
+
 // Applies `each(node, path)` to every element of an optional list.
 template <class F>
 void for_each_item(const Reader& r, const cv::FileNode& root, const std::string& key, F each) {
   const cv::FileNode n = root[key];
   if (!Reader::present(n)) return;
   if (!n.isSeq()) r.fail("must be a list", key);
+  // Every object is ray-cast per sample and written to truth.json: bound the lists.
+  if (n.size() > kMaxObjectsPerList)
+    r.fail(
+        "at most " + std::to_string(kMaxObjectsPerList) + " items, has " + std::to_string(n.size()),
+        key);
   int i = 0;
   for (const auto& item : n) {
     const std::string path = key + "[" + std::to_string(i++) + "]";
@@ -197,14 +211,8 @@ cv::Mat matrix_node(const Reader& r, const cv::FileNode& n, const std::string& p
     for (const auto& e : n) v.push_back(r.number(e, path + "[" + std::to_string(i++) + "]"));
     m = cv::Mat(v, true).reshape(1, 1);
   } else if (n.isMap()) {
-    try {
-      n >> m;
-    } catch (const cv::Exception& e) {
-      r.fail("not a valid OpenCV matrix: " + e.err, path);
-    }
-    if (m.empty() || m.channels() != 1) r.fail("not an OpenCV matrix (!!opencv-matrix)", path);
-    m.convertTo(m, CV_64F);
-    m = m.reshape(1, 1).clone();
+    // Its data read as written and checked against its dt (no saturation to 8 bits, …).
+    m = read_file_storage_matrix(n, r.file() + ":" + path).reshape(1, 1).clone();
   } else {
     r.fail("must be a matrix (a list of numbers or !!opencv-matrix)", path);
   }
@@ -415,6 +423,7 @@ Scene read_scene_body(const Reader& r, const cv::FileNode& root) {
     pl.material = read_material(r, n, p, pl.material);
     s.plates.push_back(pl);
   });
+  int corners = 0;
   for_each_item(r, root, "chessboards", [&](const cv::FileNode& n, const std::string& p) {
     r.only_keys(n, p, {"position_m", "rpy_deg", "cols", "rows", "square_m", "margin_m"});
     Chessboard b;
@@ -424,6 +433,11 @@ Scene read_scene_body(const Reader& r, const cv::FileNode& root) {
     b.square_m = r.positive(n, "square_m", p, b.square_m);
     b.margin_m = r.non_negative(n, "margin_m", p, b.margin_m);
     s.chessboards.push_back(b);
+    corners += b.cols * b.rows;
+    if (corners > kMaxChessboardCorners)
+      r.fail("the chessboards have more than " + std::to_string(kMaxChessboardCorners) +
+                 " corners in all (cols x rows summed; truth.json lists each)",
+             p);
   });
   return s;
 }
@@ -463,18 +477,13 @@ cv::Mat to_mat(const Eigen::Matrix3d& R) {
 SceneFile read_scene_file(const fs::path& path) {
   const std::string file = path.string();
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error("scene file not found", file);
-  if (!fs::is_regular_file(path, ec)) throw Error("not a regular file", file);
-  // FileStorage's own message for an empty file is "buf".
-  if (fs::file_size(path, ec) == 0)
+  // One validated reader (core/document_reader.hpp): bounded size and nesting, 32-bit integer
+  // literals, no repeated key at any level, before any value is read.
+  const std::string text = read_document_text(path);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw Error("empty scene file (see docs/scene-format.md)", file);
-  cv::FileStorage storage;
-  try {
-    storage.open(file, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw Error("malformed scene file, OpenCV FileStorage cannot parse it: " + e.err, file);
-  }
-  if (!storage.isOpened()) throw Error("cannot open as OpenCV FileStorage (YAML/JSON)", file);
+  check_document_bounds(text, file);
+  cv::FileStorage storage = parse_file_storage(text, file);
   const Reader r(file);
   const cv::FileNode root = storage.root();
   if (!root.isMap()) throw Error("the top level must be a map", file);
@@ -514,9 +523,11 @@ SceneFile read_scene_file(const fs::path& path) {
 }
 
 void write_scene_file(const fs::path& path, const SceneFile& sf) {
-  AtomicFile file(path);
+  // FileStorage writes to memory; the bytes go through the output layer (checked, atomic).
+  std::string text;
   {
-    cv::FileStorage fs(file.temp_path().string(), cv::FileStorage::WRITE);
+    const std::string ext = path.extension() == ".json" ? ".json" : ".yaml";
+    cv::FileStorage fs(ext, cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
     if (!fs.isOpened()) throw Error("cannot write file", path.string());
     const StereoRig& rig = sf.rig;
     fs << "rig"
@@ -627,9 +638,9 @@ void write_scene_file(const fs::path& path, const SceneFile& sf) {
       }
       fs << "]";
     }
-    fs.release();
+    text = fs.releaseAndGetString();
   }
-  file.commit();
+  write_file(path, text);
 }
 
 RenderedScene render_scene_file(const SceneFile& sf) {
@@ -645,61 +656,38 @@ RenderedScene render_scene_file(const SceneFile& sf) {
   return out;
 }
 
+RenderedSceneOutputs add_rendered_scene_outputs(OutputFiles& outputs, const fs::path& directory,
+                                                const std::string& option) {
+  outputs.add_directory(directory, option);
+  RenderedSceneOutputs files;
+  for (const char* name : {"left.png", "right.png", "rig.yaml", "truth.json"})
+    files.paths.push_back(directory / name);
+  files.left = &outputs.add(files.paths[0].string(), option, {.format = OutputFormat::image});
+  files.right = &outputs.add(files.paths[1].string(), option, {.format = OutputFormat::image});
+  files.rig = &outputs.add(files.paths[2].string(), option);
+  files.truth = &outputs.add(files.paths[3].string(), option);
+  return files;
+}
+
+void write_rendered_scene(const RenderedSceneOutputs& files, const RenderedScene& rendered) {
+  // Checked before anything is written, so that a rig the rig file cannot hold (validate_rig) is
+  // reported against rig.yaml.
+  const std::string rig_name = files.paths[2].string();
+  const std::string rig_text = rig_file_text(rendered.rig, ".yaml", rig_name);
+  files.left->write_image(rendered.images.left);
+  files.right->write_image(rendered.images.right);
+  files.rig->write(rig_text);
+  files.truth->write(rendered.truth.dump(2) + "\n");
+}
+
 std::vector<fs::path> write_rendered_scene(const fs::path& directory,
                                            const RenderedScene& rendered) {
-  std::error_code ec;
-  if (directory.empty()) throw Error("the output directory path is empty", "--out");
-  if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
-    throw Error("output path exists and is not a directory", directory.string());
-  // Checked before anything is written, so that a rig the rig file cannot hold (validate_rig) is
-  // reported against rig.yaml, not against its temporary name.
   validate_rig(rendered.rig, (directory / "rig.yaml").string());
-  // The first directory that does not exist yet: removed again if writing fails (nothing left).
-  fs::path created;
-  for (fs::path p = fs::absolute(directory, ec); !p.empty() && !fs::exists(p, ec);
-       p = p.parent_path()) {
-    created = p;
-    if (p == p.parent_path()) break;
-  }
-  fs::create_directories(directory, ec);
-  if (ec || !fs::is_directory(directory))
-    throw Error("cannot create output directory: " + ec.message(), directory.string());
-  std::string tag = ".staging";
-  tag.append(std::to_string(::getpid()));
-  const std::vector<std::string> names = {"left.png", "right.png", "rig.yaml", "truth.json"};
-  std::vector<fs::path> staged, targets;
-  for (const auto& name : names) {
-    const fs::path target = directory / name;
-    targets.push_back(target);
-    // Built piecewise: GCC 12 reports a false -Wrestrict on chained string operator+.
-    std::string staged_name(1, '.');
-    staged_name.append(target.stem().string());
-    staged_name.append(tag);
-    staged_name.append(target.extension().string());
-    staged.push_back(directory / staged_name);
-  }
-  auto remove_staged = [&] {
-    for (const auto& p : staged) fs::remove(p, ec);
-    if (!created.empty()) fs::remove_all(created, ec);
-  };
-  try {
-    write_image_atomically(staged[0], rendered.images.left);
-    write_image_atomically(staged[1], rendered.images.right);
-    write_rig_file(staged[2], rendered.rig);
-    write_text_atomically(staged[3], rendered.truth.dump(2) + "\n");
-  } catch (...) {
-    remove_staged();
-    throw;
-  }
-  for (std::size_t i = 0; i < staged.size(); ++i) {
-    fs::rename(staged[i], targets[i], ec);
-    if (ec) {
-      const std::string reason = ec.message();
-      remove_staged();
-      throw Error("cannot write file: " + reason, targets[i].string());
-    }
-  }
-  return targets;
+  OutputFiles outputs;
+  const RenderedSceneOutputs files = add_rendered_scene_outputs(outputs, directory);
+  write_rendered_scene(files, rendered);
+  outputs.commit();
+  return files.paths;
 }
 
 SceneFile default_scene_file(std::uint64_t seed) {

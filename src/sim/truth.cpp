@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "ray_caster.hpp"
-#include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 
 namespace stereoguide::sim {
 
@@ -294,7 +294,7 @@ nlohmann::json truth_json(const Scene& scene, const StereoRig& rig,
 
 void write_truth_json(const std::filesystem::path& path, const Scene& scene, const StereoRig& rig,
                       const Eigen::Isometry3d& T_world_left) {
-  write_text_atomically(path, truth_json(scene, rig, T_world_left).dump(2) + "\n");
+  write_file(path, truth_json(scene, rig, T_world_left).dump(2) + "\n");
 }
 
 }  // namespace stereoguide::sim

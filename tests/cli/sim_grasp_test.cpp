@@ -75,7 +75,8 @@ TEST(CliSimGrasp, UnwritableJsonAndUnboundedOptionsFailBeforeTheRun) {
                                                 {"--max-time-s", "1e9"},
                                                 {"--speed-mps", "0.2,0.3,0.2"}}) {
     const auto e = with(extra);
-    EXPECT_EQ(e.exit_code, extra[0] == "--threads" ? 2 : 1)
+    // A value no number option takes (a negative count, infinity) is a usage error: exit 2.
+    EXPECT_EQ(e.exit_code, extra[0] == "--threads" || extra[1] == "inf" ? 2 : 1)
         << extra[0] << " " << extra[1] << ": " << e.err;
     EXPECT_EQ(e.err.rfind("error: ", 0), 0u) << e.err;
     EXPECT_TRUE(e.out.empty()) << extra[0];

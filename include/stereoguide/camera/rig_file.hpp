@@ -28,9 +28,15 @@ StereoRig read_rig_file(const std::filesystem::path& path);
 StereoRig read_opencv_stereo_calib(const std::filesystem::path& intrinsics,
                                    const std::filesystem::path& extrinsics);
 
-// Validates, then writes atomically (temporary file, then rename) with cv::FileStorage; the
-// extension picks the format (.yaml/.yml YAML). Throws Error if the rig is invalid or has no
-// image size (a rig file always carries one).
+// The rig file's text (cv::FileStorage written to memory): `extension` picks the format (".json",
+// ".xml", ".yml"; anything else, a device or `-` included, YAML). Throws Error (where: `where`)
+// if the rig is invalid or has no image size (a rig file always carries one). A command writes
+// it through its core/output_files.hpp OutputFiles: `out.write(rig_file_text(rig, out.extension(),
+// out.path().given))`.
+std::string rig_file_text(const StereoRig& rig, const std::string& extension,
+                          const std::string& where);
+
+// rig_file_text written through the output layer on its own (write_file): checked, atomic.
 void write_rig_file(const std::filesystem::path& path, const StereoRig& rig);
 
 // The checks read_rig_file applies, for rigs built in code; errors' where() is "<where>:<key>"

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stereoguide/camera/stereo_rig.hpp"
+#include "stereoguide/core/output_files.hpp"
 #include "stereoguide/sim/renderer.hpp"
 #include "stereoguide/sim/scene.hpp"
 
@@ -45,9 +46,24 @@ struct RenderedScene {
 };
 RenderedScene render_scene_file(const SceneFile& scene_file);
 
+// The four files of a rendered scene, declared in a command's OutputFiles before the render
+// (core/output_files.hpp): `directory` is created if missing (and removed again if the command
+// fails), each file is checked (not a directory, not one of the command's inputs) now.
+struct RenderedSceneOutputs {
+  Output* left = nullptr;
+  Output* right = nullptr;
+  Output* rig = nullptr;
+  Output* truth = nullptr;
+  std::vector<std::filesystem::path> paths;  // left.png, right.png, rig.yaml, truth.json
+};
+RenderedSceneOutputs add_rendered_scene_outputs(OutputFiles& outputs,
+                                                const std::filesystem::path& directory,
+                                                const std::string& option = "--out");
+// Writes the four files into the declared outputs (staged: they appear at outputs.commit()).
+void write_rendered_scene(const RenderedSceneOutputs& files, const RenderedScene& rendered);
+
 // Writes left.png, right.png, rig.yaml and truth.json into `directory` (created if missing), all
-// or nothing: every file is first written under a temporary name, and only when all four exist
-// are they renamed into place. Returns the paths written.
+// or nothing (the two functions above, committed). Returns the paths written.
 std::vector<std::filesystem::path> write_rendered_scene(const std::filesystem::path& directory,
                                                         const RenderedScene& rendered);
 
