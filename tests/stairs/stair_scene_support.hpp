@@ -66,3 +66,34 @@ inline sim::StereoImages render(const sim::Scene& scene, const HeadSample& h, st
 }
 
 }  // namespace stereoguide::testing
+
+#include "stereoguide/features/line_fit.hpp"
+
+namespace stereoguide::testing {
+
+// The ideal-pixel (undistorted) left-image line through two world points, as a RefinedLine with
+// the given 1σ of offset and angle: what a perfect line fit of that edge would return.
+inline features::RefinedLine true_line_ideal(const HeadSample& h, const Eigen::Vector3d& a_world,
+                                             const Eigen::Vector3d& b_world,
+                                             double sigma_offset_px = 0.05,
+                                             double sigma_angle_rad = 1e-4) {
+  const Eigen::Isometry3d T_left_world = h.T_world_left.inverse();
+  auto ideal = [&](const Eigen::Vector3d& p_world) {
+    const Eigen::Vector3d p = T_left_world * p_world;
+    return h.rig.left.normalized_to_pixel(p.head<2>() / p.z());
+  };
+  const Eigen::Vector2d qa = ideal(a_world), qb = ideal(b_world);
+  features::RefinedLine L;
+  L.centroid = 0.5 * (qa + qb);
+  L.direction = (qb - qa).normalized();
+  L.normal = Eigen::Vector2d(L.direction.y(), -L.direction.x());  // direction = (−n_y, n_x)
+  L.offset_px = L.normal.dot(L.centroid);
+  L.t_min = -0.5 * (qb - qa).norm();
+  L.t_max = 0.5 * (qb - qa).norm();
+  L.inliers = 100;
+  L.sigma_offset_px = sigma_offset_px;
+  L.sigma_angle_rad = sigma_angle_rad;
+  return L;
+}
+
+}  // namespace stereoguide::testing
