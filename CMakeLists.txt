@@ -25,6 +25,11 @@ include(cmake/sanitizers.cmake)
 
 add_library(sg_warnings INTERFACE)
 target_compile_options(sg_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${SG_WERROR}>:-Werror>)
+# GCC documents that sanitizers raise false -Wmaybe-uninitialized warnings (seen in libstdc++'s
+# <regex> under -fsanitize=address); it must follow -Wall to stay off, and only sanitizer builds drop it.
+if(SG_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(sg_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 enable_testing()
 include(GoogleTest)
