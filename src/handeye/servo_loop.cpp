@@ -33,6 +33,16 @@ const char* to_string(ZoomFactorSource source) {
   return source == ZoomFactorSource::lens_model ? "lens_model" : "image_size";
 }
 
+const char* to_string(AfterZoom after_zoom) {
+  return after_zoom == AfterZoom::k_only ? "k-only" : "reprobe";
+}
+
+std::optional<AfterZoom> after_zoom_from_string(const std::string& name) {
+  if (name == "k-only") return AfterZoom::k_only;
+  if (name == "reprobe") return AfterZoom::reprobe;
+  return std::nullopt;
+}
+
 namespace {
 
 using Jacobian43 = Eigen::Matrix<double, 4, 3>;
@@ -209,7 +219,11 @@ bool Run::move(const Eigen::Vector3d& d, bool hint) {
   return true;
 }
 
-// Three orthogonal moves (+x, +y, +z, cumulative) and the return move: four (d, Δe) pairs.
+// Three orthogonal moves (+z, +x, +y, cumulative) and the return move: four (d, Δe) pairs. The
+// vertical move comes first, from where the loop stands: the final move is vertical, and only M's
+// vertical column decides where it lands (d = M⁻¹ e with e ≈ M_path (0, 0, −h)), so that column is
+// the secant next to the final path rather than one taken 20–30 mm away (+x, +y, +z measured on
+// noise-free corners: Y error std 0.065 mm, mean 0.074 mm at every focal length).
 bool Run::probe_once(double delta_m, int frames) {
   std::optional<Sample> prev = measure(frames);
   if (!prev) return false;
@@ -218,7 +232,9 @@ bool Run::probe_once(double delta_m, int frames) {
   const Eigen::Vector3d back = -delta_m * Eigen::Vector3d::Ones();
   Eigen::Vector4d cum = Eigen::Vector4d::Zero();  // observed pixel travel of F so far
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d d = i < 3 ? Eigen::Vector3d(delta_m * Eigen::Vector3d::Unit(i)) : back;
+    static constexpr int kAxisOrder[3] = {2, 0, 1};
+    const Eigen::Vector3d d =
+        i < 3 ? Eigen::Vector3d(delta_m * Eigen::Vector3d::Unit(kAxisOrder[i])) : back;
     if (!move(d, /*hint=*/i < 3)) return false;
     if (i == 3) {  // the return move undoes the observed travel
       ImageMotion l, r;
@@ -297,9 +313,17 @@ bool Run::zoom(double focal_mm, const Sample& before) {
 }
 
 ServoResult Run::go() {
-  const Eigen::Vector3d w_goal(0, 0, -cfg_.vertical_offset_m);
+  const Eigen::Vector3d w_final_goal(0, 0, -cfg_.vertical_offset_m);
+  Eigen::Vector3d w_goal =
+      cfg_.vertical_descent ? Eigen::Vector3d(2.0 * w_final_goal) : w_final_goal;
   if (!measure(cfg_.frames_coarse)) return res_;
-  if (!probe(cfg_.coarse_probe_m, cfg_.frames_coarse)) return res_;
+  if (cfg_.initial_map) {
+    map_ = ImageRobotMap(cfg_.initial_map->M, cfg_.map);
+    J_ = cfg_.initial_map->J;
+    have_J_ = true;
+  } else if (!probe(cfg_.coarse_probe_m, cfg_.frames_coarse)) {
+    return res_;
+  }
 
   enum class Stage { approach, fine };
   Stage stage = Stage::approach;
@@ -370,8 +394,19 @@ ServoResult Run::go() {
         best = std::numeric_limits<double>::infinity();
         continue;
       }
+      if (near_done && r < cfg_.fine_trigger_m && w_goal != w_final_goal) {
+        // Descend the last h vertically; the next iteration's feedback update learns from it.
+        w_goal = w_final_goal;
+        best = std::numeric_limits<double>::infinity();
+        ++res_.iterations;
+        const Eigen::Vector3d descent = *w - w_goal;
+        if (!move(descent)) break;
+        pending_d = descent;
+        continue;
+      }
       if (near_done && r < cfg_.fine_trigger_m) {
-        if (!probe(cfg_.fine_probe_m, cfg_.frames_fine)) break;
+        if (cfg_.after_zoom == AfterZoom::reprobe && !probe(cfg_.fine_probe_m, cfg_.frames_fine))
+          break;
         stage = Stage::fine;
         prev.reset();
         continue;

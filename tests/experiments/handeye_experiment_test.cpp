@@ -44,6 +44,8 @@ TEST(HandeyeExperiment, AnalyticCornersAt45mmMeetTheTargets) {
 TEST(HandeyeExperiment, RenderedCornersConvergeWithinTheOnePixelBound) {
   auto c = small(CornerMode::rendered, 45, HeadMode::static_cameras, 4);
   c.threads = 2;
+  c.servo.after_zoom =
+      handeye::AfterZoom::reprobe;  // the setting the decomposition was measured in
   const auto r = run_handeye_experiment(c);
   const SettingResult& s = r.settings[0];
   EXPECT_EQ(s.converged, s.trials);

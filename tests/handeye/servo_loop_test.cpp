@@ -174,7 +174,9 @@ TEST(ServoLoop, ZoomChangeMidApproachIsAbsorbedWithoutAWildMove) {
     world.zoom_at_call = zoom_call;
     world.zoom_to_mm = 40;
     RecordingArm arm(rig.arm);
-    const ServoResult r = ServoLoop(ServoConfig{}).run(arm, rig.head, world);
+    ServoConfig config;
+    config.after_zoom = AfterZoom::reprobe;  // measurements enough for a zoom at call 20
+    const ServoResult r = ServoLoop(config).run(arm, rig.head, world);
     ASSERT_EQ(r.status, ServoStatus::converged) << "zoom at call " << zoom_call << ": " << r.reason;
     EXPECT_EQ(r.unexpected_zoom_changes, 1) << zoom_call;
     EXPECT_LT((rig.arm.true_position() - T).norm(), 1e-5) << zoom_call;

@@ -8,15 +8,18 @@
 //                 orthogonal movements"; frames_coarse per measurement, M only needs to be rough
 //                 here), and a 4×3 image Jacobian of F used only to predict where the tracker
 //                 should look after a move.
-//  3. approach  — goal w* = (0, 0, −h): keep F a vertical offset h above T so it never occludes the
+//  3. approach  — goal w* = (0, 0, −h) (first −2h if vertical_descent, then a vertical move of h
+//                 with feedback on): keep F a vertical offset h above T so it never occludes the
 //                 target corner; step d = M⁻¹e − w*, clipped to max_step_m and scaled by far_gain
 //                 while |d| > far_distance_m (e is only qualitative far away), then full steps
 //                 (quantitative near). M is updated by visual feedback after every move (Broyden or
 //                 RLS). Within zoom_distance_m: fixate (pan/tilt T onto the image centre row +
 //                 offset) if asked, then zoom to target_focal_mm and rescale M by k = f′/f
 //                 (B Eq. 5; k from the lens model or the image-size ratio, both measured).
-//  4. fine      — within fine_trigger_m of the offset goal: re-probe M locally with fine_probe_m
-//                 moves (the head may have moved and zoomed), servo until |d| < fine_tolerance_m.
+//  4. fine      — within fine_trigger_m of the offset goal, servo until |d| < fine_tolerance_m.
+//                 after_zoom = k_only (paper B's claim: after a zoom, M scaled by k = f′/f is
+//                 enough) goes on with M as it is; reprobe first re-probes M locally with
+//                 fine_probe_m moves (the head may have moved and zoomed).
 //  5. final     — one-shot move d = M⁻¹e (removes the offset) with visual feedback off (paper §4).
 // A zoom change the loop did not command (mid-approach) rescales M by the lens model's k; a
 // measurement or probe that straddles it is discarded and redone.
@@ -37,6 +40,18 @@ namespace stereoguide::handeye {
 
 enum class ZoomFactorSource { lens_model, image_size };
 
+// What the loop does to M after the zoom (and fixation): nothing beyond B Eq. 5's k (the paper's
+// method), or a local re-probe with fine_probe_m moves before the fine stage.
+enum class AfterZoom { k_only, reprobe };
+
+// An image-to-robot map to start from instead of the coarse probe (e.g. one probed on another
+// rig), with the 4×3 image Jacobian of F (u_l, v_l, u_r, v_r per metre of arm motion) the tracker
+// uses to predict where F moves.
+struct InitialMap {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 4, 3> J = Eigen::Matrix<double, 4, 3>::Zero();
+};
+
 struct ServoConfig {
   RsdOptions rsd{};
   MapOptions map{};
@@ -47,12 +62,20 @@ struct ServoConfig {
   double coarse_probe_m = 0.006;
   double fine_probe_m = 0.02;
   double vertical_offset_m = 0.02;  // h
+  // The approach first aims at 2h above the target and descends the last h vertically, with
+  // feedback on: that move's Broyden update makes M's vertical column the secant next to the final
+  // move's path — the only column the final vertical move uses. Without it, after_zoom = k_only
+  // lands with M's vertical column from the coarse probe 10–15 cm away (measured on noise-free
+  // corners at 45 mm: Y error max 1.38 mm, 2.6 × the one-pixel bound; docs/handeye.md).
+  bool vertical_descent = true;
   double max_step_m = 0.08;
   double far_distance_m = 0.03;
   double far_gain = 0.6;
   double zoom_distance_m = 0.04;
   std::optional<double> target_focal_mm;  // zoom to this before the fine stage (none: keep)
   ZoomFactorSource zoom_source = ZoomFactorSource::image_size;
+  AfterZoom after_zoom = AfterZoom::k_only;
+  std::optional<InitialMap> initial_map;  // none: probe with coarse_probe_m moves
   bool fixate = false;
   double fixation_offset_px = 0;  // T is fixated this far below the centre row (v + offset)
   int fixation_iterations = 3;
@@ -119,5 +142,7 @@ class ServoLoop {
 
 const char* to_string(ServoStatus status);
 const char* to_string(ZoomFactorSource source);
+const char* to_string(AfterZoom after_zoom);  // "k-only", "reprobe"
+std::optional<AfterZoom> after_zoom_from_string(const std::string& name);
 
 }  // namespace stereoguide::handeye
