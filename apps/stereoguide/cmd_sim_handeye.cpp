@@ -22,8 +22,9 @@ void add_sim_handeye_command(CLI::App& sim) {
     std::vector<double> focal{25, 35, 45};
     std::string mode = "both";
     double baseline_m = 0.94, depth_m = 2.05;
-    std::string json, corners = "rendered", ratio = "unity", update = "broyden",
-                      zoom_k = "image_size";
+    std::string json, corners = "xcorner", ratio = "unity", update = "broyden",
+                      zoom_k = "image_size", after_zoom = "k-only";
+    double start_map_rig_error = 0;
     double vertical_offset_m = 0.02;
     int threads = 0;
     ResultsDocOption results;
@@ -50,9 +51,12 @@ void add_sim_handeye_command(CLI::App& sim) {
       ->capture_default_str()
       ->check(positive_number());
   cmd->add_option("--json", o->json, "write JSON here (default stdout)");
-  cmd->add_option("--corners", o->corners, "rendered|analytic")
+  cmd->add_option("--corners", o->corners,
+                  "task points: xcorner (printed checker X-corners on the plates' front faces), "
+                  "rendered (the plates' silhouette corners, paper B) or analytic (true "
+                  "projections + noise)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"rendered", "analytic"}));
+      ->check(CLI::IsMember({"xcorner", "rendered", "analytic"}));
   cmd->add_option("--ratio", o->ratio, "rsd ratio: unity|common_fit|per_point")
       ->capture_default_str()
       ->check(CLI::IsMember({"unity", "common_fit", "per_point"}));
@@ -62,6 +66,16 @@ void add_sim_handeye_command(CLI::App& sim) {
   cmd->add_option("--zoom-k", o->zoom_k, "zoom factor source: image_size|lens_model")
       ->capture_default_str()
       ->check(CLI::IsMember({"image_size", "lens_model"}));
+  cmd->add_option("--after-zoom", o->after_zoom,
+                  "after the zoom: k-only (scale the map by k = f'/f, paper B Eq. 5) or reprobe "
+                  "(probe it again with small moves)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"k-only", "reprobe"}));
+  cmd->add_option("--start-map-rig-error", o->start_map_rig_error,
+                  "start from the map the probe moves give on a rig this much different "
+                  "(relative baseline and focal error, e.g. 0.1; 0: probe the real rig)")
+      ->capture_default_str()
+      ->check(number_in_range(0, 0.5));
   cmd->add_option("--vertical-offset-m", o->vertical_offset_m,
                   "approach offset above the target (m)")
       ->capture_default_str()
@@ -71,7 +85,8 @@ void add_sim_handeye_command(CLI::App& sim) {
   cmd->add_option("--arm-repeatability-m", o->arm_repeatability_m,
                   "arm repeatability, 1σ per axis (m; default 2e-05, at most 0.01)")
       ->check(number_in_range(0, 0.01));
-  cmd->add_option("--plate-thickness-m", o->plate_thickness_m, "plate thickness (m; default 0.001)")
+  cmd->add_option("--plate-thickness-m", o->plate_thickness_m,
+                  "plate thickness (m; default 0.001; a 3.5\" floppy disk is 0.0033)")
       ->check(CLI::Range(1e-5, 0.01));
   cmd->add_option("--image-noise", o->image_noise_grey,
                   "rendered image noise σ, grey levels (default 1.5, at most 255)")
@@ -107,13 +122,16 @@ void add_sim_handeye_command(CLI::App& sim) {
     // Below a centimetre the one-pixel depth bound runs into metres (and vanishes numerically).
     if (c.baseline_m < 0.01 || c.baseline_m > 10)
       throw Error("baseline out of range [0.01, 10] m", "--baseline-m");
-    c.corners = o->corners == "analytic" ? experiments::CornerMode::analytic
-                                         : experiments::CornerMode::rendered;
+    c.corners = o->corners == "analytic"   ? experiments::CornerMode::analytic
+                : o->corners == "rendered" ? experiments::CornerMode::rendered
+                                           : experiments::CornerMode::xcorner;
     c.servo.rsd.ratio = *handeye::ratio_mode_from_string(o->ratio);
     c.servo.update = *handeye::map_update_from_string(o->update);
     c.servo.zoom_source = o->zoom_k == "lens_model" ? handeye::ZoomFactorSource::lens_model
                                                     : handeye::ZoomFactorSource::image_size;
     c.servo.vertical_offset_m = o->vertical_offset_m;
+    c.servo.after_zoom = *handeye::after_zoom_from_string(o->after_zoom);
+    c.start_map_rig_error = o->start_map_rig_error;
     c.threads = o->threads;
     // Non-default knobs are part of the reproduce line.
     std::ostringstream knobs;
@@ -135,7 +153,9 @@ void add_sim_handeye_command(CLI::App& sim) {
     std::ostringstream geometry;
     geometry << " --baseline-m " << c.baseline_m << " --depth-m " << c.depth_m;
     std::ostringstream servo;
-    servo << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k " << o->zoom_k;
+    servo << " --ratio " << o->ratio << " --update " << o->update << " --zoom-k " << o->zoom_k
+          << " --after-zoom " << o->after_zoom;
+    if (c.start_map_rig_error > 0) servo << " --start-map-rig-error " << c.start_map_rig_error;
     if (cmd->count("--vertical-offset-m") > 0)
       servo << " --vertical-offset-m " << c.servo.vertical_offset_m;
     if (o->robustness) {

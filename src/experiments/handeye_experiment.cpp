@@ -51,6 +51,9 @@ struct World {
   sim::Scene base;       // without the reference plate
   sim::Plate reference;  // pose relative to the arm point: T_world_plate = translate(F) · R
   Eigen::Matrix3d R_world_ref;
+  // The task points in their plates' frames: the corners (0, 0) and (w, h), or the X-corners
+  // printed near them. The arm's point F is the reference plate's.
+  Eigen::Vector3d F_local = Eigen::Vector3d::Zero(), T_local = Eigen::Vector3d::Zero();
   sim::Plate target;
   Eigen::Vector3d T_world;  // target corner
   Eigen::Vector3d F_start;
@@ -62,7 +65,7 @@ sim::Plate reference_at(const World& w, const Eigen::Vector3d& F) {
   sim::Plate p = w.reference;
   p.T_world_plate = Eigen::Isometry3d::Identity();
   p.T_world_plate.linear() = w.R_world_ref;
-  p.T_world_plate.translation() = F;
+  p.T_world_plate.translation() = F - w.R_world_ref * w.F_local;
   return p;
 }
 
@@ -108,12 +111,19 @@ World make_world(const HandeyeExperimentConfig& cfg, std::mt19937_64& rng) {
   w.target.material.albedo_rgb = {0.10, 0.10, 0.12};
   w.reference = w.target;
   w.reference.material.albedo_rgb = {0.14, 0.12, 0.10};
+  w.T_local = Eigen::Vector3d(w.target.width_m, w.target.height_m, 0);
+  if (cfg.corners == CornerMode::xcorner) {
+    const double c = cfg.mark_inset_m;
+    w.F_local = Eigen::Vector3d(c, c, 0);
+    w.T_local -= Eigen::Vector3d(c, c, 0);
+    w.reference.marks.push_back({.center_m = w.F_local.head<2>(), .square_m = cfg.mark_square_m});
+    w.target.marks.push_back({.center_m = w.T_local.head<2>(), .square_m = cfg.mark_square_m});
+  }
   const Eigen::Matrix3d R_tgt =
       plate_rotation(w.T_world_head, cfg.max_plate_yaw_deg * kDeg * U(rng));
   w.target.T_world_plate = Eigen::Isometry3d::Identity();
   w.target.T_world_plate.linear() = R_tgt;
-  w.target.T_world_plate.translation() =
-      w.T_world - R_tgt * Eigen::Vector3d(w.target.width_m, w.target.height_m, 0);
+  w.target.T_world_plate.translation() = w.T_world - R_tgt * w.T_local;
   w.R_world_ref = plate_rotation(w.T_world_head, cfg.max_plate_yaw_deg * kDeg * U(rng));
   // Start: above the target (paper: the reference approaches with a vertical offset), anywhere
   // around.
@@ -248,7 +258,15 @@ const char* to_string(HeadMode mode) {
   return mode == HeadMode::static_cameras ? "static" : "fixating";
 }
 const char* to_string(CornerMode mode) {
-  return mode == CornerMode::rendered ? "rendered" : "analytic";
+  switch (mode) {
+    case CornerMode::xcorner:
+      return "xcorner";
+    case CornerMode::rendered:
+      return "rendered";
+    case CornerMode::analytic:
+      return "analytic";
+  }
+  return "?";
 }
 
 std::array<double, 3> one_pixel_bound_mm(double focal_mm, double baseline_m, double depth_m) {
@@ -317,9 +335,9 @@ sim::ActiveHeadConfig perturbed(sim::ActiveHeadConfig h, const CalibrationPertur
 std::vector<std::pair<int, Eigen::Vector3d>> trial_points(const World& world,
                                                           const sim::CartesianArm& arm) {
   const sim::Plate ref = reference_at(world, arm.true_position());
-  return {{kF, plate_corner(ref, 0)},
+  return {{kF, arm.true_position()},
           {kRefTL, plate_corner(ref, 3)},
-          {kT, plate_corner(world.target, 2)},
+          {kT, world.T_world},
           {kTgtBR, plate_corner(world.target, 1)}};
 }
 
@@ -341,8 +359,10 @@ std::unique_ptr<handeye::StereoCornerSource> make_source(const HandeyeExperiment
     const auto ql = head.project(HeadCamera::left, p);
     const auto qr = head.project(HeadCamera::right, p);
     if (!ql || !qr) continue;
+    const bool mark = cfg.corners == CornerMode::xcorner && (id == kF || id == kT);
     corners.push_back({id, id < 10, *ql + Eigen::Vector2d(U(rng), U(rng)),
-                       *qr + Eigen::Vector2d(U(rng), U(rng))});
+                       *qr + Eigen::Vector2d(U(rng), U(rng)),
+                       mark ? handeye::CornerKind::x_corner : handeye::CornerKind::plate_corner});
     has_f |= id == kF;
     has_t |= id == kT;
   }
@@ -388,6 +408,47 @@ std::optional<Eigen::Vector2d> silhouette_corner(const sim::ActiveHead& head, He
   if (std::abs(A.determinant()) < 1e-9) return std::nullopt;
   const Eigen::Vector2d sr = A.inverse() * (*b0 - *a0);
   return *a0 + sr[0] * (*a1 - *a0);
+}
+
+// The map (and F's image Jacobian) that the coarse probe — three orthogonal moves of probe_m from
+// the start — would give on a rig `rel` different from the real head (baseline and both focal
+// lengths × (1 + rel); same joints and zoom), measured with exact projections: the deliberately
+// wrong start map of HandeyeExperimentConfig::start_map_rig_error. Δe = −M d (image_robot_map.hpp).
+std::optional<handeye::InitialMap> map_from_other_rig(const HandeyeExperimentConfig& cfg,
+                                                      const World& world, sim::ActiveHeadConfig hc,
+                                                      const sim::ActiveHead& real, double probe_m) {
+  const double rel = cfg.start_map_rig_error;
+  hc.baseline_m *= 1.0 + rel;
+  hc.focal_scale_error_left += rel;
+  hc.focal_scale_error_right += rel;
+  hc.initial_focal_mm = real.focal_mm();
+  sim::ActiveHead other(hc, [] { return sim::Scene{}; });
+  for (HeadCamera c : {HeadCamera::left, HeadCamera::right})
+    other.set_pan_tilt(c, real.pan_tilt(c));
+  const robot::SensorSpec sn = other.sensor();
+  const Eigen::Vector2d centre(sn.centre_u_px(), sn.centre_v_px());
+  handeye::RsdOptions rsd = cfg.servo.rsd;
+  if (rsd.ratio == handeye::RatioMode::common_fit) rsd.ratio = handeye::RatioMode::unity;
+  const auto pixels = [&](const Eigen::Vector3d& p) -> std::optional<handeye::StereoPixel> {
+    const auto l = other.project(HeadCamera::left, p), r = other.project(HeadCamera::right, p);
+    if (!l || !r) return std::nullopt;
+    return handeye::StereoPixel{*l, *r};
+  };
+  const auto t = pixels(world.T_world);
+  const auto f0 = pixels(world.F_start);
+  if (!t || !f0) return std::nullopt;
+  const auto e0 = handeye::pseudo_image_error(*t, *f0, {}, {centre, centre}, rsd);
+  if (!e0) return std::nullopt;
+  handeye::InitialMap m;
+  for (int i = 0; i < 3; ++i) {
+    const auto f = pixels(world.F_start + probe_m * Eigen::Vector3d::Unit(i));
+    if (!f) return std::nullopt;
+    const auto e = handeye::pseudo_image_error(*t, *f, {}, {centre, centre}, rsd);
+    if (!e) return std::nullopt;
+    m.M.col(i) = -(*e.value - *e0.value) / probe_m;
+    m.J.col(i) << (f->left_px - f0->left_px) / probe_m, (f->right_px - f0->right_px) / probe_m;
+  }
+  return m;
 }
 
 // The part of the final error that the plates' side faces cause (first order, through the map the
@@ -525,6 +586,15 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
   // probe moved corners ~17 px at 25 mm and every trial lost them).
   sc.coarse_probe_m = cfg.servo.coarse_probe_m * near_target_scale(cfg);
 
+  if (cfg.start_map_rig_error > 0) {
+    sc.initial_map = map_from_other_rig(cfg, world, hc, head, sc.coarse_probe_m);
+    if (!sc.initial_map) {
+      out.status = handeye::ServoStatus::corner_lost;
+      out.reason = "corner not in view of the other rig at the start";
+      return out;
+    }
+  }
+
   const double k_true_before = head.camera(HeadCamera::left).fx;
   std::mt19937_64 acquisition_rng(acquisition_seed);
   std::unique_ptr<handeye::StereoCornerSource> source =
@@ -535,9 +605,7 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
     return out;
   }
   AuditedCorners audited(
-      *source, head,
-      [&world, &arm] { return plate_corner(reference_at(world, arm.true_position()), 0); },
-      world.T_world);
+      *source, head, [&arm] { return arm.true_position(); }, world.T_world);
   const handeye::ServoResult r = handeye::ServoLoop(sc).run(arm, head, audited);
   out.status = r.status;
   out.reason = r.reason;
@@ -904,6 +972,10 @@ nlohmann::json to_json(const HandeyeExperimentResult& r) {
             {"ratio", handeye::to_string(c.servo.rsd.ratio)},
             {"update", handeye::to_string(c.servo.update)},
             {"zoom_k", handeye::to_string(c.servo.zoom_source)},
+            {"after_zoom", handeye::to_string(c.servo.after_zoom)},
+            {"start_map_rig_error", c.start_map_rig_error},
+            {"mark_square_m", c.mark_square_m},
+            {"mark_inset_m", c.mark_inset_m},
             {"vertical_offset_m", c.servo.vertical_offset_m},
             {"arm_repeatability_m", c.arm_repeatability_m},
             {"plate_thickness_m", c.plate_thickness_m},
@@ -921,8 +993,15 @@ std::string to_markdown(const HandeyeExperimentResult& r, const std::string& com
   md << "Corners: " << to_string(r.config.corners)
      << "; rsd ratio: " << handeye::to_string(r.config.servo.rsd.ratio)
      << "; map update: " << handeye::to_string(r.config.servo.update)
-     << "; zoom factor: " << handeye::to_string(r.config.servo.zoom_source) << "; baseline "
-     << r.config.baseline_m << " m; targets up to " << r.config.depth_m
+     << "; zoom factor: " << handeye::to_string(r.config.servo.zoom_source)
+     << "; after the zoom: " << handeye::to_string(r.config.servo.after_zoom);
+  if (r.config.corners == CornerMode::xcorner)
+    md << "; X-corners of " << r.config.mark_square_m * 1e3 << " mm squares, "
+       << r.config.mark_inset_m * 1e3 << " mm inside the plates' corners";
+  if (r.config.start_map_rig_error > 0)
+    md << "; start map probed on a rig " << r.config.start_map_rig_error * 100
+       << " % different (baseline, focal lengths)";
+  md << "; baseline " << r.config.baseline_m << " m; targets up to " << r.config.depth_m
      << " m deep; sensor 2/3\" 768×576. Errors in mm, head frame "
      << "(X right, Y up, Z depth), positive = overshoot. `1px` = error a one-pixel image error "
         "causes.\n\n";

@@ -50,6 +50,27 @@ cv::Rect around(const Eigen::Vector2d& q, int half) {
 }
 }  // namespace
 
+std::optional<CornerEstimate> PlateCornerTracker::refine(const TrackedCorner& c,
+                                                         const robot::ImagePatch& patch,
+                                                         const Eigen::Vector2d& guess_px,
+                                                         bool wide) const {
+  if (patch.rect.area() <= 0) return std::nullopt;
+  if (c.kind == CornerKind::x_corner) {
+    XCornerRefineOptions opts = options_.refine_xcorner;
+    if (wide) {
+      opts.search_radius_px = options_.retry_half_size_px - opts.window_half_px - 2.0;
+    }
+    const XCornerOutcome o = refine_xcorner(patch.image, patch.rect, guess_px, opts);
+    if (!o) return std::nullopt;
+    CornerEstimate e;
+    e.q_px = o.value->q_px;
+    return e;
+  }
+  CornerRefineOptions opts = options_.refine;
+  if (wide) opts.fit_radius_px = options_.retry_half_size_px - 1.0;
+  return refine_corner(patch.image, patch.rect, guess_px, opts).value;
+}
+
 MeasurementOutcome PlateCornerTracker::measure(PointSet points) {
   std::vector<cv::Rect> lr, rr;
   std::vector<std::size_t> wanted;  // corner index of each requested patch
@@ -66,16 +87,8 @@ MeasurementOutcome PlateCornerTracker::measure(PointSet points) {
   std::vector<std::size_t> retry_l, retry_r;
   for (std::size_t k = 0; k < wanted.size(); ++k) {
     const std::size_t i = wanted[k];
-    const auto& pl = patches.left[k];
-    const auto& pr = patches.right[k];
-    if (pl.rect.area() > 0) {
-      if (auto o = refine_corner(pl.image, pl.rect, corners_[i].left_px, options_.refine))
-        left[i] = o.value;
-    }
-    if (pr.rect.area() > 0) {
-      if (auto o = refine_corner(pr.image, pr.rect, corners_[i].right_px, options_.refine))
-        right[i] = o.value;
-    }
+    left[i] = refine(corners_[i], patches.left[k], corners_[i].left_px, false);
+    right[i] = refine(corners_[i], patches.right[k], corners_[i].right_px, false);
     const bool key = corners_[i].id == reference_id_ || corners_[i].id == target_id_;
     if (key && !left[i]) retry_l.push_back(i);
     if (key && !right[i]) retry_r.push_back(i);
@@ -88,19 +101,13 @@ MeasurementOutcome PlateCornerTracker::measure(PointSet points) {
     for (std::size_t i : retry_r)
       r2.push_back(around(corners_[i].right_px, options_.retry_half_size_px));
     const robot::StereoPatches p2 = head_.capture_patches(l2, r2);
-    CornerRefineOptions wide = options_.refine;
-    wide.fit_radius_px = options_.retry_half_size_px - 1.0;
     for (std::size_t k = 0; k < retry_l.size(); ++k) {
-      const auto& p = p2.left[k];
-      if (p.rect.area() > 0)
-        if (auto o = refine_corner(p.image, p.rect, corners_[retry_l[k]].left_px, wide))
-          left[retry_l[k]] = o.value;
+      const TrackedCorner& c = corners_[retry_l[k]];
+      left[retry_l[k]] = refine(c, p2.left[k], c.left_px, true);
     }
     for (std::size_t k = 0; k < retry_r.size(); ++k) {
-      const auto& p = p2.right[k];
-      if (p.rect.area() > 0)
-        if (auto o = refine_corner(p.image, p.rect, corners_[retry_r[k]].right_px, wide))
-          right[retry_r[k]] = o.value;
+      const TrackedCorner& c = corners_[retry_r[k]];
+      right[retry_r[k]] = refine(c, p2.right[k], c.right_px, true);
     }
   }
   MeasurementOutcome out;

@@ -467,11 +467,20 @@ void PreparedScene::describe(const Intersection& x, const Eigen::Vector3d& d,
       albedo = textured_albedo(scene_.spheres[static_cast<std::size_t>(x.index)].material,
                                x.p_local, x.n_local, nullptr);
       break;
-    case PrimitiveKind::plate:
+    case PrimitiveKind::plate: {
+      const Plate& p = scene_.plates[static_cast<std::size_t>(x.index)];
       normal_world = plates_[static_cast<std::size_t>(x.index)].R_world_local * x.n_local;
-      albedo = textured_albedo(scene_.plates[static_cast<std::size_t>(x.index)].material, x.p_local,
-                               x.n_local, nullptr);
+      albedo = textured_albedo(p.material, x.p_local, x.n_local, nullptr);
+      if (x.n_local.z() > 0.5) {  // the front face (z = 0): printed marks
+        for (const XCornerMark& m : p.marks) {
+          const double dx = x.p_local.x() - m.center_m.x(), dy = x.p_local.y() - m.center_m.y();
+          if (std::abs(dx) >= m.square_m || std::abs(dy) >= m.square_m) continue;
+          albedo = Eigen::Vector3d::Constant((dx > 0) == (dy > 0) ? m.light_albedo : m.dark_albedo);
+          break;
+        }
+      }
       break;
+    }
     case PrimitiveKind::chessboard: {
       const LocalFrame& f = chessboards_[static_cast<std::size_t>(x.index)];
       const Chessboard& cb = scene_.chessboards[static_cast<std::size_t>(x.index)];

@@ -28,7 +28,13 @@ namespace stereoguide::experiments {
 
 enum class HeadMode { static_cameras, fixating };
 enum class CornerMode {
-  rendered,  // ray-cast patches (sim::render_view) + handeye::PlateCornerTracker
+  // A checker X-corner (2 × 2 squares) printed on each plate's front face near the corner being
+  // brought together, found to sub-pixel in ray-cast patches (handeye::refine_xcorner): the same
+  // 3-D point in both views. The task points F and T are the two X-corners.
+  xcorner,
+  // Paper B's target: the plates' silhouette corners in ray-cast patches (handeye::refine_corner);
+  // a thick plate's silhouette corner is not one 3-D point for both cameras (side faces).
+  rendered,
   analytic,  // true projections + Gaussian pixel noise (fast; for studies of the controller)
 };
 
@@ -42,7 +48,12 @@ struct HandeyeExperimentConfig {
   // target offsets are the paper's up to 2.05 m and shrink in proportion below it (the start stays
   // in view).
   double depth_m = 2.05;
-  CornerMode corners = CornerMode::rendered;
+  CornerMode corners = CornerMode::xcorner;
+  // The printed X-corners (CornerMode::xcorner): squares of mark_square_m, centred mark_inset_m
+  // inside both edges of the corner they are near (the reference plate's bottom-left, the target
+  // plate's top-right). 6 mm squares are 6.4 px at 25 mm and 2 m, more than the refiner's window.
+  double mark_square_m = 0.006;
+  double mark_inset_m = 0.009;
   double analytic_noise_px = 0.05;
   double start_focal_mm =
       25;  // the servo zooms in from here; a shorter final focal starts at itself
@@ -55,6 +66,10 @@ struct HandeyeExperimentConfig {
   // repeatability per command (1σ, rad).
   double image_noise_grey = 1.5;
   double pan_tilt_sigma_rad = 2e-5;
+  // > 0: the servo starts from the map its coarse probe (three orthogonal moves) would give on a
+  // rig this much different (baseline and both focal lengths × (1 + this)) instead of probing the
+  // real one: a deliberately wrong start map, for how much the feedback update matters.
+  double start_map_rig_error = 0;
   // target_focal_mm and fixate are set per setting; coarse_probe_m is scaled by
   // min(1, depth_m / 2.05) so the unpredicted probe moves stay inside the tracker's patches.
   handeye::ServoConfig servo{};

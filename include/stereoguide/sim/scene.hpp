@@ -62,9 +62,19 @@ struct Sphere {
   Material material{{0.8, 0.08, 0.06}, Texture::solid, 0.05, 0.0};  // red ball (paper A)
 };
 
+// A checker X-corner (2 × 2 squares of side square_m) printed on a plate's front face, centred on
+// `center_m` (plate frame, z = 0): the squares with x − cx and y − cy of the same sign are light.
+// A printed saddle point is one 3-D point in every view, unlike a thick plate's silhouette corner,
+// whose two cameras see opposite side faces (docs/handeye.md).
+struct XCornerMark {
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
+  double square_m = 0.006;
+  double light_albedo = 0.85, dark_albedo = 0.06;
+};
+
 // A thin plate (the floppy disks of METHODS B3): a rectangle width × height in its frame's x-y
 // plane, origin at its bottom-left corner, thickness along −z (the front face is z = 0, normal +z),
-// corners rounded with corner_radius_m (0 = sharp).
+// corners rounded with corner_radius_m (0 = sharp). `marks` are printed on the front face.
 struct Plate {
   Eigen::Isometry3d T_world_plate = Eigen::Isometry3d::Identity();
   double width_m = 0.090;
@@ -72,6 +82,7 @@ struct Plate {
   double thickness_m = 0.003;
   double corner_radius_m = 0.002;
   Material material{{0.1, 0.1, 0.12}, Texture::solid, 0.05, 0.0};
+  std::vector<XCornerMark> marks;
 };
 
 // A printed chessboard on a thin flat board. Board frame = OpenCV object-point frame: inner corner
