@@ -238,3 +238,23 @@ TEST(HandeyeExperiment, NearTargetsConvergeWithRenderedCorners) {
       EXPECT_LT(std::abs(o.error_mm[i]), 2 * bound[i]) << "trial " << trial << " axis " << i;
   }
 }
+
+// Paper B's feedback claim (visual feedback keeps M current), isolated: start from the map the
+// probe moves give on a rig 10 % different (baseline and focal lengths). Every trial still
+// converges; without the update the final vertical move lands about 10 % of the 20 mm offset off
+// in Y, with Broyden updates a small fraction of that (50 trials at 45 mm: Y mean −2.36 mm with
+// none, 0.27 mm with Broyden; docs/results.md).
+TEST(HandeyeExperiment, FeedbackUpdateCorrectsADeliberatelyWrongStartMap) {
+  double y_mean[2] = {0, 0};
+  int k = 0;
+  for (handeye::MapUpdate update : {handeye::MapUpdate::none, handeye::MapUpdate::broyden}) {
+    auto c = small(CornerMode::analytic, 45, HeadMode::static_cameras, 12);
+    c.start_map_rig_error = 0.1;
+    c.servo.update = update;
+    const SettingResult s = run_handeye_experiment(c).settings[0];
+    EXPECT_EQ(s.converged, s.trials) << handeye::to_string(update);
+    y_mean[k++] = s.axes[1].mean_mm;
+  }
+  EXPECT_GT(std::abs(y_mean[0]), 1.0);
+  EXPECT_LT(std::abs(y_mean[1]), 0.25 * std::abs(y_mean[0]));
+}

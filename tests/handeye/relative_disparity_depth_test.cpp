@@ -107,3 +107,52 @@ TEST(RelativeDisparity, ZeroOnlyAtEqualDepthAlongTheDepthAxis) {
         0.1 * std::abs(rel) / 0.002)
         << rel;
 }
+
+// Why Eq. 1's literal ratio v_l / v_r fails near the centre row (METHODS B1): the ratio should be
+// the two cameras' relative magnification (f_l / Z_l) / (f_r / Z_r), but any vertical
+// misalignment Δv between the images (the simulator's default head: the right camera's 0.3° tilt
+// difference alone is 20 px at 45 mm) makes v_l / v_r off by about Δv / v_r, and rsd by
+// u_r Δv / v_r. Measured here at 45 mm on a head verging at 2.05 m, points 120 px right of the
+// centre: rsd error 11.9 px at |v_r| = 200 px, 23.7 at 100, 118 at 20, 471 at 5 — and it differs
+// between F and T whenever their rows differ, so e(w) is neither linear nor well-defined near
+// |v_r| ≈ 0, which fixation makes the rule.
+TEST(RelativeDisparity, LiteralRatioErrorGrowsAsOneOverVNearTheCentreRow) {
+  sim::ActiveHeadConfig hc;
+  hc.initial_focal_mm = 45;
+  sim::ActiveHead head(hc, [] { return sim::Scene{}; });
+  const Eigen::Vector3d fixation(2.05, 0, 0);
+  for (HeadCamera cam : {HeadCamera::left, HeadCamera::right})
+    head.set_pan_tilt(cam, head.pan_tilt_toward(cam, fixation));
+  const robot::SensorSpec s = head.sensor();
+  const Eigen::Vector2d c(s.centre_u_px(), s.centre_v_px());
+  const double px_per_m = head.camera(HeadCamera::right).fx / 2.05;
+  std::vector<std::pair<double, double>> v_and_error;  // (|v_r| px, rsd error px)
+  for (double v_target_px : {200.0, 100.0, 50.0, 20.0, 10.0, 5.0}) {
+    // Find the height at which the point's right-image v is v_target_px (bisection on z).
+    double lo = -0.2, hi = 0.2;
+    const auto v_right = [&](double z) {
+      return head.project(HeadCamera::right, Eigen::Vector3d(2.05, -120.0 / px_per_m, z))->y() -
+             c.y();
+    };
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      ((v_right(mid) > v_target_px) == (v_right(lo) > v_target_px) ? lo : hi) = mid;
+    }
+    const Eigen::Vector3d p(2.05, -120.0 / px_per_m, 0.5 * (lo + hi));
+    const Eigen::Vector2d ql = *head.project(HeadCamera::left, p) - c;
+    const Eigen::Vector2d qr = *head.project(HeadCamera::right, p) - c;
+    const double z_l = (head.T_world_camera(HeadCamera::left).inverse() * p).z();
+    const double z_r = (head.T_world_camera(HeadCamera::right).inverse() * p).z();
+    const double s_true =
+        (head.camera(HeadCamera::left).fy / z_l) / (head.camera(HeadCamera::right).fy / z_r);
+    const double s_literal = ql.y() / qr.y();
+    v_and_error.push_back({std::abs(qr.y()), std::abs((s_literal - s_true) * qr.x())});
+  }
+  for (std::size_t i = 1; i < v_and_error.size(); ++i)
+    EXPECT_GT(v_and_error[i].second, v_and_error[i - 1].second) << v_and_error[i].first;
+  // ∝ 1 / |v_r|: from 200 px to 10 px the error grows about twenty-fold.
+  EXPECT_GT(v_and_error[4].second / v_and_error[0].second, 10.0);
+  EXPECT_GT(v_and_error[3].second, 50.0);  // at |v_r| = 20 px (the refused band's edge)
+  for (const auto& [v, err] : v_and_error)
+    std::printf("|v_r| %.0f px: rsd error %.2f px\n", v, err);
+}
