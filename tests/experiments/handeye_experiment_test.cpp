@@ -258,3 +258,57 @@ TEST(HandeyeExperiment, FeedbackUpdateCorrectsADeliberatelyWrongStartMap) {
   EXPECT_GT(std::abs(y_mean[0]), 1.0);
   EXPECT_LT(std::abs(y_mean[1]), 0.25 * std::abs(y_mean[0]));
 }
+
+// Printed X-corners (the default target) are the same 3-D point in both views, so the spread
+// shrinks with focal length where the silhouette corner's did not (docs/handeye.md). Reduced run:
+// 6 trials per setting, re-probing after the zoom. 50 trials (docs/results.md): 300/300 converge,
+// every axis within the one-pixel bound, |mean| ≤ 0.053 mm at 45 mm; std 45/25 mm: X 0.85 / 0.71,
+// Y 0.69 / 0.76, Z 0.62 / 0.49 (static / fixating) — static X is held up by the arm's 20 µm
+// repeatability (vision alone 0.78).
+TEST(HandeyeExperiment, XCornerTargetsGetMoreAccurateWithFocalLength) {
+  HandeyeExperimentConfig c;
+  c.trials = 6;
+  c.seed = 1;
+  c.focal_mm = {25, 45};
+  c.corners = CornerMode::xcorner;
+  c.servo.after_zoom = handeye::AfterZoom::reprobe;
+  c.threads = 2;
+  const auto r = run_handeye_experiment(c);
+  ASSERT_EQ(r.settings.size(), 4u);
+  for (const SettingResult& s : r.settings) {
+    EXPECT_EQ(s.converged, s.trials);
+    EXPECT_LT(s.tracking_rms_px, 0.08);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LE(std::max(s.axes[i].max_pos_mm, -s.axes[i].max_neg_mm), s.axes[i].expected_max_mm)
+          << focal_text(s.focal_mm) << " " << to_string(s.mode) << " axis " << i;
+      if (s.focal_mm == 45) {
+        EXPECT_LE(std::abs(s.axes[i].mean_mm), 0.1) << "axis " << i;
+      }
+    }
+  }
+  for (HeadMode mode : {HeadMode::static_cameras, HeadMode::fixating}) {
+    const SettingResult *s25 = nullptr, *s45 = nullptr;
+    for (const SettingResult& s : r.settings)
+      if (s.mode == mode) (s.focal_mm == 25 ? s25 : s45) = &s;
+    ASSERT_TRUE(s25 && s45);
+    // Depth, the axis the paper's claim is about, and the vision-only lateral error.
+    EXPECT_LE(s45->axes[2].std_mm, 0.8 * s25->axes[2].std_mm) << to_string(mode);
+    EXPECT_LE(s45->visual_std_mm[0], 0.9 * s25->visual_std_mm[0]) << to_string(mode);
+  }
+}
+
+// Paper B's zoom claim: after a zoom, scaling M by k = f′/f is enough (no re-probe). X-corners at
+// 45 mm, static and fixating: every trial converges within the one-pixel bound (50 trials per
+// setting in docs/results.md: 300/300, 45 mm max |error| X 0.22, Y 0.43, Z 1.21 mm).
+TEST(HandeyeExperiment, ZoomWithKAloneConvergesWithinTheOnePixelBound) {
+  for (HeadMode mode : {HeadMode::static_cameras, HeadMode::fixating}) {
+    auto c = small(CornerMode::xcorner, 45, mode, 4);
+    c.threads = 2;
+    ASSERT_EQ(c.servo.after_zoom, handeye::AfterZoom::k_only);  // the default
+    const SettingResult s = run_handeye_experiment(c).settings[0];
+    EXPECT_EQ(s.converged, s.trials) << to_string(mode);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_LE(std::max(s.axes[i].max_pos_mm, -s.axes[i].max_neg_mm), s.axes[i].expected_max_mm)
+          << to_string(mode) << " axis " << i;
+  }
+}
