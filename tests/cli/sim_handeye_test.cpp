@@ -51,6 +51,34 @@ TEST(SimHandeyeCli, BadArgumentsFailWithoutOutput) {
   EXPECT_FALSE(std::filesystem::exists(json_path));
 }
 
+// The claim switches (paper B, one switch each): valid values run and are echoed in the JSON
+// config; unknown ones fail before any trial, with no output.
+TEST(SimHandeyeCli, ClaimSwitchesAreCheckedAndRecorded) {
+  ScratchDir dir;
+  const auto json_path = dir / "he.json";
+  const auto r =
+      run_cli({"sim", "handeye", "--trials", "1", "--focal-mm", "45", "--mode", "static",
+               "--corners", "analytic", "--after-zoom", "reprobe", "--start-map-rig-error", "0.1",
+               "--update", "none", "--json", json_path.string(), "--no-results-md"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(json_path);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("config").at("after_zoom"), "reprobe");
+  EXPECT_EQ(j.at("config").at("start_map_rig_error"), 0.1);
+  EXPECT_EQ(j.at("config").at("corners"), "analytic");
+  std::filesystem::remove(json_path);
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--after-zoom", "zoom-only"},
+                                              {"--corners", "checker"},
+                                              {"--start-map-rig-error", "-0.1"}}) {
+    std::vector<std::string> args{"sim",    "handeye",          "--trials",       "1",
+                                  "--json", json_path.string(), "--no-results-md"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const auto b = run_cli(args);
+    EXPECT_NE(b.exit_code, 0) << bad[0];
+    EXPECT_FALSE(std::filesystem::exists(json_path)) << bad[0];
+  }
+}
+
 TEST(SimHandeyeCli, RobustnessWritesItsTableAndJson) {
   ScratchDir dir;
   const auto json_path = dir / "rob.json";
