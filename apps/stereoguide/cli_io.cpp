@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <iostream>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -29,39 +28,31 @@ void add_all_commands(CLI::App& app) {
   harden_numeric_options(app);
 }
 
-void not_yet_available(const std::string& command, int issue) {
-  throw NotYetAvailable{"`stereoguide " + command + "` is not yet available (tracked in issue " +
-                        std::to_string(issue) + ")"};
+void not_yet_available(const std::string& command) {
+  throw NotYetAvailable{"`stereoguide " + command + "` is not yet available"};
 }
 
 void add_results_doc_options(CLI::App& cmd, ResultsDocOption& option, const std::string& what) {
-  option.given = cmd.add_option(
-      "--results-doc,--results,--results-md", option.path,
-      "markdown file whose " + what +
-          " section is replaced (default: docs/results.md, when the current directory "
-          "has one)");
+  option.given = cmd.add_option("--results-doc,--results,--results-md", option.path,
+                                "markdown file whose " + what +
+                                    " section is replaced, with its figures in results/ beside "
+                                    "it (nothing is written without this option)");
   cmd.add_flag("--no-results,--no-results-md", option.disabled,
-               "do not touch the results markdown");
+               "write no results markdown even if --results-doc is given");
 }
 
 std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& option) {
   namespace fs = std::filesystem;
-  if (option.disabled) return std::nullopt;
+  if (option.disabled || !option.given || option.given->count() == 0) return std::nullopt;
   const fs::path path(option.path);
-  if (option.given && option.given->count() > 0) {
-    if (path.empty() || fs::is_directory(path))
-      throw Error("the results document must be a markdown file, not '" + option.path + "'",
-                  "--results-doc");
-    const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    if (!fs::is_directory(dir))
-      throw Error("the directory of the results document does not exist: " + dir.string(),
-                  "--results-doc");
-    return path;
-  }
-  if (fs::is_regular_file(path)) return path;
-  std::cerr << "note: no " << path.string()
-            << " here, so no results section is written (--results-doc FILE to choose one)\n";
-  return std::nullopt;
+  if (path.empty() || fs::is_directory(path))
+    throw Error("the results document must be a markdown file, not '" + option.path + "'",
+                "--results-doc");
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (!fs::is_directory(dir))
+    throw Error("the directory of the results document does not exist: " + dir.string(),
+                "--results-doc");
+  return path;
 }
 
 namespace {

@@ -1,4 +1,4 @@
-// stereoguide calibrate: chessboard images → rig file + JSON summary (issue 3; library in calib/).
+// stereoguide calibrate: chessboard images → rig file + JSON summary (library in calib/).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -73,14 +73,14 @@ std::string fmt(double v, const char* f = "%.6f") {
 }
 
 // The `calibration` section of the results doc: both methods on the same corners, side by side,
-// with issue 3's acceptance checks (ekf's stereo RMS within 2 % of opencv's; every intrinsic
-// within 3 σ, σ of both combined: abs(a − b) ≤ 3 √(σa² + σb²); no "|" in cells).
+// with the acceptance checks of docs/calibration.md (ekf's stereo RMS within 2 % of opencv's; every
+// intrinsic within 3 σ, σ of both combined: abs(a − b) ≤ 3 √(σa² + σb²); no "|" in cells).
 std::string comparison_markdown(const calib::StereoCalibration& cv,
                                 const calib::StereoCalibration& ekf, const std::string& command) {
   std::ostringstream md;
   md << "### Stereo calibration, opencv vs ekf on the same corners\n\n`" << command << "`\n\n"
      << cv.views.size() << " pairs used, " << cv.skipped.size() << " skipped.\n\n"
-     << "| | opencv (calibrateCamera + stereoCalibrate) | ekf (METHODS A1) | check "
+     << "| | opencv (calibrateCamera + stereoCalibrate) | ekf (docs/methods.md A1) | check "
         "|\n|---|---|---|---|\n";
   const double ratio = ekf.rms_stereo_px / cv.rms_stereo_px;
   md << "| rms left (px) | " << fmt(cv.left.rms_px) << " | " << fmt(ekf.left.rms_px)
@@ -178,8 +178,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option(
       "--results-doc", args->results_doc,
       "Also calibrate with the other method on the same corners and write both side by side, with "
-      "issue 3's checks (ekf RMS within 2 %, intrinsics within 3 sigma), into the `calibration` "
-      "section of this markdown file (docs/results.md)");
+      "the acceptance checks of docs/calibration.md (ekf RMS within 2 %, intrinsics within 3 "
+      "sigma), into the `calibration` section of this markdown file");
   cmd->callback([args] {
     // Every argument and output path is checked before the (slow) detection, so a typo fails in a
     // second and never after the rig file was written.

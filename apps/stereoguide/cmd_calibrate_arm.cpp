@@ -24,8 +24,8 @@ std::string fmt(double v, const char* f = "%.4f") {
 }  // namespace
 
 void add_calibrate_arm_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("calibrate-arm",
-                                 "Arm-to-reference transform from known arm moves (METHODS A2)");
+  auto* cmd = app.add_subcommand(
+      "calibrate-arm", "Arm-to-reference transform from known arm moves (docs/methods.md A2)");
   struct Args {
     std::string moves, json, results;
     bool study = false;
@@ -61,7 +61,7 @@ void add_calibrate_arm_command(CLI::App& app) {
       ->check(number_in_range(0, 0.1));
   cmd->add_option("--seed", a->seed, "Study: seed")->capture_default_str();
   cmd->add_option("--results-doc,--results", a->results,
-                  "Study: also write its section of this results markdown (docs/results.md)");
+                  "Study: also write its section of this results markdown");
   cmd->callback([a] {
     OutputFiles outputs;
     if (!a->moves.empty()) outputs.add_input(a->moves, "--moves");

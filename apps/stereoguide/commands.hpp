@@ -29,21 +29,22 @@ void add_demo_command(CLI::App& app);
 struct NotYetAvailable {
   std::string what;
 };
-[[noreturn]] void not_yet_available(const std::string& command, int issue);
+[[noreturn]] void not_yet_available(const std::string& command);
 
-// The results document of a Monte-Carlo command (DESIGN.md: its latest results are written into
-// docs/results.md by the command itself). Registers --results-doc PATH (aliases --results,
-// --results-md) and --no-results on `cmd`.
+// The results document of a Monte-Carlo command (DESIGN.md "Side effects": a result document is
+// written only when asked). Registers --results-doc PATH (aliases --results, --results-md) and
+// --no-results on `cmd`.
 struct ResultsDocOption {
-  std::string path = "docs/results.md";
+  std::string path;
   bool disabled = false;
   const CLI::Option* given = nullptr;  // set by add_results_doc_options: was --results-doc passed?
 };
 void add_results_doc_options(CLI::App& cmd, ResultsDocOption& option, const std::string& what);
-// The document to update: nullopt with --no-results, or with the default path when the current
-// directory has no docs/results.md (the command runs outside a clone's root: a note on stderr,
-// nothing written there). An explicit --results-doc whose directory does not exist is an Error.
-// Call before the experiment runs, so a bad path fails in a second, not after the run.
+// The document to update: the path given with --results-doc, nullopt when none is given (or with
+// --no-results). Whatever the current directory holds, nothing is written unasked, so running a
+// command inside a clone leaves its tracked files alone. A --results-doc that is a directory, or
+// whose directory does not exist, is an Error. Call before the experiment runs, so a bad path
+// fails in a second, not after the run.
 std::optional<std::filesystem::path> results_doc_target(const ResultsDocOption& option);
 
 // Option checks with a plain message ("must be positive, got -1"); CLI11's own print DBL_MAX.

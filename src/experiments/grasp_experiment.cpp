@@ -475,7 +475,7 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
   const GraspExperimentConfig& c = r.config;
   std::ostringstream md;
   md << std::fixed << std::setprecision(2);
-  md << "Moving-ball grasp (issue 5, METHODS A7): " << c.trials
+  md << "Moving-ball grasp (docs/methods.md A7): " << c.trials
      << " trials per speed and mode, seed " << c.seed << ", perception `" << to_string(c.perception)
      << "`"
      << (c.perception == GraspPerception::rendered

@@ -584,7 +584,7 @@ std::string to_markdown(const StairAccuracyResult& r, const std::string& command
                 "ms (single-core CPU times: `sg_bench --benchmark_filter=Stairs`).\n",
                 totals.mean_pipeline_ms, totals.mean_sgbm_ms);
   md << buf;
-  md << "\n**Hough peak detectors (METHODS A4)** on the same scenes, " << edges
+  md << "\n**Hough peak detectors (docs/methods.md A4)** on the same scenes, " << edges
      << " stair edges in view (baseline and riser tops):\n\n";
   md << "| detector | missed edges | doubled edges | stairs found |\n|---|---|---|---|\n";
   int fe = 0;

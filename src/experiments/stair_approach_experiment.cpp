@@ -463,7 +463,7 @@ StairApproachExperimentResult run_stair_approach_experiment(
   SG_EXPECTS(cfg.trials >= 0 && !cfg.strategies.empty());
   if (cfg.perception == StairPerception::rendered && !rendered_stair_perception_available()) {
     throw Error(
-        "rendered stair perception needs the `stairs` pipeline (issue 4), which is not built in; "
+        "rendered stair perception needs the `stairs` pipeline, which is not built in; "
         "use "
         "--perception synthetic",
         "--perception");
@@ -578,7 +578,7 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
   std::ostringstream md;
   md << std::fixed;
   const StairApproachExperimentConfig& c = r.config;
-  md << "Humanoid stair approach (issue 6, METHODS A5–A6): " << c.trials << " trials, seed "
+  md << "Humanoid stair approach (docs/methods.md A5–A6): " << c.trials << " trials, seed "
      << c.seed << ", perception `" << to_string(c.perception) << "`"
      << (c.perception == StairPerception::synthetic
              ? " (SyntheticStairSensor: true end points through the lens "

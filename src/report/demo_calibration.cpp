@@ -159,7 +159,7 @@ StageOutput run_calibration_stage(const StageContext& context) {
   StageOutput out;
   out.section = {"calibration",
                  "Calibration",
-                 "Paper A calibrates its cameras with an extended Kalman filter (METHODS A1). Here "
+                 "Paper A calibrates its cameras with an extended Kalman filter (docs/methods.md A1). Here "
                  "both it and "
                  "OpenCV's stereoCalibrate run on chessboards rendered through a known lens.",
                  {accuracy, corners_panel}};

@@ -89,29 +89,8 @@ TEST(SimStairAccuracyCli, RefusesBadOptionsWithoutOutput) {
   }
 }
 
-// Run where there is no docs/results.md (outside a clone's root): the results go to the JSON only,
-// with a note, and nothing is created there; an explicit --results-doc into a missing directory is
-// refused before the run, with no JSON written. (All four Monte-Carlo commands share this option.)
-TEST(SimStairAccuracyCli, OutsideTheRepositoryNoResultsDocumentIsCreated) {
-  ScratchDir dir;
-  const std::vector<std::string> run{
-      "sim", "stair-accuracy", "--detections", "1", "--distances", "2", "--no-sgbm", "--threads",
-      "1",   "--json",         "out.json"};
-  const auto r = run_cli(run, dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(fs::exists(dir / "out.json"));
-  EXPECT_FALSE(fs::exists(dir / "docs"));
-  EXPECT_NE(r.err.find("no results section is written"), std::string::npos) << r.err;
-
-  auto bad = run;
-  bad.back() = "bad.json";
-  bad.insert(bad.end(), {"--results-doc", "missing/results.md"});
-  const auto b = run_cli(bad, dir.path());
-  EXPECT_EQ(b.exit_code, 1) << b.err;
-  EXPECT_NE(b.err.find("--results-doc"), std::string::npos) << b.err;
-  EXPECT_FALSE(fs::exists(dir / "bad.json"));
-  EXPECT_FALSE(fs::exists(dir / "missing"));
-}
+// The results document (written only when asked) is tested for every command in
+// results_doc_test.cpp.
 
 }  // namespace
 }  // namespace stereoguide::testing
