@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
-#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <optional>
 #include <random>
-#include <thread>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/monte_carlo.hpp"
+#include "stereoguide/core/sample_statistics.hpp"
 #include "stereoguide/geometry/rigid_transform.hpp"
 
 namespace stereoguide::calib {
@@ -93,8 +94,12 @@ Eigen::Matrix3d random_rotation(std::mt19937_64& rng, double max_angle_rad) {
   return Eigen::AngleAxisd(u(rng), axis).toRotationMatrix();
 }
 
+// One method's error in one trial; nullopt where OpenCV gave up on the trial.
+struct MethodError {
+  double rot_deg = 0, trans_m = 0;
+};
 struct TrialErrors {
-  std::vector<double> rot_deg, trans_m;  // per method
+  std::vector<std::optional<MethodError>> per_method;  // in all_hand_eye_methods() order
 };
 
 TrialErrors run_trial(const HandEyeStudyOptions& o, int trial) {
@@ -103,7 +108,7 @@ TrialErrors run_trial(const HandEyeStudyOptions& o, int trial) {
   std::uniform_real_distribution<double> u(-1, 1);
   std::normal_distribution<double> n(0, 1);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();  // T_gripper_camera
-  X.linear() = random_rotation(rng, 60.0 * M_PI / 180);
+  X.linear() = random_rotation(rng, 60.0 * kPi / 180);
   X.translation() = 0.2 * Eigen::Vector3d(u(rng), u(rng), u(rng)) / std::sqrt(3.0);
   // Target fixed in the base frame, in front of the camera at the first pose.
   Eigen::Isometry3d T_base_gripper0 = Eigen::Isometry3d::Identity();
@@ -116,13 +121,13 @@ TrialErrors run_trial(const HandEyeStudyOptions& o, int trial) {
   std::vector<Eigen::Isometry3d> Tg, Tc;
   for (int k = 0; k < o.poses; ++k) {
     Eigen::Isometry3d T_bg = T_base_gripper0;
-    T_bg.linear() = T_base_gripper0.linear() * random_rotation(rng, 45.0 * M_PI / 180);
+    T_bg.linear() = T_base_gripper0.linear() * random_rotation(rng, 45.0 * kPi / 180);
     T_bg.translation() += 0.15 * Eigen::Vector3d(u(rng), u(rng), u(rng));
     Eigen::Isometry3d T_ct = (T_bg * X).inverse() * T_base_target;
     // Measurement noise on the camera-to-target pose.
     const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
     T_ct.linear() =
-        Eigen::AngleAxisd(o.rotation_noise_deg * M_PI / 180 * n(rng), axis).toRotationMatrix() *
+        Eigen::AngleAxisd(o.rotation_noise_deg * kPi / 180 * n(rng), axis).toRotationMatrix() *
         T_ct.linear();
     T_ct.translation() += o.translation_noise_m * Eigen::Vector3d(n(rng), n(rng), n(rng));
     Tg.push_back(T_bg);
@@ -132,11 +137,11 @@ TrialErrors run_trial(const HandEyeStudyOptions& o, int trial) {
   for (const auto m : all_hand_eye_methods()) {
     try {
       const Eigen::Isometry3d Xh = solve_hand_eye(Tg, Tc, m);
-      e.rot_deg.push_back(rotation_angle_between(Xh.linear(), X.linear()) * 180 / M_PI);
-      e.trans_m.push_back((Xh.translation() - X.translation()).norm());
+      e.per_method.push_back(
+          MethodError{.rot_deg = rotation_angle_between(Xh.linear(), X.linear()) * 180 / kPi,
+                      .trans_m = (Xh.translation() - X.translation()).norm()});
     } catch (const cv::Exception&) {  // OpenCV gives up on this trial (e.g. a singular rotation)
-      e.rot_deg.push_back(std::numeric_limits<double>::quiet_NaN());
-      e.trans_m.push_back(std::numeric_limits<double>::quiet_NaN());
+      e.per_method.push_back(std::nullopt);
     }
   }
   return e;
@@ -146,38 +151,35 @@ TrialErrors run_trial(const HandEyeStudyOptions& o, int trial) {
 
 std::vector<HandEyeErrorStats> run_hand_eye_study(const HandEyeStudyOptions& o) {
   SG_EXPECTS(o.trials >= 1 && o.poses >= 3);
-  std::vector<TrialErrors> results(static_cast<size_t>(o.trials));
-  const int threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::future<void>> jobs;
-  for (int w = 0; w < threads; ++w) {
-    jobs.push_back(std::async(std::launch::async, [&, w] {
-      for (int i = w; i < o.trials; i += threads) results[static_cast<size_t>(i)] = run_trial(o, i);
-    }));
-  }
-  for (auto& j : jobs) j.get();
+  // Trial i seeds its generator from seed_seq{seed, i} (run_trial), as before the shared runner.
+  const std::vector<TrialErrors> results = run_trials(o.trials, 0, o.seed, [&](const Trial& t) {
+                                             return run_trial(o, t.index);
+                                           }).value();
   std::vector<HandEyeErrorStats> out;
   const auto& methods = all_hand_eye_methods();
   for (size_t k = 0; k < methods.size(); ++k) {
     HandEyeErrorStats s;
     s.method = methods[k];
-    auto stats = [&](auto member, double& mx, double& mean, double& sd) {
-      double sum = 0, sum2 = 0, nn = 0;
-      mx = 0;
-      for (const auto& r : results) {
-        const double v = (r.*member)[k];
-        if (!std::isfinite(v)) continue;
-        mx = std::max(mx, v);
-        sum += v;
-        sum2 += v * v;
-        nn += 1;
+    std::vector<double> rot_deg, trans_m;
+    for (const auto& r : results) {
+      if (const auto& e = r.per_method[k]) {
+        rot_deg.push_back(e->rot_deg);
+        trans_m.push_back(e->trans_m);
+      } else {
+        ++s.failures;
       }
-      nn = std::max(nn, 1.0);
-      mean = sum / nn;
-      sd = std::sqrt(std::max(0.0, sum2 / nn - mean * mean));
-    };
-    stats(&TrialErrors::rot_deg, s.rotation_max_deg, s.rotation_mean_deg, s.rotation_std_deg);
-    stats(&TrialErrors::trans_m, s.translation_max_m, s.translation_mean_m, s.translation_std_m);
-    for (const auto& r : results) s.failures += std::isfinite(r.rot_deg[k]) ? 0 : 1;
+    }
+    // Every trial failed: no statistic; the fields keep their 0 and `failures` says why.
+    if (const auto r = summarize_sample(rot_deg)) {
+      s.rotation_max_deg = r->max;
+      s.rotation_mean_deg = r->mean;
+      s.rotation_std_deg = r->std;
+    }
+    if (const auto t = summarize_sample(trans_m)) {
+      s.translation_max_m = t->max;
+      s.translation_mean_m = t->mean;
+      s.translation_std_m = t->std;
+    }
     out.push_back(s);
   }
   return out;

@@ -1,7 +1,6 @@
 #include "stereoguide/experiments/grasp_experiment.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -10,24 +9,17 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
-#include <thread>
 
-#include "experiments/percentile.hpp"
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/monte_carlo.hpp"
+#include "stereoguide/core/sample_statistics.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
 #include "stereoguide/sim/truth.hpp"
 
 namespace stereoguide::experiments {
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // The humanoid head rig (640×480, f ≈ 600 px, mild distortion) with issue 5's 10 cm baseline.
 StereoRig grasp_rig() {
@@ -87,8 +79,6 @@ double thread_cpu_ms() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-using detail::percentile;
-
 }  // namespace
 
 const char* to_string(GraspPerception p) {
@@ -123,7 +113,7 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
   SG_EXPECTS(c.frame_rate_hz > 0 && c.processing_latency_s >= 0 &&
              c.processing_latency_s < 1.0 / c.frame_rate_hz);
   // Everything random about the trial comes from (seed, trial), not from the speed or the mode.
-  std::mt19937_64 rng(splitmix(c.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
+  std::mt19937_64 rng(trial_seed(c.seed, static_cast<std::uint64_t>(trial)));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const Eigen::Vector2d inner_lo = c.table_min_xy.array() + 0.05,
                         inner_hi = c.table_max_xy.array() - 0.05;
@@ -311,7 +301,7 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
     double s = 0;
     for (double l : latencies_ms) s += l;
     o.mean_latency_ms = s / static_cast<double>(latencies_ms.size());
-    o.p95_latency_ms = percentile(latencies_ms, 0.95);
+    o.p95_latency_ms = percentile(latencies_ms, 0.95).value_or(0);
   }
   return o;
 }
@@ -325,24 +315,14 @@ GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& c) {
   r.config = c;
   const std::size_t ns = c.speeds_mps.size(), np = c.predictions.size();
   const std::size_t per_trial = ns * np, jobs = static_cast<std::size_t>(c.trials) * per_trial;
-  r.trials.resize(jobs);
-  const int threads = c.threads > 0
-                          ? c.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  r.threads_used =
-      std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs))));
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  for (int k = 0; k < r.threads_used; ++k) {
-    pool.emplace_back([&] {
-      for (std::size_t j = next++; j < jobs; j = next++) {
-        const std::size_t in = j % per_trial;
-        r.trials[j] = run_grasp_trial(c, static_cast<int>(j / per_trial), c.speeds_mps[in / np],
+  r.threads_used = trial_thread_count(c.threads, static_cast<int>(jobs));
+  // One job per (trial, speed, prediction); the trial's randomness comes from (seed, trial).
+  r.trials = run_trials(static_cast<int>(jobs), c.threads, c.seed, [&](const Trial& job) {
+               const auto j = static_cast<std::size_t>(job.index);
+               const std::size_t in = j % per_trial;
+               return run_grasp_trial(c, static_cast<int>(j / per_trial), c.speeds_mps[in / np],
                                       c.predictions[in % np]);
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
+             }).value();
   for (std::size_t si = 0; si < ns; ++si) {
     for (std::size_t pi = 0; pi < np; ++pi) {
       GraspSummary s;
@@ -373,8 +353,8 @@ GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& c) {
         s.success_rate = static_cast<double>(ok) / s.trials;
         s.mean_latency_ms = lat / s.trials;
       }
-      s.median_time_to_grasp_s = percentile(times, 0.5);
-      s.median_distance_at_close_m = percentile(dists, 0.5);
+      s.median_time_to_grasp_s = percentile(times, 0.5).value_or(0);
+      s.median_distance_at_close_m = percentile(dists, 0.5).value_or(0);
       s.head_rms_error_px = err_n > 0 ? std::sqrt(err2 / static_cast<double>(err_n)) : 0;
       s.perception_rms_mm = found > 0 ? std::sqrt(meas2 / static_cast<double>(found)) : 0;
       s.found_rate = frames > 0 ? static_cast<double>(found) / static_cast<double>(frames) : 0;

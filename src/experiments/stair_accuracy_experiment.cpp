@@ -2,7 +2,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,9 +9,9 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
-#include <thread>
 
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/monte_carlo.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
 #include "stereoguide/sim/renderer.hpp"
@@ -364,22 +363,6 @@ SeparationPoint run_separation(const StairAccuracyConfig& cfg, int index) {
   return sp;
 }
 
-template <class T, class F>
-std::vector<T> parallel_trials(int n, int threads, F f) {
-  std::vector<T> out(static_cast<std::size_t>(n));
-  std::atomic<int> next{0};
-  const int nt = std::max(
-      1,
-      std::min(n, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < nt; ++t)
-    pool.emplace_back([&] {
-      for (int i = next++; i < n; i = next++) out[static_cast<std::size_t>(i)] = f(i);
-    });
-  for (auto& th : pool) th.join();
-  return out;
-}
-
 std::optional<double> min_separation(const std::vector<SeparationPoint>& pts,
                                      bool SeparationPoint::*flag) {
   std::vector<SeparationPoint> s = pts;
@@ -442,8 +425,11 @@ StairAccuracyResult run_stair_accuracy_experiment(const StairAccuracyConfig& con
   StairAccuracyResult res;
   res.config = config;
   const int n = static_cast<int>(config.distances_m.size()) * config.detections_per_distance;
-  res.trials = parallel_trials<StairAccuracyTrial>(n, config.threads,
-                                                   [&](int i) { return run_trial(config, i); });
+  // Each trial derives its head, yaw and noise from (seed, index) itself (run_trial), as it did
+  // before the shared runner: the runner's own trial seed is not used, so results are unchanged.
+  res.trials = run_trials(n, config.threads, config.seed, [&](const Trial& t) {
+                 return run_trial(config, t.index);
+               }).value();
   for (std::size_t d = 0; d < config.distances_m.size(); ++d) {
     StairAccuracyRow row;
     row.distance_m = config.distances_m[d];
@@ -476,9 +462,10 @@ StairAccuracyResult run_stair_accuracy_experiment(const StairAccuracyConfig& con
       }
     res.rows.push_back(row);
   }
-  res.separation = parallel_trials<SeparationPoint>(
-      static_cast<int>(config.separation_rises_m.size()), config.threads,
-      [&](int i) { return run_separation(config, i); });
+  res.separation =
+      run_trials(static_cast<int>(config.separation_rises_m.size()), config.threads, config.seed,
+                 [&](const Trial& t) { return run_separation(config, t.index); })
+          .value();
   res.min_separation_enhanced_px =
       min_separation(res.separation, &SeparationPoint::separated_enhanced);
   res.min_separation_nms_px = min_separation(res.separation, &SeparationPoint::separated_nms);

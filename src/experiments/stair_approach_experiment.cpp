@@ -1,7 +1,6 @@
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -9,11 +8,11 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
-#include <thread>
 
-#include "experiments/percentile.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/monte_carlo.hpp"
+#include "stereoguide/core/sample_statistics.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
@@ -27,13 +26,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 using navigation::MeasurementStrategy;
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 double yaw_of(const Eigen::Isometry3d& T) {
   const Eigen::Vector3d x = T.linear().col(0);
@@ -225,8 +217,6 @@ class RenderedStairSensor {
   std::vector<RecordedFrame>* frames_ = nullptr;
 };
 
-using detail::percentile;
-
 }  // namespace
 
 const char* to_string(StairPerception p) {
@@ -272,7 +262,7 @@ namespace {
 StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
                             MeasurementStrategy strategy, std::vector<RecordedFrame>* frames) {
   // Everything random about the trial comes from (seed, trial), independent of the strategy.
-  std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
+  std::mt19937_64 rng(trial_seed(cfg.seed, static_cast<std::uint64_t>(trial)));
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double distance_m =
       cfg.min_start_distance_m +
@@ -446,13 +436,13 @@ StairStrategySummary summarize(const std::vector<StairTrialOutcome>& outcomes) {
     s.sensor_calls += o.sensor_calls;
     ++s.status_counts[navigation::to_string(o.status)];
   }
-  s.p95_last_look_error_m = percentile(look, 0.95);
-  s.p95_blind_walk_error_m = percentile(walk, 0.95);
+  s.p95_last_look_error_m = percentile(look, 0.95).value_or(0);
+  s.p95_blind_walk_error_m = percentile(walk, 0.95).value_or(0);
   const double n = static_cast<double>(outcomes.size());
   s.success_rate = ok / n;
-  s.median_clearance_error_m = percentile(clearance, 0.5);
-  s.p95_clearance_error_m = percentile(clearance, 0.95);
-  s.p95_yaw_error_deg = percentile(yaw, 0.95);
+  s.median_clearance_error_m = percentile(clearance, 0.5).value_or(0);
+  s.p95_clearance_error_m = percentile(clearance, 0.95).value_or(0);
+  s.p95_yaw_error_deg = percentile(yaw, 0.95).value_or(0);
   s.mean_steps = steps / n;
   s.mean_measurements = meas / n;
   return s;
@@ -474,24 +464,16 @@ StairApproachExperimentResult run_stair_approach_experiment(
   result.config.progress = nullptr;  // the listener need not outlive the run
   const std::size_t per_trial = cfg.strategies.size();
   const std::size_t jobs = static_cast<std::size_t>(cfg.trials) * per_trial;
-  result.trials.resize(jobs);
-  const int threads = cfg.threads > 0
-                          ? cfg.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0};
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs)));
-       ++t) {
-    pool.emplace_back([&] {
-      for (std::size_t j = next++; j < jobs; j = next++) {
-        result.trials[j] = run_stair_approach_trial(cfg, static_cast<int>(j / per_trial),
-                                                    cfg.strategies[j % per_trial]);
-        if (cfg.progress) cfg.progress(++done, static_cast<int>(jobs));
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
+  // One job per (trial, strategy); every strategy of a trial sees the same random start, drawn
+  // from trial_seed(seed, trial) inside the trial.
+  result.trials = run_trials(static_cast<int>(jobs), cfg.threads, cfg.seed,
+                             [&](const Trial& job) {
+                               const auto j = static_cast<std::size_t>(job.index);
+                               return run_stair_approach_trial(cfg, static_cast<int>(j / per_trial),
+                                                               cfg.strategies[j % per_trial]);
+                             },
+                             {.progress = cfg.progress, .stop = {}})
+                      .value();
   for (MeasurementStrategy s : cfg.strategies) {
     std::vector<StairTrialOutcome> of;
     for (const auto& o : result.trials) {
