@@ -129,7 +129,10 @@ status=0
 for c in "${cases[@]}"; do
   name="${c%%|*}"
   b="$work/before/$name" a="$work/after/$name"
-  diffs=$(diff -rq --exclude=stderr --exclude='*.html' "$b" "$a" 2>&1 || true)
+  excludes=(--exclude=stderr --exclude='*.html')
+  # demo's stdout is its log for people (stage times); its results are the JSON files it writes.
+  [[ $name == demo ]] && excludes+=(--exclude=stdout)
+  diffs=$(diff -rq "${excludes[@]}" "$b" "$a" 2>&1 || true)
   if [[ -z "$diffs" ]]; then
     echo "same       $name (exit $(cat "$b/exit_code"))"
   else
@@ -138,10 +141,12 @@ for c in "${cases[@]}"; do
     status=1
   fi
 done
-# Report HTML differs only by stage times; compare it with digits removed, as a weak check.
+# The report page carries stage times: compare it without them and without digits (the numbers
+# it shows are those of the JSON compared above), as a check of its structure and text.
+strip_times() { sed -E 's/\(stage time [^)]*\)//g; s/[0-9]//g' "$1"; }
 if [[ $quick == 0 ]]; then
-  if diff -q <(sed 's/[0-9]//g' "$work/before/demo/report/index.html") \
-             <(sed 's/[0-9]//g' "$work/after/demo/report/index.html") >/dev/null; then
+  if diff -q <(strip_times "$work/before/demo/report/index.html") \
+             <(strip_times "$work/after/demo/report/index.html") >/dev/null; then
     echo "same       demo index.html (ignoring digits)"
   else
     echo "DIFFERENT  demo index.html (ignoring digits)"

@@ -353,8 +353,8 @@ GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& c) {
         s.success_rate = static_cast<double>(ok) / s.trials;
         s.mean_latency_ms = lat / s.trials;
       }
-      s.median_time_to_grasp_s = percentile(times, 0.5).value_or(0);
-      s.median_distance_at_close_m = percentile(dists, 0.5).value_or(0);
+      s.median_time_to_grasp_s = percentile(times, 0.5);
+      s.median_distance_at_close_m = percentile(dists, 0.5);
       s.head_rms_error_px = err_n > 0 ? std::sqrt(err2 / static_cast<double>(err_n)) : 0;
       s.perception_rms_mm = found > 0 ? std::sqrt(meas2 / static_cast<double>(found)) : 0;
       s.found_rate = frames > 0 ? static_cast<double>(found) / static_cast<double>(frames) : 0;
@@ -415,8 +415,8 @@ nlohmann::json to_json(const GraspExperimentResult& r) {
                        {"prediction", to_string(s.prediction)},
                        {"trials", s.trials},
                        {"success_rate", s.success_rate},
-                       {"median_time_to_grasp_s", s.median_time_to_grasp_s},
-                       {"median_distance_at_close_m", s.median_distance_at_close_m},
+                       {"median_time_to_grasp_s", opt(s.median_time_to_grasp_s)},
+                       {"median_distance_at_close_m", opt(s.median_distance_at_close_m)},
                        {"head_rms_error_px", s.head_rms_error_px},
                        {"mean_latency_ms", s.mean_latency_ms},
                        {"perception_rms_mm", s.perception_rms_mm},
@@ -494,11 +494,11 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
         "true ball centre's distance from the image centre, frames after the first 0.5 s; "
         "perception: CPU time "
         "of one tracking step per frame, not the rendering):\n\n";
-  auto or_dash = [](double v, bool have, int precision, double scale) {
+  auto or_dash = [](const std::optional<double>& v, int precision, double scale) {
     std::ostringstream o;
     o << std::fixed << std::setprecision(precision);
-    if (have) {
-      o << v * scale;
+    if (v) {
+      o << *v * scale;
     } else {
       o << "–";
     }
@@ -509,14 +509,10 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
         "RMS error (px) | frames found | perception (ms/frame) "
         "|\n|---|---|---|---|---|---|---|---|\n";
   for (const GraspSummary& s : r.summary) {
-    bool closed = false;
-    for (const auto& t : r.trials)
-      if (t.speed_mps == s.speed_mps && t.prediction == s.prediction && t.distance_at_close_m)
-        closed = true;
     md << "| " << std::setprecision(1) << s.speed_mps << " | " << to_string(s.prediction) << " | "
        << std::setprecision(0) << s.success_rate * 100 << " % | "
-       << or_dash(s.median_time_to_grasp_s, s.success_rate > 0, 2, 1) << " | "
-       << or_dash(s.median_distance_at_close_m, closed, 1, 1000) << " | " << std::setprecision(1)
+       << or_dash(s.median_time_to_grasp_s, 2, 1) << " | "
+       << or_dash(s.median_distance_at_close_m, 1, 1000) << " | " << std::setprecision(1)
        << s.head_rms_error_px << " | " << std::setprecision(1) << s.found_rate * 100 << " % | "
        << std::setprecision(2) << s.mean_latency_ms << " |\n";
   }

@@ -436,8 +436,8 @@ StairStrategySummary summarize(const std::vector<StairTrialOutcome>& outcomes) {
     s.sensor_calls += o.sensor_calls;
     ++s.status_counts[navigation::to_string(o.status)];
   }
-  s.p95_last_look_error_m = percentile(look, 0.95).value_or(0);
-  s.p95_blind_walk_error_m = percentile(walk, 0.95).value_or(0);
+  s.p95_last_look_error_m = percentile(look, 0.95);
+  s.p95_blind_walk_error_m = percentile(walk, 0.95);
   const double n = static_cast<double>(outcomes.size());
   s.success_rate = ok / n;
   s.median_clearance_error_m = percentile(clearance, 0.5).value_or(0);
@@ -485,6 +485,12 @@ StairApproachExperimentResult run_stair_approach_experiment(
   return result;
 }
 
+namespace {
+nlohmann::json json_or_null(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
 nlohmann::json to_json(const StairApproachExperimentResult& r) {
   nlohmann::json trials = nlohmann::json::array();
   for (const StairTrialOutcome& o : r.trials) {
@@ -524,8 +530,8 @@ nlohmann::json to_json(const StairApproachExperimentResult& r) {
                      {"p95_yaw_error_deg", s.p95_yaw_error_deg},
                      {"mean_steps", s.mean_steps},
                      {"mean_measurements", s.mean_measurements},
-                     {"p95_last_look_error_m", s.p95_last_look_error_m},
-                     {"p95_blind_walk_error_m", s.p95_blind_walk_error_m},
+                     {"p95_last_look_error_m", json_or_null(s.p95_last_look_error_m)},
+                     {"p95_blind_walk_error_m", json_or_null(s.p95_blind_walk_error_m)},
                      {"sensor_calls", s.sensor_calls},
                      {"render_s", s.render_seconds},
                      {"detect_s", s.detect_seconds},
@@ -613,8 +619,17 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
     if (it->first == "open_loop") {
       md << "– | – |\n";
     } else {
-      md << std::setprecision(2) << x.p95_last_look_error_m * 100 << " | "
-         << x.p95_blind_walk_error_m * 100 << " |\n";
+      auto cm_or_dash = [](const std::optional<double>& v) {
+        std::ostringstream o;
+        if (v) {
+          o << std::fixed << std::setprecision(2) << *v * 100;
+        } else {
+          o << "–";
+        }
+        return o.str();
+      };
+      md << cm_or_dash(x.p95_last_look_error_m) << " | " << cm_or_dash(x.p95_blind_walk_error_m)
+         << " |\n";
     }
   }
   // Final error by start distance (1 m bins): mean |clearance error| per strategy.

@@ -41,11 +41,12 @@ StageOutput run_grasp_stage(const StageContext& context) {
   bool any_upto_half = false;
   for (const auto& s : result.summary) {
     const char* prediction = experiments::to_string(s.prediction);
-    table.rows.push_back({fixed(s.speed_mps, 1), prediction, fixed(s.success_rate * 100, 0) + " %",
-                          fixed(s.median_time_to_grasp_s, 2),
-                          fixed(s.median_distance_at_close_m * 1000, 1),
-                          fixed(s.head_rms_error_px, 1), fixed(s.perception_rms_mm, 2),
-                          fixed(s.mean_latency_ms, 2)});
+    table.rows.push_back(
+        {fixed(s.speed_mps, 1), prediction, fixed(s.success_rate * 100, 0) + " %",
+         s.median_time_to_grasp_s ? fixed(*s.median_time_to_grasp_s, 2) : "—",
+         s.median_distance_at_close_m ? fixed(*s.median_distance_at_close_m * 1000, 1) : "—",
+         fixed(s.head_rms_error_px, 1), fixed(s.perception_rms_mm, 2),
+         fixed(s.mean_latency_ms, 2)});
     std::string series = "prediction ";
     series += prediction;
     points.push_back({series, s.speed_mps, s.success_rate * 100});

@@ -30,11 +30,13 @@ TEST(GraspExperiment, SyntheticPredictionGraspsAHalfMetrePerSecondBallAndBeatsCh
   std::printf(
       "[grasp] synthetic 0.5 m/s: prediction on %.0f %% (median %.2f s, %.1f mm, head %.1f px), "
       "off %.0f %%\n",
-      100 * on.success_rate, on.median_time_to_grasp_s, 1e3 * on.median_distance_at_close_m,
-      on.head_rms_error_px, 100 * off.success_rate);
+      100 * on.success_rate, on.median_time_to_grasp_s.value_or(-1),
+      1e3 * on.median_distance_at_close_m.value_or(-1), on.head_rms_error_px,
+      100 * off.success_rate);
   EXPECT_GE(on.success_rate, 11.0 / 12.0);
   EXPECT_LT(off.success_rate, on.success_rate);
-  EXPECT_LE(on.median_distance_at_close_m, c.capture_radius_m);
+  ASSERT_TRUE(on.median_distance_at_close_m.has_value());
+  EXPECT_LE(*on.median_distance_at_close_m, c.capture_radius_m);
   // The head keeps the ball near the centre, bounces included (measured ≈ 6 px; 18 px before the
   // bounce-aware feed-forward).
   EXPECT_LT(on.head_rms_error_px, 12.0);
@@ -58,7 +60,8 @@ TEST(GraspExperiment, SyntheticPredictionGraspsASevenTenthsMetrePerSecondBall) {
   const GraspExperimentResult r = run_grasp_experiment(c);
   ASSERT_EQ(r.summary.size(), 1u);
   std::printf("[grasp] synthetic 0.7 m/s: prediction on %.0f %% (median %.1f mm at close)\n",
-              100 * r.summary[0].success_rate, 1e3 * r.summary[0].median_distance_at_close_m);
+              100 * r.summary[0].success_rate,
+              1e3 * r.summary[0].median_distance_at_close_m.value_or(-1));
   EXPECT_GE(r.summary[0].success_rate, 0.85);
   for (const auto& t : r.trials) {
     if (!t.close) continue;

@@ -27,6 +27,17 @@ TEST(StairApproachExperiment, SummaryStatisticsOfKnownOutcomes) {
   EXPECT_NEAR(s.p95_clearance_error_m, 0.028, 1e-12);
   EXPECT_NEAR(s.p95_yaw_error_deg, 2.0, 1e-12);
   EXPECT_EQ(s.status_counts.at("stepped_up"), 5);
+  // No trial had a blind finish: the error budget has no sample, so no number (JSON null).
+  EXPECT_FALSE(s.p95_last_look_error_m.has_value());
+  EXPECT_FALSE(s.p95_blind_walk_error_m.has_value());
+  v[1].last_look_error_m = -0.004;
+  v[3].last_look_error_m = 0.002;
+  const StairStrategySummary with = summarize(v);
+  ASSERT_TRUE(with.p95_last_look_error_m.has_value());
+  EXPECT_NEAR(*with.p95_last_look_error_m, 0.002 + 0.95 * 0.002, 1e-12);
+  StairApproachExperimentResult r;
+  r.summary["staged"] = s;
+  EXPECT_TRUE(to_json(r)["summary"]["staged"]["p95_last_look_error_m"].is_null());
 }
 
 TEST(StairApproachExperiment, ResultsDoNotDependOnThreadCount) {

@@ -128,9 +128,9 @@ struct GraspSummary {
   GraspPrediction prediction = GraspPrediction::on;
   int trials = 0;
   double success_rate = 0;
-  double median_time_to_grasp_s = 0;      // of the successful trials
-  double median_distance_at_close_m = 0;  // of the trials that closed
-  double head_rms_error_px = 0;           // RMS over all trials' frames
+  std::optional<double> median_time_to_grasp_s;      // of the successful trials (none: nullopt)
+  std::optional<double> median_distance_at_close_m;  // of the trials that closed (none: nullopt)
+  double head_rms_error_px = 0;                      // RMS over all trials' frames
   double mean_latency_ms = 0;
   double perception_rms_mm = 0;  // RMS over all trials' found frames
   double found_rate = 0;         // frames with a measurement

@@ -109,9 +109,9 @@ struct StairStrategySummary {
   double p95_yaw_error_deg = 0;  // of |yaw error|
   double mean_steps = 0, mean_measurements = 0;
   std::map<std::string, int> status_counts;
-  // Error budget over the trials with a blind finish (0 when none): p95 of |last-look error| and of
-  // |blind walk error|.
-  double p95_last_look_error_m = 0, p95_blind_walk_error_m = 0;
+  // Error budget over the trials with a blind finish (nullopt, JSON null, when none): p95 of
+  // |last-look error| and of |blind walk error|.
+  std::optional<double> p95_last_look_error_m, p95_blind_walk_error_m;
   double render_seconds = 0, detect_seconds = 0;  // summed over the trials
   int sensor_calls = 0;
 };
