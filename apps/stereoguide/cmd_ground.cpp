@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "stereoguide/calib/ground_plane.hpp"
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/obstacles/floor_plane_fit.hpp"
@@ -153,8 +154,8 @@ void add_ground_command(CLI::App& app) {
       if (!std::isfinite(*a->pitch_deg) || std::abs(*a->pitch_deg) >= 90)
         throw Error("must be in (-90, 90)", "--pitch-deg");
       if (!std::isfinite(a->roll_deg)) throw Error("must be finite", "--roll-deg");
-      rig.ground = calib::ground_from_kinematics(*a->height_m, *a->pitch_deg * M_PI / 180,
-                                                 a->roll_deg * M_PI / 180);
+      rig.ground = calib::ground_from_kinematics(*a->height_m, *a->pitch_deg * kPi / 180,
+                                                 a->roll_deg * kPi / 180);
       j = {{"mode", "kinematics"}};
     }
     j["ground_plane"] = plane_json(*rig.ground);

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide::ball {
@@ -31,7 +32,7 @@ std::optional<BlobCandidate> candidate_from_contour(const std::vector<cv::Point>
   c.center_px = {e.center.x + offset.x, e.center.y + offset.y};
   c.radius_px = 0.5 * (a + b);
   c.area_px = area;
-  c.fill_ratio = area / (std::numbers::pi * a * b);
+  c.fill_ratio = area / (kPi * a * b);
   c.box = cv::boundingRect(contour) + offset;
   if (c.fill_ratio < options.min_fill_ratio) return std::nullopt;
   return c;
@@ -89,7 +90,7 @@ class EllipseDistance {
         a_(0.5 * e.size.width),
         b_(0.5 * e.size.height),
         sqrt_ab_(std::sqrt(a_ * b_)) {
-    const double t = e.angle * std::numbers::pi / 180.0;
+    const double t = e.angle * kPi / 180.0;
     c_ = std::cos(t);
     s_ = std::sin(t);
   }
@@ -184,7 +185,7 @@ std::optional<cv::RotatedRect> fit_ellipse(const std::vector<Eigen::Vector2d>& p
   return cv::RotatedRect(
       cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())),
       cv::Size2f(static_cast<float>(2 * ax0), static_cast<float>(2 * ax1)),
-      static_cast<float>(std::atan2(e0.y(), e0.x()) * 180.0 / std::numbers::pi));
+      static_cast<float>(std::atan2(e0.y(), e0.x()) * 180.0 / kPi));
 }
 
 std::vector<BlobCandidate> find_blobs(const ColorModel& model, const cv::Mat& bgr,
@@ -295,9 +296,8 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
   const double u_max = bgr.cols - 0.5 - o.border_margin_px,
                v_max = bgr.rows - 0.5 - o.border_margin_px;
 
-  const int n_rays =
-      std::clamp(static_cast<int>(std::lround(o.rays_per_px * 2 * std::numbers::pi * r0)),
-                 o.min_rays, o.max_rays);
+  const int n_rays = std::clamp(static_cast<int>(std::lround(o.rays_per_px * 2 * kPi * r0)),
+                                o.min_rays, o.max_rays);
   BlobObservation obs;
   obs.edge_px.reserve(static_cast<std::size_t>(n_rays));
   // A sample position is valid inside the image by border_margin_px and where the bilinear
@@ -339,7 +339,7 @@ std::optional<BlobObservation> refine_blob(const ColorModel& model, const cv::Ma
   }
   const double cu0 = seed_center_px.x(), cv0 = seed_center_px.y();
   for (int k = 0; k < n_rays; ++k) {
-    const double th = 2 * std::numbers::pi * k / n_rays;
+    const double th = 2 * kPi * k / n_rays;
     const double cu = std::cos(th), sv = std::sin(th);
     auto at = [&](double s) -> std::optional<double> {
       const double u = cu0 + s * cu, v = cv0 + s * sv;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide::ball {
@@ -168,7 +169,7 @@ GraspControlStep GraspController::update(const BallSighting& s, double now_s) {
         return std::atan2(r.z(), std::hypot(r.x(), r.y()));
       };
       if (std::hypot(r0.x(), r0.y()) > 1e-3 && std::hypot(r1.x(), r1.y()) > 1e-3) {
-        pan_rate += std::remainder(pan_of(r1) - pan_of(r0), 2 * std::numbers::pi) / h;
+        pan_rate += std::remainder(pan_of(r1) - pan_of(r0), 2 * kPi) / h;
         tilt_rate += (tilt_of(r1) - tilt_of(r0)) / h;
       }
     }

@@ -9,6 +9,7 @@
 
 #include "calib/sequential_ekf.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/opencv_pose.hpp"
 #include "stereoguide/geometry/rigid_transform.hpp"
 
 namespace stereoguide::calib {
@@ -170,16 +171,7 @@ InitialEstimate initial_estimate_zhang(const std::vector<CalibrationView>& views
   for (size_t v = 0; v < views.size(); ++v) {
     cv::Mat rvec, tvec;
     cv::solvePnP(obj[v], img[v], K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
-    cv::Mat Rcv;
-    cv::Rodrigues(rvec, Rcv);
-    Eigen::Matrix3d R;
-    Eigen::Vector3d t;
-    cv::cv2eigen(Rcv, R);
-    cv::cv2eigen(tvec, t);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = R;
-    T.translation() = t;
-    init.T_camera_board.push_back(T);
+    init.T_camera_board.push_back(isometry_from_opencv(rvec, tvec));
   }
   return init;
 }

@@ -8,7 +8,9 @@
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/opencv_pose.hpp"
 #include "stereoguide/geometry/poses.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 
@@ -53,22 +55,13 @@ std::optional<Eigen::Isometry3d> board_pose(const cv::Mat& image, const BrownCam
     ss += e.dot(e);
   }
   *rms_px = std::sqrt(ss / static_cast<double>(reproj.size()));
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(tvec, te);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Re;
-  T.translation() = te;
-  return T;
+  return isometry_from_opencv(rvec, tvec);
 }
 
 }  // namespace
 
 double plane_normal_angle_deg(const GroundPlane& a, const GroundPlane& b) {
-  return std::acos(std::clamp(a.normal_left.dot(b.normal_left), -1.0, 1.0)) * 180 / M_PI;
+  return std::acos(std::clamp(a.normal_left.dot(b.normal_left), -1.0, 1.0)) * 180 / kPi;
 }
 
 std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left,

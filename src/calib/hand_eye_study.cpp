@@ -11,6 +11,7 @@
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/monte_carlo.hpp"
 #include "stereoguide/core/sample_statistics.hpp"
+#include "stereoguide/geometry/opencv_pose.hpp"
 #include "stereoguide/geometry/rigid_transform.hpp"
 
 namespace stereoguide::calib {
@@ -61,13 +62,10 @@ Eigen::Isometry3d solve_hand_eye(const std::vector<Eigen::Isometry3d>& T_base_gr
                                  HandEyeMethod method) {
   SG_EXPECTS(T_base_gripper.size() == T_camera_target.size() && T_base_gripper.size() >= 3);
   std::vector<cv::Mat> Rg, tg, Rc, tc;
-  // Fresh Mats for every entry: eigen2cv writes into an existing buffer, which push_back shares.
   auto to_cv = [](const Eigen::Isometry3d& T, std::vector<cv::Mat>& Rs, std::vector<cv::Mat>& ts) {
-    cv::Mat R, t;
-    cv::eigen2cv(Eigen::Matrix3d(T.linear()), R);
-    cv::eigen2cv(Eigen::Vector3d(T.translation()), t);
-    Rs.push_back(R.clone());
-    ts.push_back(t.clone());
+    OpenCvPose pose = opencv_from_isometry(T);  // fresh matrices: push_back shares buffers
+    Rs.push_back(pose.R);
+    ts.push_back(pose.t);
   };
   for (size_t i = 0; i < T_base_gripper.size(); ++i) {
     to_cv(T_base_gripper[i], Rg, tg);
@@ -75,14 +73,7 @@ Eigen::Isometry3d solve_hand_eye(const std::vector<Eigen::Isometry3d>& T_base_gr
   }
   cv::Mat R, t;
   cv::calibrateHandEye(Rg, tg, Rc, tc, R, t, cv_method(method));
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(t, te);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Re;
-  X.translation() = te;
-  return X;
+  return isometry_from_opencv(R, t);
 }
 
 namespace {

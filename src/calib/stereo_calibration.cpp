@@ -7,6 +7,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/geometry/opencv_pose.hpp"
 
 namespace stereoguide::calib {
 
@@ -86,17 +87,6 @@ std::vector<ParameterEstimate> parameters_of(const BrownCamera& cam,
   return out;
 }
 
-Eigen::Isometry3d isometry_of(const cv::Mat& R, const cv::Mat& T) {
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(T, te);
-  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-  iso.linear() = Re;
-  iso.translation() = te;
-  return iso;
-}
-
 void fill_views(StereoCalibration& out, const StereoCornerSet& corners,
                 const std::vector<double>& l, const std::vector<double>& r) {
   std::vector<double> both;
@@ -161,7 +151,7 @@ StereoCalibration calibrate_opencv(const StereoCornerSet& corners, const BoardSp
                                           R, T, E, F, per_view, cv::CALIB_FIX_INTRINSIC);
   out.rig.left = out.left.camera;
   out.rig.right = out.right.camera;
-  out.rig.T_right_left = isometry_of(R, T);
+  out.rig.T_right_left = isometry_from_opencv(R, T);
   std::vector<double> l, r;
   for (int i = 0; i < per_view.rows; ++i) {
     l.push_back(per_view.at<double>(i, 0));

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/monte_carlo.hpp"
 #include "stereoguide/core/sample_statistics.hpp"
@@ -41,7 +42,10 @@ sim::Scene grasp_scene(const GraspExperimentConfig& c) {
   table.size_m = Eigen::Vector3d(hi.x() - lo.x(), hi.y() - lo.y(), c.table_height_m);
   table.T_world_box.translation() =
       Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5 * c.table_height_m);
-  table.material = sim::Material{{0.62, 0.6, 0.56}, sim::Texture::noise, 0.04, 0.3};
+  table.material = sim::Material{.albedo_rgb = {0.62, 0.6, 0.56},
+                                 .texture = sim::Texture::noise,
+                                 .texture_scale_m = 0.04,
+                                 .texture_contrast = 0.3};
   scene.boxes.push_back(table);
   sim::Sphere ball;
   ball.radius_m = c.ball_radius_m;
@@ -119,7 +123,7 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
                         inner_hi = c.table_max_xy.array() - 0.05;
   const Eigen::Vector2d start(inner_lo.x() + u01(rng) * (inner_hi.x() - inner_lo.x()),
                               inner_lo.y() + u01(rng) * (inner_hi.y() - inner_lo.y()));
-  const double heading = 2 * std::numbers::pi * u01(rng);
+  const double heading = 2 * kPi * u01(rng);
   const std::uint64_t ball_seed = rng(), noise_seed = rng();
 
   sim::BallMotionOptions bo;

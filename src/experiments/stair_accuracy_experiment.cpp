@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/monte_carlo.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
@@ -71,8 +72,7 @@ std::vector<stairs::LineSegmentPx> true_edges_px(const sim::Scene& scene, const 
 // tol_px of the detected line and inside its extent.
 bool on_edge(const stairs::LineSegmentPx& det, const stairs::LineSegmentPx& truth, double tol_px) {
   const Eigen::Vector2d d = (det.b - det.a).normalized(), t = (truth.b - truth.a).normalized();
-  if (std::abs(d.x() * t.y() - d.y() * t.x()) > std::sin(2.0 * 3.14159265358979 / 180))
-    return false;
+  if (std::abs(d.x() * t.y() - d.y() * t.x()) > std::sin(2.0 * kDeg)) return false;
   const Eigen::Vector2d m = 0.5 * (truth.a + truth.b) - det.a;
   const double along = m.dot(d);
   return std::abs(m.x() * d.y() - m.y() * d.x()) < tol_px && along > 0 &&

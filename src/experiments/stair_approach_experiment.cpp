@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "stereoguide/camera/stereo_rig.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/monte_carlo.hpp"
 #include "stereoguide/core/sample_statistics.hpp"
@@ -24,7 +25,6 @@ namespace stereoguide::experiments {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180;
 using navigation::MeasurementStrategy;
 
 double yaw_of(const Eigen::Isometry3d& T) {

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide::features {
@@ -15,8 +16,8 @@ HoughAccumulator::HoughAccumulator(double rho_max_px, const HoughOptions& option
     : options_(options) {
   SG_EXPECTS(rho_max_px > 0 && options.rho_resolution_px > 0 && options.theta_resolution_rad > 0);
   const int n_theta =
-      std::max(4, static_cast<int>(std::lround(std::numbers::pi / options.theta_resolution_rad)));
-  theta_step_ = std::numbers::pi / n_theta;
+      std::max(4, static_cast<int>(std::lround(kPi / options.theta_resolution_rad)));
+  theta_step_ = kPi / n_theta;
   const int half = static_cast<int>(std::ceil(rho_max_px / options.rho_resolution_px)) + 1;
   votes_ = cv::Mat::zeros(2 * half + 1, n_theta, CV_32S);  // odd row count: symmetric ρ grid
   // The cos/sin tables depend on N_θ only; a detector builds one accumulator per frame with the
@@ -76,7 +77,7 @@ void HoughAccumulator::vote(const std::vector<Eigen::Vector2d>& points,
   for (std::size_t k = 0; k < points.size(); ++k) {
     const auto& q = points[k];
     double phi = std::atan2(gradient_dirs[k].y(), gradient_dirs[k].x());  // (−π, π]
-    if (phi < 0) phi += std::numbers::pi;  // the normal's θ, [0, π]
+    if (phi < 0) phi += kPi;  // the normal's θ, [0, π]
     const int j0 = static_cast<int>(std::lround(phi / theta_step_));
     // Columns j0 − w … j0 + w folded into [0, N_θ) (θ ± π is the same line, ρ from cos/sin of
     // θ_j), as up to three contiguous ranges so the inner loop has no wrap test.
@@ -359,19 +360,19 @@ std::vector<HoughLine> HoughAccumulator::peaks_nms() const {
 }
 
 double line_angle_difference_rad(double theta_a, double theta_b) {
-  double d = std::fmod(std::abs(theta_a - theta_b), std::numbers::pi);
-  return std::min(d, std::numbers::pi - d);
+  double d = std::fmod(std::abs(theta_a - theta_b), kPi);
+  return std::min(d, kPi - d);
 }
 
 bool same_line(const HoughLine& a, const HoughLine& b, double angle_tol_rad, double rho_tol_px) {
   double dtheta = b.theta_rad - a.theta_rad;
   double rho_b = b.rho_px;
   // Fold b into a's half-turn: θ ± π with ρ mirrored.
-  if (dtheta > std::numbers::pi / 2) {
-    dtheta -= std::numbers::pi;
+  if (dtheta > kPi / 2) {
+    dtheta -= kPi;
     rho_b = -rho_b;
-  } else if (dtheta < -std::numbers::pi / 2) {
-    dtheta += std::numbers::pi;
+  } else if (dtheta < -kPi / 2) {
+    dtheta += kPi;
     rho_b = -rho_b;
   }
   return std::abs(dtheta) <= angle_tol_rad && std::abs(rho_b - a.rho_px) <= rho_tol_px;

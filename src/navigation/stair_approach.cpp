@@ -281,7 +281,9 @@ StairApproachResult approach_stair(robot::Walker& walker, const StairSensor& sen
             std::max(1, static_cast<int>(std::ceil(std::abs(g.x()) / config.final_step_max_m)));
         r.blind_distance_m = g.x();
         for (int i = 0; i < n; ++i) {
-          robot::StepCommand wanted{g.x() / n, 0, i == 0 ? wrap_angle_rad(g.z()) : 0.0};
+          robot::StepCommand wanted{.forward_m = g.x() / n,
+                                    .lateral_m = 0,
+                                    .turn_rad = i == 0 ? wrap_angle_rad(g.z()) : 0.0};
           if (config.calibrate_gait) wanted = gait.correct(wanted);
           take_step(wanted, stair_body().mid_m.norm());
           ++r.blind_steps;

@@ -4,15 +4,16 @@
 #include <cmath>
 #include <numbers>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 
 namespace stereoguide::navigation {
 
 double wrap_angle_rad(double angle_rad) {
-  const double two_pi = 2 * std::numbers::pi;
-  double a = std::fmod(angle_rad + std::numbers::pi, two_pi);
+  const double two_pi = 2 * kPi;
+  double a = std::fmod(angle_rad + kPi, two_pi);
   if (a < 0) a += two_pi;
-  return a - std::numbers::pi == -std::numbers::pi ? std::numbers::pi : a - std::numbers::pi;
+  return a - kPi == -kPi ? kPi : a - kPi;
 }
 
 StairBaseline baseline_from_endpoints(const Eigen::Vector3d& a_F, const Eigen::Vector3d& b_F,

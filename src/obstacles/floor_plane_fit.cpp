@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/features/sad_matcher.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
@@ -104,7 +105,7 @@ std::optional<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, c
   fit.inlier_points_left_m = inl;
   if (rig.ground) {
     fit.normal_angle_deg =
-        std::acos(std::clamp(n.dot(rig.ground->normal_left), -1.0, 1.0)) * 180 / std::numbers::pi;
+        std::acos(std::clamp(n.dot(rig.ground->normal_left), -1.0, 1.0)) * 180 / kPi;
     fit.height_difference_m = d - rig.ground->d_m;
   }
   return fit;

@@ -64,7 +64,8 @@ StageOutput run_calibration_stage(const StageContext& context) {
       bar.tick();
     }
   }
-  const calib::BoardSpec board{board_model.cols, board_model.rows, board_model.square_m};
+  const calib::BoardSpec board{
+      .cols = board_model.cols, .rows = board_model.rows, .square_m = board_model.square_m};
   // Adaptive refinement window: OpenCV's fixed 11 px one reaches neighbouring corners on these
   // small boards (docs/calibration.md).
   const auto corners = calib::detect_stereo_corners(left_paths, right_paths, board, 3,
@@ -157,12 +158,13 @@ StageOutput run_calibration_stage(const StageContext& context) {
   const double baseline_error =
       std::abs(ekf.rig.baseline_m() - truth.baseline_m()) / truth.baseline_m();
   StageOutput out;
-  out.section = {"calibration",
-                 "Calibration",
-                 "Paper A calibrates its cameras with an extended Kalman filter (docs/methods.md A1). Here "
-                 "both it and "
-                 "OpenCV's stereoCalibrate run on chessboards rendered through a known lens.",
-                 {accuracy, corners_panel}};
+  out.section = {
+      "calibration",
+      "Calibration",
+      "Paper A calibrates its cameras with an extended Kalman filter (docs/methods.md A1). Here "
+      "both it and "
+      "OpenCV's stereoCalibrate run on chessboards rendered through a known lens.",
+      {accuracy, corners_panel}};
   std::string measured = "fx ";
   measured += fixed(fx_error * 100, 3);
   measured += " %, baseline ";

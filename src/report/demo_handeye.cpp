@@ -128,7 +128,8 @@ StageOutput run_handeye_stage(const StageContext& context) {
   std::string intro =
       "No camera calibration: relative stereo disparity makes a pseudo-3D image error, a 3×3 "
       "image-to-robot map "
-      "learned from three moves and kept current by Broyden updates drives the arm (docs/methods.md "
+      "learned from three moves and kept current by Broyden updates drives the arm "
+      "(docs/methods.md "
       "B1–B3). ";
   intro += std::to_string(config.trials);
   intro += " trials per setting, ";

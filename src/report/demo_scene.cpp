@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "report/demo_stages.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/sim/truth.hpp"
 
@@ -41,7 +42,7 @@ StageOutput run_scene_stage(const StageContext& context) {
       {"baseline mm", fixed(rig.baseline_m() * 1000, 1)},
       {"camera height m", fixed(rig.ground ? rig.ground->camera_height_m() : NAN, 3)},
       {"camera pitch down deg",
-       fixed(rig.ground ? rig.ground->pitch_down_rad() * 180 / M_PI : NAN, 2)},
+       fixed(rig.ground ? rig.ground->pitch_down_rad() * 180 / kPi : NAN, 2)},
       {"stair distance m (truth)", fixed(truth.distance_m, 3)},
       {"stair yaw deg (truth)", fixed(truth.yaw_deg, 2)},
       {"step height mm (truth)", fixed(truth.step_height_m * 1000, 1)},

@@ -3,12 +3,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/geometry/poses.hpp"
 
 namespace stereoguide::sim {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kBaseline_m = 0.09;
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/document_reader.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/output_files.hpp"
@@ -22,7 +23,6 @@ namespace stereoguide::sim {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 constexpr double kMaxMagnitude = 1e6;
 

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "ray_caster.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/output_files.hpp"
 
@@ -13,7 +14,7 @@ namespace stereoguide::sim {
 namespace {
 
 using json = nlohmann::json;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kRadToDeg = 180.0 / kPi;
 
 json vec_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json vec_json(const Eigen::Vector2d& v) { return json::array({v.x(), v.y()}); }
@@ -205,7 +206,7 @@ SphereView sphere_view(const Sphere& sphere, const BrownCamera& camera,
   const Eigen::Vector3d e2 = axis.cross(e1);
   const double sin_a = r / C.norm(), cos_a = std::sqrt(1 - sin_a * sin_a);
   for (int k = 0; k < 72; ++k) {
-    const double phi = 2 * std::numbers::pi * k / 72;
+    const double phi = 2 * kPi * k / 72;
     const Eigen::Vector3d ray = cos_a * axis + sin_a * (std::cos(phi) * e1 + std::sin(phi) * e2);
     if (const auto q = camera.project_if_in_front(ray)) v.silhouette_px.push_back(*q);
   }

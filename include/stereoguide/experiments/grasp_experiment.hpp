@@ -67,7 +67,8 @@ struct GraspExperimentConfig {
   sim::GraspingArmConfig arm{};
   Eigen::Vector3d hand_start_m{0.35, -0.30, 0.95};
   ball::GraspControllerOptions controller{};  // use_prediction set per run
-  sim::RenderOptions render{1, 2.0, 0.5, 0, std::nullopt};
+  sim::RenderOptions render{
+      .supersample = 1, .noise_sigma = 2.0, .blur_sigma_px = 0.5, .seed = 0, .roi = std::nullopt};
   double synthetic_pixel_sigma_px =
       0.03;         // matches the rendered tracker's 3-D error (≈ 0.3 mm at 0.8 m)
   int threads = 0;  // 0: hardware_concurrency

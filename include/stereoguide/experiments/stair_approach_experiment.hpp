@@ -69,7 +69,8 @@ struct StairApproachExperimentConfig {
   // Rendered perception: 1×1 samples per pixel (speed; 2×2 was not more reliable for the
   // detector, docs/navigation.md), noise σ 1 grey level, blur σ 0.5 px; the seed is set per frame
   // and only the stair's neighbourhood is rendered.
-  sim::RenderOptions render{1, 1.0, 0.5, 0, std::nullopt};
+  sim::RenderOptions render{
+      .supersample = 1, .noise_sigma = 1.0, .blur_sigma_px = 0.5, .seed = 0, .roi = std::nullopt};
   double success_clearance_m = 0.015;
   double success_yaw_deg = 2.0;
   int threads = 0;            // 0: hardware_concurrency

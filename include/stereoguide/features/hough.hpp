@@ -11,6 +11,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "stereoguide/core/angles.hpp"
+
 namespace stereoguide::features {
 
 struct HoughLine {
@@ -26,7 +28,7 @@ struct HoughLine {
 
 struct HoughOptions {
   double rho_resolution_px = 1.0;
-  double theta_resolution_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  double theta_resolution_rad = 0.5 * kDeg;
   int min_votes = 30;  // a peak cell needs at least this many votes
   // Enhanced detector: a peak's r must be at least this fraction of the largest r.
   double min_response_ratio = 0.1;

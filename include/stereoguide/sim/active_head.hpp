@@ -16,6 +16,7 @@
 #include <random>
 
 #include "stereoguide/camera/brown_camera.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/robot/active_stereo_head.hpp"
 #include "stereoguide/sim/renderer.hpp"
 #include "stereoguide/sim/scene.hpp"
@@ -29,10 +30,10 @@ struct ActiveHeadConfig {
   robot::ZoomRange zoom{};
   double initial_focal_mm = 25;
   // General stereo configuration (right camera relative to the left), paper B §2.
-  double cyclotorsion_rad = 0.4 * 3.14159265358979 / 180;     // roll about the right optical axis
-  double tilt_difference_rad = 0.3 * 3.14159265358979 / 180;  // extra tilt of the right camera
-  double pan_difference_rad = 0;     // extra pan of the right camera (vergence error)
-  double vertical_offset_m = 0.002;  // right camera above the left
+  double cyclotorsion_rad = 0.4 * kPi / 180;     // roll about the right optical axis
+  double tilt_difference_rad = 0.3 * kPi / 180;  // extra tilt of the right camera
+  double pan_difference_rad = 0;                 // extra pan of the right camera (vergence error)
+  double vertical_offset_m = 0.002;              // right camera above the left
   // Lens truth vs the lens model: f_true = f_nominal (1 + scale_error + zoom_error (f −
   // f_min)/(f_max − f_min)).
   double focal_scale_error_left = 0.004;
@@ -47,7 +48,8 @@ struct ActiveHeadConfig {
   // corner refiner as a plate moved, 4 × 4 (17 levels) 0.03 px, against 0.016 px of pure image
   // noise (measured on rendered plates at 25–45 mm, docs/handeye.md): 4 keeps the simulator's
   // own artefact below the noise that the servo loop averages.
-  RenderOptions render{4, 1.5, 0.6, 0, std::nullopt};
+  RenderOptions render{
+      .supersample = 4, .noise_sigma = 1.5, .blur_sigma_px = 0.6, .seed = 0, .roi = std::nullopt};
   std::uint64_t seed = 0;
 };
 

@@ -14,7 +14,7 @@
 namespace stereoguide::sim {
 
 struct CartesianArmConfig {
-  robot::ArmLimits limits{0.5, 2.0, 0.0};
+  robot::ArmLimits limits{.max_speed_mps = 0.5, .max_accel_mps2 = 2.0, .latency_s = 0.0};
   robot::ArmWorkspace workspace;
   double repeatability_sigma_m = 20e-6;  // per axis, 1σ (industrial arms: ±0.02–0.05 mm)
   double gripper_time_s = 0.2;

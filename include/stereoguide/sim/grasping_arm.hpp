@@ -19,7 +19,9 @@
 namespace stereoguide::sim {
 
 struct GraspingArmConfig {
-  robot::ArmLimits limits{1.0, 4.0, 0.05};  // 1 m/s, 4 m/s², 50 ms latency
+  robot::ArmLimits limits{.max_speed_mps = 1.0,
+                          .max_accel_mps2 = 4.0,
+                          .latency_s = 0.05};  // 1 m/s, 4 m/s², 50 ms latency
   robot::ArmWorkspace workspace{Eigen::Vector3d(0.15, -0.6, 0.6), Eigen::Vector3d(1.1, 0.6, 1.4)};
   Eigen::Vector3d shoulder_m{0.1, 0.0, 1.05};
   double min_reach_m = 0.15, max_reach_m = 1.05;

@@ -24,7 +24,10 @@ struct Material {
 
 struct Floor {
   bool enabled = true;
-  Material material{{0.55, 0.5, 0.45}, Texture::noise, 0.03, 0.5};
+  Material material{.albedo_rgb = {0.55, 0.5, 0.45},
+                    .texture = Texture::noise,
+                    .texture_scale_m = 0.03,
+                    .texture_contrast = 0.5};
 };
 
 // An infinite vertical or tilted plane: points p with normal·p = offset_m (normal is unit, facing
@@ -32,7 +35,10 @@ struct Floor {
 struct Wall {
   Eigen::Vector3d normal_world{-1, 0, 0};
   double offset_m = -8.0;
-  Material material{{0.7, 0.7, 0.72}, Texture::noise, 0.08, 0.4};
+  Material material{.albedo_rgb = {0.7, 0.7, 0.72},
+                    .texture = Texture::noise,
+                    .texture_scale_m = 0.08,
+                    .texture_contrast = 0.4};
 };
 
 // Axis-aligned in its own frame, centred on its origin.
@@ -53,13 +59,19 @@ struct Staircase {
   double tread_m = 0.25;
   double width_m = 0.80;
   double top_depth_m = 0.25;
-  Material material{{0.15, 0.65, 0.2}, Texture::solid, 0.05, 0.0};  // green, as in paper A
+  Material material{.albedo_rgb = {0.15, 0.65, 0.2},  // green, as in paper A
+                    .texture = Texture::solid,
+                    .texture_scale_m = 0.05,
+                    .texture_contrast = 0.0};
 };
 
 struct Sphere {
   Eigen::Vector3d center_world{2, 0, 0.1};
   double radius_m = 0.1;
-  Material material{{0.8, 0.08, 0.06}, Texture::solid, 0.05, 0.0};  // red ball (paper A)
+  Material material{.albedo_rgb = {0.8, 0.08, 0.06},  // red ball (paper A)
+                    .texture = Texture::solid,
+                    .texture_scale_m = 0.05,
+                    .texture_contrast = 0.0};
 };
 
 // A thin plate (the floppy disks of METHODS B3): a rectangle width × height in its frame's x-y
@@ -71,7 +83,10 @@ struct Plate {
   double height_m = 0.094;
   double thickness_m = 0.003;
   double corner_radius_m = 0.002;
-  Material material{{0.1, 0.1, 0.12}, Texture::solid, 0.05, 0.0};
+  Material material{.albedo_rgb = {0.1, 0.1, 0.12},
+                    .texture = Texture::solid,
+                    .texture_scale_m = 0.05,
+                    .texture_contrast = 0.0};
 };
 
 // A printed chessboard on a thin flat board. Board frame = OpenCV object-point frame: inner corner
