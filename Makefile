@@ -4,7 +4,7 @@ BUILD_TYPE ?= Release
 CMAKE_FLAGS ?=
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build test demo bench format format-check clean test-sanitize test-tsan fuzz fuzz-build
+.PHONY: deps configure build test install demo bench format format-check clean test-sanitize test-tsan fuzz fuzz-build
 
 deps:
 	@bash scripts/install-deps.sh
@@ -17,6 +17,12 @@ build: configure
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# Headers, libraries, the CLI, the CMake package, the pkg-config file and the Python module under
+# PREFIX (README "Install"). Writing to /usr/local needs root: sudo make install, or PREFIX=$$HOME/.local.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 demo: build
 	$(BUILD_DIR)/bin/stereoguide demo

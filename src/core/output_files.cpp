@@ -328,13 +328,20 @@ namespace {
 
 // The keys under which an entry is indexed: its file, and the descriptor it is written through.
 std::vector<std::string> identity_keys(const detail::OutputIdentity& id) {
+  // Appended, not `"i" + std::string`: GCC 12 with -fPIC (the shared libraries) reports a false
+  // -Wrestrict overlap inside libstdc++'s operator+(const char*, string&&) (GCC bug 105329).
+  auto key = [](char kind, const std::string& text) {
+    std::string k(1, kind);
+    k += text;
+    return k;
+  };
   std::vector<std::string> keys;
   if (id.by_inode) {
-    keys.push_back("i" + std::to_string(id.device) + ":" + std::to_string(id.inode));
+    keys.push_back(key('i', std::to_string(id.device) + ":" + std::to_string(id.inode)));
   } else if (!id.name.empty()) {
-    keys.push_back("n" + id.name);
+    keys.push_back(key('n', id.name));
   }
-  if (id.descriptor >= 0) keys.push_back("d" + std::to_string(id.descriptor));
+  if (id.descriptor >= 0) keys.push_back(key('d', std::to_string(id.descriptor)));
   return keys;
 }
 
