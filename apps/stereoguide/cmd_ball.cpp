@@ -19,6 +19,7 @@
 
 #include "cli_outputs.hpp"
 #include "commands.hpp"
+#include "stereoguide/ball/ball_json.hpp"
 #include "stereoguide/ball/ball_overlay.hpp"
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
 #include "stereoguide/ball/video_stereo_source.hpp"
@@ -39,35 +40,6 @@ struct BallArgs {
   std::string color_model = "hsv";
   int hist_bins = 30;
 };
-
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-nlohmann::json frame_json(const ball::BallFrame& f) {
-  nlohmann::json j;
-  j["frame"] = f.frame;
-  j["time_s"] = f.time_s;
-  j["found"] = f.found();
-  j["status"] = ball::to_string(f.status);
-  j["center_left_px"] = nullptr;
-  j["position_m"] = nullptr;
-  j["filtered_position_m"] = nullptr;
-  j["velocity_mps"] = nullptr;
-  j["radius_m"] = nullptr;
-  if (f.measurement) {
-    const auto& m = *f.measurement;
-    j["center_left_px"] = {m.center_left_px.x(), m.center_left_px.y()};
-    j["silhouette_center_left_px"] = {m.left.center_px.x(), m.left.center_px.y()};
-    j["position_m"] = vec(m.sphere.center_left);
-    j["radius_m"] = m.sphere.radius_m;
-    j["fit_rms_px"] = m.sphere.rms_px;
-  }
-  if (f.filtered_position_left) j["filtered_position_m"] = vec(*f.filtered_position_left);
-  // A track's first fix has no velocity estimate yet (the filter's zero prior): null, not [0, 0,
-  // 0].
-  if (f.velocity_left_mps && !f.track_started) j["velocity_mps"] = vec(*f.velocity_left_mps);
-  if (f.predicted_position_left) j["predicted_position_m"] = vec(*f.predicted_position_left);
-  return j;
-}
 
 // True when all three channels are equal (a greyscale file read as BGR): no hue, no ball.
 bool is_grey(const cv::Mat& bgr) {
@@ -135,7 +107,7 @@ void track(const BallArgs& a, const StereoRig& rig, ball::StereoBallTracker& tra
     ++frames;
     found += f.found() ? 1 : 0;
     unmatched += f.status == ball::BallStatus::no_stereo_match ? 1 : 0;
-    json.write(frame_json(f).dump() + "\n");
+    json.write(ball::ball_frame_json(f).dump() + "\n");
     if (!a.overlay_dir.empty()) {
       // The frames are inputs too: an overlay must never replace one of them.
       outputs.add_input(frame->left_name, "--left");

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/obstacles/obstacle_json.hpp"
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
 
 namespace stereoguide::cli {
@@ -36,24 +37,7 @@ void add_obstacles_command(CLI::App& app) {
     obstacles::OffPlaneOptions o;
     o.min_area_px = args->min_area_px;
     const auto res = obstacles::segment_off_plane(rig, left, right, o);
-    nlohmann::json regions = nlohmann::json::array();
-    for (const auto& r : res.regions) {
-      nlohmann::json fp = nlohmann::json::array();
-      const std::size_t step = std::max<std::size_t>(1, r.footprint_left_m.size() / 32);
-      for (std::size_t k = 0; k < r.footprint_left_m.size(); k += step) {
-        const auto& p = r.footprint_left_m[k];
-        fp.push_back({p.x(), p.y(), p.z()});
-      }
-      regions.push_back(
-          {{"bbox_px", {r.bbox_px.x, r.bbox_px.y, r.bbox_px.width, r.bbox_px.height}},
-           {"area_px", r.area_px},
-           {"footprint_m", fp},
-           {"nearest_m", {r.nearest_left_m.x(), r.nearest_left_m.y(), r.nearest_left_m.z()}},
-           {"nearest_distance_m", r.nearest_distance_m},
-           {"cut_by_image_border", r.cut_by_image_border}});
-    }
-    nlohmann::json j{
-        {"count", res.regions.size()}, {"threshold", res.threshold}, {"regions", regions}};
+    const nlohmann::json j = obstacles::off_plane_json(res);
     if (overlay) overlay->write_image(obstacles::draw_off_plane_overlay(left, res));
     write_json(json, j);
     outputs.commit();

@@ -2,6 +2,7 @@
 // The stair detector's options (stairs/stair_detector.hpp; docs/stairs.md): one struct for every
 // stage, each field beside the reason for its value.
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "stereoguide/core/angles.hpp"
 #include "stereoguide/features/edges.hpp"
@@ -70,5 +71,12 @@ struct StairOptions {
   // peak detectors.
   double hough_gradient_window_deg = 15;
 };
+
+// Checks a stair colour range (StairOptions::hsv_low/hsv_high): each bound in OpenCV's HSV ranges
+// (H 0–180, S and V 0–255), low S and V not above the high ones, and a hue range through 0 (low H
+// above high H) no wider than half the hue circle — a wider one is more likely swapped bounds
+// (90..35 would be every hue but green's) than a colour. Throws Error naming `where`.
+void validate_colour_range(const cv::Scalar& hsv_low, const cv::Scalar& hsv_high,
+                           const std::string& where);
 
 }  // namespace stereoguide::stairs
