@@ -26,3 +26,13 @@ add_test(NAME DemoReport.OpensInHeadlessChromium
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:stereoguide>
                  ${PROJECT_BINARY_DIR}/browser-test)
 set_tests_properties(DemoReport.OpensInHeadlessChromium PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# The installed package (examples/): installed into a temporary prefix, the examples built against
+# it (not against this tree) and run. Needs the CLI to render its test pair.
+if(TARGET stereoguide)
+  add_test(NAME Install.ExamplesBuildAgainstInstalledPackage
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/examples_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/install-test)
+  set_tests_properties(Install.ExamplesBuildAgainstInstalledPackage PROPERTIES
+    TIMEOUT 900 RUN_SERIAL TRUE
+    ENVIRONMENT "CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+endif()
