@@ -14,6 +14,8 @@ packages=(
   libbenchmark-dev     # make bench
   chromium             # browser test of the demo report
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # make fuzz: libFuzzer targets (ASan + UBSan with them)
+  pybind11-dev python3-pybind11 python3-dev  # the Python module stereoguide (python/)
+  python3-numpy python3-pytest python3-opencv  # its arrays, its pytest suite (cv2 reads the test images)
 )
 
 missing=()

@@ -1,0 +1,137 @@
+# Type stub of the stereoguide extension (python/src/*.cpp). Arrays are numpy: images H x W x 3
+# uint8 BGR, points and matrices float64, metres, frames of docs/conventions.md.
+import os
+from typing import Any, Literal, Sequence, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Image = npt.NDArray[np.uint8]
+Array = npt.NDArray[np.float64]
+PathLike = str | os.PathLike[str]
+
+class Error(ValueError):
+    problem: str
+    where: str
+
+class StereoRig:
+    @property
+    def baseline_m(self) -> float: ...
+    @property
+    def K_left(self) -> Array: ...
+    @property
+    def D_left(self) -> Array: ...
+    @property
+    def K_right(self) -> Array: ...
+    @property
+    def D_right(self) -> Array: ...
+    @property
+    def R(self) -> Array: ...
+    @property
+    def T(self) -> Array: ...
+    @property
+    def image_size(self) -> tuple[int, int]: ...
+    ground_plane: Array | None
+
+def read_rig(path: PathLike) -> StereoRig: ...
+def write_rig(path: PathLike, rig: StereoRig) -> None: ...
+
+class StairResult:
+    found: bool
+    reason: str
+    partial: bool
+    distance_m: float | None
+    yaw_deg: float | None
+    step_height_m: float | None
+    endpoints_m: Array | None
+    uncertainty: dict[str, float | None] | None
+    def to_dict(self) -> dict[str, Any]: ...
+
+def detect_stairs(
+    rig: StereoRig,
+    left: Image,
+    right: Image,
+    *,
+    hsv_low: tuple[float, float, float] = ...,
+    hsv_high: tuple[float, float, float] = ...,
+    require_off_plane: bool = ...,
+    min_blob_area_px: int = ...,
+    min_step_height_m: float = ...,
+    max_step_height_m: float = ...,
+    max_baseline_height_m: float = ...,
+    border_margin_px: float = ...,
+    peak_detector: Literal["enhanced", "nms"] = ...,
+) -> StairResult: ...
+
+class BallFrame:
+    frame: int
+    time_s: float
+    found: bool
+    status: str
+    position_m: Array | None
+    radius_m: float | None
+    filtered_position_m: Array | None
+    velocity_mps: Array | None
+    predicted_position_m: Array | None
+    def to_dict(self) -> dict[str, Any]: ...
+
+class BallTracker:
+    def __init__(
+        self,
+        rig: StereoRig,
+        *,
+        min_depth_m: float = ...,
+        max_depth_m: float = ...,
+        hue_min_deg: float = ...,
+        hue_max_deg: float = ...,
+        sat_min: float = ...,
+        val_min: float = ...,
+        hue_histogram_bins: int | None = ...,
+        max_coast_frames: int = ...,
+    ) -> None: ...
+    def update(self, left: Image, right: Image, t: float) -> BallFrame: ...
+    @property
+    def last_process_s(self) -> float: ...
+    def reset(self) -> None: ...
+
+@overload
+def render_scene(scene: PathLike | dict[str, Any], return_rig: Literal[False] = ...) -> tuple[Image, Image, dict[str, Any]]: ...
+@overload
+def render_scene(scene: PathLike | dict[str, Any], return_rig: Literal[True]) -> tuple[Image, Image, dict[str, Any], StereoRig]: ...
+
+class Calibration:
+    rig: StereoRig
+    method: str
+    rms_left_px: float
+    rms_right_px: float
+    rms_stereo_px: float
+    baseline_m: float
+    pairs_used: int
+    pairs_skipped: list[dict[str, str]]
+    ekf_converged: bool
+
+def calibrate(
+    left_paths: Sequence[PathLike],
+    right_paths: Sequence[PathLike],
+    board: tuple[int, int] = (9, 6),
+    square_m: float = 0.025,
+    method: Literal["opencv", "ekf"] = "opencv",
+) -> Calibration: ...
+
+class ObstacleResult:
+    count: int
+    threshold: float
+    regions: list[dict[str, Any]]
+    def to_dict(self) -> dict[str, Any]: ...
+
+def detect_obstacles(
+    rig: StereoRig,
+    left: Image,
+    right: Image,
+    *,
+    min_area_px: int = ...,
+    threshold_factor: float = ...,
+    min_threshold: float = ...,
+) -> ObstacleResult: ...
