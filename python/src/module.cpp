@@ -32,4 +32,5 @@ PYBIND11_MODULE(_stereoguide, m) {
   stereoguide::python::bind_sim(m);
   stereoguide::python::bind_calib(m);
   stereoguide::python::bind_obstacles(m);
+  stereoguide::python::bind_servo(m);
 }

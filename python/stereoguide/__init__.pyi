@@ -135,3 +135,97 @@ def detect_obstacles(
     threshold_factor: float = ...,
     min_threshold: float = ...,
 ) -> ObstacleResult: ...
+
+# Hand-eye servo loop with Python implementations of the robot interfaces.
+class ArmRefusal:
+    outside_workspace: ArmRefusal
+    fault: ArmRefusal
+
+class GripperState:
+    open: GripperState
+    closed: GripperState
+    moving: GripperState
+
+class HeadCamera:
+    left: HeadCamera
+    right: HeadCamera
+
+class PanTilt:
+    pan_rad: float
+    tilt_rad: float
+    def __init__(self, pan_rad: float = 0.0, tilt_rad: float = 0.0) -> None: ...
+
+class ZoomRange:
+    min_focal_mm: float
+    max_focal_mm: float
+    def __init__(self, min_focal_mm: float, max_focal_mm: float) -> None: ...
+
+class SensorSpec:
+    width_px: int
+    height_px: int
+    def __init__(self, width_mm: float = 8.8, height_mm: float = 6.6, width_px: int = 768, height_px: int = 576) -> None: ...
+
+class ArmLimits:
+    max_speed_mps: float
+    max_accel_mps2: float
+    latency_s: float
+
+class ArmWorkspace:
+    min_base_m: Array
+    max_base_m: Array
+    def __init__(self, min_base_m: Array, max_base_m: Array) -> None: ...
+
+class Arm:
+    def move_to(self, p_base: Array) -> ArmRefusal | None: ...
+    def commanded_position(self) -> Array: ...
+    def reported_position(self) -> Array: ...
+    def motion_done(self) -> bool: ...
+    def advance(self, dt_s: float) -> None: ...
+    def limits(self) -> ArmLimits: ...
+    def workspace(self) -> ArmWorkspace: ...
+
+class ActiveStereoHead:
+    def capture(self) -> tuple[Image, Image]: ...
+    def set_pan_tilt(self, camera: HeadCamera, q: PanTilt) -> None: ...
+    def pan_tilt(self, camera: HeadCamera) -> PanTilt: ...
+    def set_focal_mm(self, focal_mm: float) -> None: ...
+    def focal_mm(self) -> float: ...
+    def zoom_range(self) -> ZoomRange: ...
+    def sensor(self) -> SensorSpec: ...
+
+class StereoPixel:
+    left_px: Array
+    right_px: Array
+    def __init__(self, left_px: Array, right_px: Array) -> None: ...
+
+class StereoMeasurement:
+    def __init__(self, target: StereoPixel, reference: StereoPixel) -> None: ...
+
+class CornerSource:
+    def measure(self, point_set: Literal["key", "with_auxiliary"]) -> StereoMeasurement | None: ...
+
+class ServoResult:
+    status: str
+    reason: str
+    iterations: int
+    moves: int
+    measurements: int
+    final_residual_m: float
+    final_move_base_m: Array
+    residual_history_m: list[float]
+    M: Array
+
+class ServoLoop:
+    def __init__(
+        self,
+        *,
+        max_iterations: int = ...,
+        vertical_offset_m: float = ...,
+        coarse_probe_m: float = ...,
+        fine_probe_m: float = ...,
+        max_step_m: float = ...,
+        fine_tolerance_m: float = ...,
+        target_focal_mm: float | None = ...,
+        fixate: bool = ...,
+    ) -> None: ...
+    def run(self, arm: Arm, head: ActiveStereoHead, corners: CornerSource) -> ServoResult: ...

@@ -1,0 +1,249 @@
+// The hand-eye ServoLoop (handeye/servo_loop.hpp) driven through Python implementations of the
+// robot interfaces: subclass stereoguide.Arm, stereoguide.ActiveStereoHead and
+// stereoguide.CornerSource in Python, and the C++ loop calls their methods.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "stereoguide/core/error.hpp"
+#include "stereoguide/handeye/servo_loop.hpp"
+
+namespace stereoguide::python {
+
+namespace {
+
+using robot::ArmLimits;
+using robot::ArmRefusal;
+using robot::ArmWorkspace;
+using robot::GripperState;
+using robot::HeadCamera;
+using robot::PanTilt;
+
+// Trampolines: each virtual looks up the Python override (taking the GIL), pure ones raise
+// TypeError naming the missing method.
+class PyArm : public robot::Arm {
+ public:
+  std::optional<ArmRefusal> move_to(const Eigen::Vector3d& p) override {
+    PYBIND11_OVERRIDE_PURE(std::optional<ArmRefusal>, robot::Arm, move_to, p);
+  }
+  Eigen::Vector3d commanded_position() const override {
+    PYBIND11_OVERRIDE_PURE(Eigen::Vector3d, robot::Arm, commanded_position, );
+  }
+  Eigen::Vector3d reported_position() const override {
+    PYBIND11_OVERRIDE_PURE(Eigen::Vector3d, robot::Arm, reported_position, );
+  }
+  bool motion_done() const override { PYBIND11_OVERRIDE_PURE(bool, robot::Arm, motion_done, ); }
+  void advance(double dt_s) override { PYBIND11_OVERRIDE_PURE(void, robot::Arm, advance, dt_s); }
+  void open_gripper() override {
+    PYBIND11_OVERRIDE_NAME(void, PyArm, "open_gripper", open_gripper_default, );
+  }
+  void close_gripper() override {
+    PYBIND11_OVERRIDE_NAME(void, PyArm, "close_gripper", close_gripper_default, );
+  }
+  GripperState gripper() const override {
+    PYBIND11_OVERRIDE_NAME(GripperState, PyArm, "gripper", gripper_default, );
+  }
+  ArmLimits limits() const override {
+    PYBIND11_OVERRIDE_NAME(ArmLimits, PyArm, "limits", limits_default, );
+  }
+  ArmWorkspace workspace() const override {
+    PYBIND11_OVERRIDE_NAME(ArmWorkspace, PyArm, "workspace", workspace_default, );
+  }
+  // Defaults for what the servo loop does not need: no gripper, the interface's limits.
+  void open_gripper_default() {}
+  void close_gripper_default() {}
+  GripperState gripper_default() const { return GripperState::open; }
+  ArmLimits limits_default() const { return {}; }
+  ArmWorkspace workspace_default() const { return {}; }
+};
+
+class PyHead : public robot::ActiveStereoHead {
+ public:
+  std::pair<cv::Mat, cv::Mat> capture() override {
+    py::gil_scoped_acquire gil;
+    const py::function f =
+        py::get_override(static_cast<const robot::ActiveStereoHead*>(this), "capture");
+    if (!f) throw Error("the head's capture() is not implemented", "ActiveStereoHead.capture");
+    const py::tuple pair = f();
+    py::object keep_left, keep_right;
+    return {bgr_image_view(pair[0], "ActiveStereoHead.capture:left", keep_left).clone(),
+            bgr_image_view(pair[1], "ActiveStereoHead.capture:right", keep_right).clone()};
+  }
+  void set_pan_tilt(HeadCamera camera, const PanTilt& q) override {
+    PYBIND11_OVERRIDE_PURE(void, robot::ActiveStereoHead, set_pan_tilt, camera, q);
+  }
+  PanTilt pan_tilt(HeadCamera camera) const override {
+    PYBIND11_OVERRIDE_PURE(PanTilt, robot::ActiveStereoHead, pan_tilt, camera);
+  }
+  void set_focal_mm(double f) override {
+    PYBIND11_OVERRIDE_PURE(void, robot::ActiveStereoHead, set_focal_mm, f);
+  }
+  double focal_mm() const override {
+    PYBIND11_OVERRIDE_PURE(double, robot::ActiveStereoHead, focal_mm, );
+  }
+  robot::ZoomRange zoom_range() const override {
+    PYBIND11_OVERRIDE_PURE(robot::ZoomRange, robot::ActiveStereoHead, zoom_range, );
+  }
+  robot::SensorSpec sensor() const override {
+    PYBIND11_OVERRIDE_PURE(robot::SensorSpec, robot::ActiveStereoHead, sensor, );
+  }
+};
+
+// measure() returns a StereoMeasurement, or None when F or T is not seen (the loop re-measures).
+class PyCorners : public handeye::StereoCornerSource {
+ public:
+  handeye::MeasurementOutcome measure(handeye::PointSet points) override {
+    py::gil_scoped_acquire gil;
+    const py::function f =
+        py::get_override(static_cast<const handeye::StereoCornerSource*>(this), "measure");
+    if (!f) throw Error("the corner source's measure() is not implemented", "CornerSource.measure");
+    const py::object result = f(points == handeye::PointSet::key ? "key" : "with_auxiliary");
+    handeye::MeasurementOutcome out;
+    if (result.is_none()) {
+      out.failure = handeye::MeasurementFailure::lost_in_both;
+      out.detail = "the corner source returned None";
+    } else {
+      out.value = result.cast<handeye::StereoMeasurement>();
+    }
+    return out;
+  }
+};
+
+handeye::ServoConfig servo_config(const py::kwargs& kwargs) {
+  handeye::ServoConfig c;
+  KeywordOptions k(kwargs, "ServoLoop");
+  k.read("max_iterations", c.max_iterations);
+  k.read("vertical_offset_m", c.vertical_offset_m);
+  k.read("coarse_probe_m", c.coarse_probe_m);
+  k.read("fine_probe_m", c.fine_probe_m);
+  k.read("max_step_m", c.max_step_m);
+  k.read("fine_tolerance_m", c.fine_tolerance_m);
+  k.read("target_focal_mm", c.target_focal_mm);
+  k.read("fixate", c.fixate);
+  k.finish();
+  if (c.max_iterations < 1) throw Error("must be at least 1", "ServoLoop:max_iterations");
+  for (const auto& [v, key] : {std::pair{c.coarse_probe_m, "coarse_probe_m"},
+                               {c.fine_probe_m, "fine_probe_m"},
+                               {c.max_step_m, "max_step_m"},
+                               {c.fine_tolerance_m, "fine_tolerance_m"}})
+    if (!(v > 0)) throw Error("must be positive (metres)", std::string("ServoLoop:") + key);
+  return c;
+}
+
+}  // namespace
+
+void bind_servo(py::module_& m) {
+  py::enum_<ArmRefusal>(m, "ArmRefusal", "Why an arm refused a move (return it from Arm.move_to).")
+      .value("outside_workspace", ArmRefusal::outside_workspace)
+      .value("fault", ArmRefusal::fault);
+  py::enum_<GripperState>(m, "GripperState")
+      .value("open", GripperState::open)
+      .value("closed", GripperState::closed)
+      .value("moving", GripperState::moving);
+  py::enum_<HeadCamera>(m, "HeadCamera")
+      .value("left", HeadCamera::left)
+      .value("right", HeadCamera::right);
+  py::class_<PanTilt>(m, "PanTilt", "Joint angles of one camera's pan/tilt unit, radians.")
+      .def(py::init([](double pan, double tilt) {
+             return PanTilt{pan, tilt};
+           }),
+           py::arg("pan_rad") = 0.0, py::arg("tilt_rad") = 0.0)
+      .def_readwrite("pan_rad", &PanTilt::pan_rad)
+      .def_readwrite("tilt_rad", &PanTilt::tilt_rad);
+  py::class_<robot::ZoomRange>(m, "ZoomRange")
+      .def(py::init([](double lo, double hi) {
+             return robot::ZoomRange{lo, hi};
+           }),
+           py::arg("min_focal_mm"), py::arg("max_focal_mm"))
+      .def_readwrite("min_focal_mm", &robot::ZoomRange::min_focal_mm)
+      .def_readwrite("max_focal_mm", &robot::ZoomRange::max_focal_mm);
+  py::class_<robot::SensorSpec>(m, "SensorSpec")
+      .def(py::init([](double w_mm, double h_mm, int w_px, int h_px) {
+             return robot::SensorSpec{w_mm, h_mm, w_px, h_px};
+           }),
+           py::arg("width_mm") = 8.8, py::arg("height_mm") = 6.6, py::arg("width_px") = 768,
+           py::arg("height_px") = 576)
+      .def_readwrite("width_px", &robot::SensorSpec::width_px)
+      .def_readwrite("height_px", &robot::SensorSpec::height_px);
+  py::class_<ArmLimits>(m, "ArmLimits")
+      .def(py::init<>())
+      .def_readwrite("max_speed_mps", &ArmLimits::max_speed_mps)
+      .def_readwrite("max_accel_mps2", &ArmLimits::max_accel_mps2)
+      .def_readwrite("latency_s", &ArmLimits::latency_s);
+  py::class_<ArmWorkspace>(m, "ArmWorkspace")
+      .def(py::init([](Eigen::Vector3d lo, Eigen::Vector3d hi) {
+             return ArmWorkspace{lo, hi};
+           }),
+           py::arg("min_base_m"), py::arg("max_base_m"))
+      .def_readwrite("min_base_m", &ArmWorkspace::min_base_m)
+      .def_readwrite("max_base_m", &ArmWorkspace::max_base_m);
+  py::class_<robot::Arm, PyArm>(
+      m, "Arm",
+      "Subclass to drive your arm: move_to(p) (return None or an ArmRefusal), "
+      "commanded_position(), "
+      "reported_position(), motion_done(), advance(dt_s); optionally limits(), workspace() and the "
+      "gripper methods. Base frame, metres.")
+      .def(py::init<>())
+      .def("move_to", &robot::Arm::move_to)
+      .def("commanded_position", &robot::Arm::commanded_position)
+      .def("reported_position", &robot::Arm::reported_position)
+      .def("motion_done", &robot::Arm::motion_done)
+      .def("advance", &robot::Arm::advance)
+      .def("limits", &robot::Arm::limits)
+      .def("workspace", &robot::Arm::workspace);
+  py::class_<robot::ActiveStereoHead, PyHead>(
+      m, "ActiveStereoHead",
+      "Subclass to drive your pan/tilt/zoom stereo head: capture() -> (left, right), "
+      "set_pan_tilt(camera, PanTilt), pan_tilt(camera), set_focal_mm(f), focal_mm(), "
+      "zoom_range() -> ZoomRange, sensor() -> SensorSpec.")
+      .def(py::init<>());
+  py::class_<handeye::StereoPixel>(m, "StereoPixel", "One point in both images (pixels).")
+      .def(py::init([](Eigen::Vector2d l, Eigen::Vector2d r) {
+             return handeye::StereoPixel{l, r};
+           }),
+           py::arg("left_px"), py::arg("right_px"))
+      .def_readwrite("left_px", &handeye::StereoPixel::left_px)
+      .def_readwrite("right_px", &handeye::StereoPixel::right_px);
+  py::class_<handeye::StereoMeasurement>(m, "StereoMeasurement",
+                                         "The target corner T and the arm's reference corner F.")
+      .def(py::init([](handeye::StereoPixel target, handeye::StereoPixel reference) {
+             handeye::StereoMeasurement m;
+             m.target = target;
+             m.reference = reference;
+             return m;
+           }),
+           py::arg("target"), py::arg("reference"));
+  py::class_<handeye::StereoCornerSource, PyCorners>(
+      m, "CornerSource",
+      "Subclass: measure(point_set) -> StereoMeasurement, or None when a corner is not seen.")
+      .def(py::init<>());
+  py::class_<handeye::ServoResult>(m, "ServoResult")
+      .def_property_readonly(
+          "status", [](const handeye::ServoResult& r) { return handeye::to_string(r.status); })
+      .def_readonly("reason", &handeye::ServoResult::reason)
+      .def_readonly("iterations", &handeye::ServoResult::iterations)
+      .def_readonly("moves", &handeye::ServoResult::moves)
+      .def_readonly("measurements", &handeye::ServoResult::measurements)
+      .def_readonly("final_residual_m", &handeye::ServoResult::final_residual_m)
+      .def_readonly("final_move_base_m", &handeye::ServoResult::final_move_base_m)
+      .def_readonly("residual_history_m", &handeye::ServoResult::residual_history_m)
+      .def_readonly("M", &handeye::ServoResult::M, "the image-to-robot map at the end");
+  py::class_<handeye::ServoLoop>(
+      m, "ServoLoop",
+      "The uncalibrated hand-eye servo loop (docs/handeye.md). ServoLoop(**options): "
+      "max_iterations, vertical_offset_m, coarse_probe_m, fine_probe_m, max_step_m, "
+      "fine_tolerance_m, target_focal_mm, fixate.")
+      .def(py::init(
+          [](const py::kwargs& kwargs) { return handeye::ServoLoop(servo_config(kwargs)); }))
+      .def(
+          "run",
+          [](const handeye::ServoLoop& loop, robot::Arm& arm, robot::ActiveStereoHead& head,
+             handeye::StereoCornerSource& corners) {
+            py::gil_scoped_release release;  // the Python methods take it back when called
+            return loop.run(arm, head, corners);
+          },
+          py::arg("arm"), py::arg("head"), py::arg("corners"),
+          "Run the loop to convergence or a stop; returns a ServoResult (status and reason).");
+}
+
+}  // namespace stereoguide::python
