@@ -98,6 +98,7 @@ void add_stairs_command(CLI::App& app) {
     j["found"] = obs.found;
     j["partial"] = obs.partial;
     if (!obs.found) j["reason"] = obs.reason;
+    j["warnings"] = obs.warnings;
     const auto& c = obs.combined;
     j["endpoints_m"] = obs.found
                            ? nlohmann::json{vec(c.endpoints_left_m[0]), vec(c.endpoints_left_m[1])}
@@ -128,6 +129,7 @@ void add_stairs_command(CLI::App& app) {
       image["endpoints_right_px"].push_back(
           obs.endpoints_right_px[e] ? px(*obs.endpoints_right_px[e]) : nlohmann::json(nullptr));
     image["hough_lines"] = obs.hough_lines;
+    image["epipolar_error_px"] = opt(obs.epipolar_error_px);
     j["image"] = image;
     const auto& t = obs.timing;
     j["timing_ms"] = {{"colour", t.colour_ms}, {"off_plane", t.off_plane_ms},

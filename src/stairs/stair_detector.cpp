@@ -11,6 +11,7 @@
 #include "stereoguide/stairs/floor_constraint_estimate.hpp"
 #include "stereoguide/stairs/off_plane_check.hpp"
 #include "stereoguide/stairs/stair_hough.hpp"
+#include "stereoguide/stairs/stereo_consistency.hpp"
 #include "stereoguide/stairs/triangulated_estimate.hpp"
 
 namespace stereoguide::stairs {
@@ -87,7 +88,22 @@ void measure_from_baseline(const StereoRig& rig, const cv::Mat& left_bgr, const 
       match_baseline_ends(rig, left_bgr, right_bgr, ends_px, {ep[0].z(), ep[1].z()}, options);
   for (int e = 0; e < 2; ++e)
     if (matches[e]) obs.endpoints_right_px[e] = matches[e]->q_right_px;
+  std::vector<Eigen::Vector2d> corners(ends_px.begin(), ends_px.end());
+  std::vector<double> depths{ep[0].z(), ep[1].z()};
+  if (choice.riser_top)
+    for (const auto& q : {choice.riser_top->start(), choice.riser_top->end()}) {
+      corners.push_back(to_distorted_px(rig.left, q));
+      depths.push_back(0.5 * (ep[0].z() + ep[1].z()));
+    }
+  const StereoConsistency stereo =
+      check_stereo_consistency(rig, left_bgr, right_bgr, corners, depths, options.stereo_check);
   obs.timing.matching_ms = ms_since(t0);
+  obs.epipolar_error_px = stereo.median_error_px;
+  obs.warnings = stereo.warnings;
+  if (stereo.contradicts) {
+    obs.reason = stereo.warnings.front();
+    return;
+  }
   if (!obs.partial)
     if (const auto off = baseline_off_floor(rig, matches, ends_px, options)) {
       obs.reason = off->message;

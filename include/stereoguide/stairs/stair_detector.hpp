@@ -12,7 +12,9 @@
 //  7. triangulated estimate: the baseline's end points matched in the right image by ROI SAD and
 //     triangulated (stairs/triangulated_estimate.hpp);
 //  8. combination: the inverse-variance mean of the two with its 1σ
-//     (stairs/combined_estimate.hpp).
+//     (stairs/combined_estimate.hpp);
+//  9. stereo consistency: the corners found in the right image must lie on their epipolar
+//     curves, else a warning, or no stair when they lie far off (stairs/stereo_consistency.hpp).
 // Frames and pixels: docs/conventions.md. Metres and degrees in the names.
 #include <Eigen/Core>
 #include <array>
@@ -51,6 +53,10 @@ struct StairObservation {
   std::optional<LineSegmentPx> riser_top_px;
   std::array<std::optional<Eigen::Vector2d>, 2> endpoints_right_px;
   int hough_lines = 0;
+  // Median distance of the corners' right-image matches from their epipolar curves (px); none
+  // when no corner matched. Warnings for people when the images contradict the rig.
+  std::optional<double> epipolar_error_px;
+  std::vector<std::string> warnings;
   StairTiming timing;
 };
 

@@ -8,6 +8,7 @@
 #include "stereoguide/features/hough.hpp"
 #include "stereoguide/features/line_fit.hpp"
 #include "stereoguide/features/sad_matcher.hpp"
+#include "stereoguide/stairs/stereo_consistency.hpp"
 
 namespace stereoguide::stairs {
 
@@ -69,6 +70,9 @@ struct StairOptions {
   // (features/hough.hpp); ≥ 90 is the standard full-θ transform. Same accumulator for both
   // peak detectors.
   double hough_gradient_window_deg = 15;
+  // The right image as witness of the rig (stairs/stereo_consistency.hpp): warnings, and no stair
+  // reported when its corners lie rows off their epipolar lines.
+  StereoConsistencyOptions stereo_check{};
 };
 
 }  // namespace stereoguide::stairs
