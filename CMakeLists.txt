@@ -18,6 +18,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)  # plain YAML rig forms: ROS camera_info, Kalibr camchain
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -37,7 +38,7 @@ include(cmake/modules.cmake)
 
 # Modules, lowest layer first (DESIGN.md "Layers"); a module may use only those listed before it.
 sg_module(core       DEPS opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
-sg_module(camera     DEPS sg_core opencv_calib3d)
+sg_module(camera     DEPS sg_core opencv_calib3d yaml-cpp)
 sg_module(geometry   DEPS sg_camera)
 sg_module(robot      DEPS sg_geometry)
 sg_module(sim        DEPS sg_robot)

@@ -23,6 +23,7 @@ function(sg_fuzzer name)
 endfunction()
 
 sg_fuzzer(fuzz_rig_reader SOURCES fuzz_rig_reader.cpp DEPS sg_camera)
+sg_fuzzer(fuzz_plain_yaml_rig SOURCES fuzz_plain_yaml_rig.cpp DEPS sg_camera)
 sg_fuzzer(fuzz_scene_reader SOURCES fuzz_scene_reader.cpp DEPS sg_sim)
 sg_fuzzer(fuzz_moves_reader SOURCES fuzz_moves_reader.cpp DEPS sg_calib)
 sg_fuzzer(fuzz_stairs_image SOURCES fuzz_stairs_image.cpp DEPS sg_stairs)

@@ -10,8 +10,8 @@ shift 2 || true
 here=$(cd "$(dirname "$0")" && pwd)
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(fuzz_rig_reader fuzz_scene_reader fuzz_moves_reader fuzz_stairs_image fuzz_ball_frames
-           fuzz_cli_args)
+  targets=(fuzz_rig_reader fuzz_plain_yaml_rig fuzz_scene_reader fuzz_moves_reader fuzz_stairs_image
+           fuzz_ball_frames fuzz_cli_args)
 fi
 work=${WORK:-$(mktemp -d /tmp/stereoguide-fuzz.XXXXXX)}
 status=0

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev        # linear algebra
   libcli11-dev         # command line
   nlohmann-json3-dev   # JSON output and inputs
+  libyaml-cpp-dev      # plain YAML rig files: ROS camera_info pairs, Kalibr camchains
   libgtest-dev libgmock-dev  # unit and accuracy tests
   libbenchmark-dev     # make bench
   chromium             # browser test of the demo report

@@ -1,10 +1,11 @@
 #include "cli_outputs.hpp"
 
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
-#include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/camera/rig_formats.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/image_file.hpp"
 
@@ -21,9 +22,27 @@ Output* add_image_output(OutputFiles& outputs, const std::string& path, const st
 
 void write_json(Output& out, const nlohmann::json& value) { out.write(value.dump(2) + "\n"); }
 
+void add_rig_input(OutputFiles& outputs, const std::string& rig_spec) {
+  namespace fs = std::filesystem;
+  const auto comma = rig_spec.find(',');
+  if (comma != std::string::npos) {
+    outputs.add_input(rig_spec.substr(0, comma), "--rig");
+    outputs.add_input(rig_spec.substr(comma + 1), "--rig");
+    return;
+  }
+  std::error_code ec;
+  if (fs::is_directory(rig_spec, ec)) {
+    for (const char* name : {"intrinsics.yml", "extrinsics.yml", "left.yaml", "right.yaml"})
+      if (fs::exists(fs::path(rig_spec) / name, ec))
+        outputs.add_input(fs::path(rig_spec) / name, "--rig");
+    return;
+  }
+  outputs.add_input(rig_spec, "--rig");
+}
+
 void add_stereo_inputs(OutputFiles& outputs, const std::string& rig_path,
                        const std::string& left_path, const std::string& right_path) {
-  outputs.add_input(rig_path, "--rig");
+  add_rig_input(outputs, rig_path);
   outputs.add_input(left_path, "--left");
   outputs.add_input(right_path, "--right");
 }
@@ -39,7 +58,7 @@ cv::Mat read_bgr_image(const std::string& path, bool& greyscale) {
 
 FloorStereoInput read_floor_stereo_input(const std::string& rig_path, const std::string& left_path,
                                          const std::string& right_path) {
-  FloorStereoInput in{read_rig_file(rig_path), {}, {}, {}};
+  FloorStereoInput in{load_rig(rig_path), {}, {}, {}};
   bool left_grey = false, right_grey = false;
   in.left = read_bgr_image(left_path, left_grey);
   in.right = read_bgr_image(right_path, right_grey);

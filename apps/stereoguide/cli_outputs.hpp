@@ -28,6 +28,9 @@ Output& add_json_output(OutputFiles& outputs, const std::string& path,
 Output* add_image_output(OutputFiles& outputs, const std::string& path, const std::string& option);
 // Pretty-printed, newline-terminated.
 void write_json(Output& out, const nlohmann::json& value);
+// Every file a `--rig` value names (a file, `A,B`, or the pair files in a folder), declared as
+// inputs so no output can overwrite them.
+void add_rig_input(OutputFiles& outputs, const std::string& rig_spec);
 // The stereo pair and rig of read_floor_stereo_input, declared as inputs.
 void add_stereo_inputs(OutputFiles& outputs, const std::string& rig_path,
                        const std::string& left_path, const std::string& right_path);

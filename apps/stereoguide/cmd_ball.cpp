@@ -23,6 +23,7 @@
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
 #include "stereoguide/ball/video_stereo_source.hpp"
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/camera/rig_formats.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/output_files.hpp"
 
@@ -85,10 +86,10 @@ void run_ball(const BallArgs& a) {
   // together at the end, and a run that fails part-way leaves none of them, overwrites no earlier
   // run's, and removes an --overlay-dir it created.
   OutputFiles outputs;
-  outputs.add_input(a.rig, "--rig");
+  add_rig_input(outputs, a.rig);
   Output& json = add_json_output(outputs, a.json);
   if (!a.overlay_dir.empty()) outputs.add_directory(a.overlay_dir, "--overlay-dir");
-  const StereoRig rig = read_rig_file(a.rig);
+  const StereoRig rig = load_rig(a.rig);
   for (const auto& [value, option] : {std::pair{a.hsv.hue_min_deg, "--hue-min-deg"},
                                       std::pair{a.hsv.hue_max_deg, "--hue-max-deg"}})
     if (!std::isfinite(value)) throw Error("must be a hue in degrees", option);

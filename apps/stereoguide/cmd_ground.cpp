@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "stereoguide/calib/ground_plane.hpp"
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/camera/rig_formats.hpp"
 #include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/obstacles/floor_plane_fit.hpp"
@@ -78,7 +79,7 @@ void add_ground_command(CLI::App& app) {
                   "--board/--height");
     // Arguments and output paths first, so a typo fails before the images are read and fitted.
     OutputFiles outputs;
-    outputs.add_input(a->rig, "--rig");
+    add_rig_input(outputs, a->rig);
     if (!a->left.empty()) outputs.add_input(a->left, "--left");
     if (!a->right.empty()) outputs.add_input(a->right, "--right");
     // `-o` may name the --rig it updates: the rig is read before the new one replaces it.
@@ -93,7 +94,7 @@ void add_ground_command(CLI::App& app) {
           "--square belongs to board mode (--board); kinematic mode takes --height and --pitch-deg",
           "--square");
     }
-    StereoRig rig = read_rig_file(a->rig);
+    StereoRig rig = load_rig(a->rig);
     nlohmann::json j;
     cv::Mat left, right;
     if (!a->left.empty()) left = read_image(a->left);

@@ -1,12 +1,18 @@
-// `stereoguide rig`: validate a rig file (or OpenCV stereo_calib's intrinsics.yml/extrinsics.yml)
-// and print what it says. Thin: the reading and checks are stereoguide/camera/rig_file.hpp.
+// `stereoguide rig`: validate a rig (any form --rig takes) and print what it says, or write it in
+// another tool's format (--export). Thin: the reading, checks and formats are
+// stereoguide/camera/rig_file.hpp and rig_formats.hpp.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "cli_outputs.hpp"
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/camera/rig_formats.hpp"
+#include "stereoguide/core/usage_error.hpp"
 
 namespace stereoguide::cli {
 
@@ -16,7 +22,15 @@ struct RigOptions {
   std::string rig_path;
   std::string extrinsics_path;
   std::string json_path;
+  std::vector<std::string> export_args;  // FORMAT DEST
 };
+
+RigFormat export_format(const std::string& name) {
+  for (RigFormat f :
+       {RigFormat::ros_camera_info, RigFormat::kalibr_camchain, RigFormat::opencv_stereo_calib})
+    if (name == to_string(f)) return f;
+  throw UsageError("--export: unknown format '" + name + "' (ros DIR, kalibr FILE or opencv DIR)");
+}
 
 constexpr double kDegPerRad = 180.0 / M_PI;
 
@@ -57,19 +71,41 @@ nlohmann::json summarise(const StereoRig& rig) {
 
 void run_rig(const RigOptions& options) {
   OutputFiles outputs;
-  outputs.add_input(options.rig_path, "--rig");
+  add_rig_input(outputs, options.rig_path);
   if (!options.extrinsics_path.empty()) outputs.add_input(options.extrinsics_path, "--extrinsics");
   Output& json = add_json_output(outputs, options.json_path);
+  // The export's outputs are declared (and checked against the inputs) before any reading.
+  std::optional<RigFormat> format;
+  std::vector<Output*> export_outputs;
+  if (!options.export_args.empty()) {
+    format = export_format(options.export_args[0]);
+    const std::string& dest = options.export_args[1];
+    if (*format == RigFormat::kalibr_camchain) {
+      export_outputs.push_back(&outputs.add(dest, "--export"));
+    } else {
+      outputs.add_directory(dest, "--export");
+      const char* names[2][2] = {{"left.yaml", "right.yaml"}, {"intrinsics.yml", "extrinsics.yml"}};
+      for (const char* name : names[*format == RigFormat::ros_camera_info ? 0 : 1])
+        export_outputs.push_back(
+            &outputs.add((std::filesystem::path(dest) / name).string(), "--export"));
+    }
+  }
   const StereoRig rig = options.extrinsics_path.empty()
-                            ? read_rig_file(options.rig_path)
+                            ? load_rig(options.rig_path)
                             : read_opencv_stereo_calib(options.rig_path, options.extrinsics_path);
+  if (format) {
+    const std::vector<RigExportFile> files = rig_export_files(rig, *format, options.export_args[1]);
+    for (std::size_t i = 0; i < files.size(); ++i) export_outputs[i]->write(files[i].text);
+  }
   if (rig.left.width <= 0) {
     std::cerr
         << "note: image size unknown (OpenCV stereo_calib files carry none); add image_width and "
            "image_height to "
         << options.rig_path << " or convert to a stereoguide rig file\n";
   }
-  write_json(json, summarise(rig));
+  nlohmann::json summary = summarise(rig);
+  summary["format"] = to_string(locate_rig(options.rig_path).format);
+  write_json(json, summary);
   outputs.commit();
 }
 
@@ -77,12 +113,16 @@ void run_rig(const RigOptions& options) {
 
 void add_rig_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "rig", "Validate and summarise a rig file (or OpenCV's intrinsics.yml/extrinsics.yml pair)");
+      "rig",
+      "Validate and summarise a rig (stereoguide, OpenCV stereo_calib, ROS camera_info or Kalibr "
+      "form), or export it to another form");
   auto options = std::make_shared<RigOptions>();
   cmd->add_option(
          "--rig", options->rig_path,
-         "Rig file (OpenCV FileStorage YAML, docs/rig-file.md), or stereo_calib's intrinsics.yml "
-         "(its extrinsics.yml is found beside it)")
+         "Rig: a rig file (docs/rig-file.md); OpenCV stereo_calib's intrinsics.yml (its "
+         "extrinsics.yml is found beside it), intrinsics.yml,extrinsics.yml or their folder; a "
+         "ROS camera_info pair left.yaml,right.yaml or their folder; a Kalibr camchain. The "
+         "format is detected from the content")
       ->required();
   cmd->add_option(
       "--extrinsics", options->extrinsics_path,
@@ -90,6 +130,12 @@ void add_rig_command(CLI::App& app) {
       "two are not side by side");
   cmd->add_option("--json", options->json_path,
                   "Write the JSON summary to this file instead of stdout");
+  cmd->add_option("--export", options->export_args,
+                  "Also write the rig in another tool's format: `ros DIR` (DIR/left.yaml and "
+                  "DIR/right.yaml, ROS camera_info), `kalibr FILE` (a Kalibr camchain) or "
+                  "`opencv DIR` (DIR/intrinsics.yml and DIR/extrinsics.yml, OpenCV stereo_calib)")
+      ->expected(2)
+      ->type_name("FORMAT DEST");
   cmd->footer(
       "Inputs: a rig file with image_width, image_height (pixels), M1 D1 M2 D2 (camera matrices in "
       "pixels,\n"

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <opencv2/core/eigen.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -121,6 +122,73 @@ Eigen::Isometry3d read_extrinsics(const cv::FileStorage& storage, const std::str
   return T_right_left;
 }
 
+// R1 R2 P1 P2 Q (OpenCV stereoRectify's names), all or none; each checked for shape and finite.
+std::optional<StereoRectification> read_rectification(const cv::FileStorage& storage,
+                                                      const std::string& file) {
+  const char* keys[] = {"R1", "R2", "P1", "P2", "Q"};
+  int present = 0;
+  for (const char* key : keys) present += has_key(storage, key) ? 1 : 0;
+  if (present == 0) return std::nullopt;
+  for (const char* key : keys) {
+    if (!has_key(storage, key))
+      throw Error(std::string("missing key ") + key + " (a rectification is R1 R2 P1 P2 Q)",
+                  at(file, key));
+  }
+  const auto matrix = [&](const std::string& key, int rows, int cols) {
+    const cv::Mat m = read_matrix(storage, key, file);
+    require_shape(m, rows, cols, key, at(file, key));
+    Eigen::MatrixXd e;
+    cv::cv2eigen(m, e);
+    return e;
+  };
+  StereoRectification r;
+  r.R1 = matrix("R1", 3, 3);
+  r.R2 = matrix("R2", 3, 3);
+  r.P1 = matrix("P1", 3, 4);
+  r.P2 = matrix("P2", 3, 4);
+  r.Q = matrix("Q", 4, 4);
+  return r;
+}
+
+std::optional<GroundPlane> read_ground(const cv::FileStorage& storage, const std::string& file) {
+  if (!has_key(storage, "ground_plane")) return std::nullopt;
+  const cv::Mat g = require_vector(read_matrix(storage, "ground_plane", file), 4, "ground_plane",
+                                   at(file, "ground_plane"));
+  GroundPlane ground;
+  ground.normal_left = Eigen::Vector3d(g.at<double>(0), g.at<double>(1), g.at<double>(2));
+  ground.d_m = g.at<double>(3);
+  return ground;
+}
+
+void write_rectification(cv::FileStorage& storage, const StereoRectification& r) {
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::eigen2cv(r.R1, R1);
+  cv::eigen2cv(r.R2, R2);
+  cv::eigen2cv(r.P1, P1);
+  cv::eigen2cv(r.P2, P2);
+  cv::eigen2cv(r.Q, Q);
+  storage << "R1" << R1 << "R2" << R2 << "P1" << P1 << "P2" << P2 << "Q" << Q;
+}
+
+void write_ground(cv::FileStorage& storage, const GroundPlane& g) {
+  const cv::Mat m =
+      (cv::Mat_<double>(1, 4) << g.normal_left.x(), g.normal_left.y(), g.normal_left.z(), g.d_m);
+  storage << "ground_plane" << m;
+}
+
+cv::FileStorage memory_storage(const std::string& extension, const std::string& where) {
+  const std::string ext =
+      extension == ".json" || extension == ".xml" || extension == ".yml" ? extension : ".yaml";
+  cv::FileStorage storage;
+  try {
+    storage.open(ext, cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  } catch (const cv::Exception& e) {
+    throw Error("cannot write rig file: " + e.err, where);
+  }
+  if (!storage.isOpened()) throw Error("cannot write rig file", where);
+  return storage;
+}
+
 void check_rotation(const Eigen::Matrix3d& R, const std::string& where) {
   if (!R.allFinite()) throw Error("R has a non-finite value", where);
   const double orthonormality =
@@ -205,11 +273,14 @@ StereoRig read_opencv_stereo_calib(const fs::path& intrinsics, const fs::path& e
   rig.left = read_camera(intr, "M1", "D1", intr_file, image_size);
   rig.right = read_camera(intr, "M2", "D2", intr_file, image_size);
   rig.T_right_left = read_extrinsics(extr, extr_file);
+  rig.rectification = read_rectification(extr, extr_file);
+  rig.ground = read_ground(extr, extr_file);
   // Checks that span keys (R, T) report the extrinsics file; camera checks were done per key above.
   check_rotation(rig.T_right_left.linear(), at(extr_file, "R"));
   if (!(rig.T_right_left.translation().norm() > kMinBaseline_m)) {
     throw Error("zero baseline: |T| must be positive", at(extr_file, "T"));
   }
+  validate_rig(rig, extr_file);
   return rig;
 }
 
@@ -262,14 +333,8 @@ StereoRig read_rig_file(const fs::path& path) {
   rig.left = read_camera(storage, "M1", "D1", file, image_size);
   rig.right = read_camera(storage, "M2", "D2", file, image_size);
   rig.T_right_left = read_extrinsics(storage, file);
-  if (has_key(storage, "ground_plane")) {
-    const cv::Mat g = require_vector(read_matrix(storage, "ground_plane", file), 4, "ground_plane",
-                                     at(file, "ground_plane"));
-    GroundPlane ground;
-    ground.normal_left = Eigen::Vector3d(g.at<double>(0), g.at<double>(1), g.at<double>(2));
-    ground.d_m = g.at<double>(3);
-    rig.ground = ground;
-  }
+  rig.ground = read_ground(storage, file);
+  rig.rectification = read_rectification(storage, file);
   validate_rig(rig, file);
   return rig;
 }
@@ -283,15 +348,7 @@ std::string rig_file_text(const StereoRig& rig, const std::string& extension,
   }
   // FileStorage writes to memory; the bytes then go through the output layer (checked writes,
   // atomic replacement), never straight to a file whose release() nobody checks.
-  const std::string ext =
-      extension == ".json" || extension == ".xml" || extension == ".yml" ? extension : ".yaml";
-  cv::FileStorage storage;
-  try {
-    storage.open(ext, cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  } catch (const cv::Exception& e) {
-    throw Error("cannot write rig file: " + e.err, where);
-  }
-  if (!storage.isOpened()) throw Error("cannot write rig file", where);
+  cv::FileStorage storage = memory_storage(extension, where);
   if (storage.getFormat() == cv::FileStorage::FORMAT_YAML) {
     storage.writeComment(
         "stereoguide rig file (docs/rig-file.md). Left camera = reference; X_right = R X_left + "
@@ -310,12 +367,41 @@ std::string rig_file_text(const StereoRig& rig, const std::string& extension,
   cv::eigen2cv(R_e, R);
   cv::eigen2cv(T_e, T);
   storage << "R" << R << "T" << T;
-  if (rig.ground) {
-    const cv::Mat g = (cv::Mat_<double>(1, 4) << rig.ground->normal_left.x(),
-                       rig.ground->normal_left.y(), rig.ground->normal_left.z(), rig.ground->d_m);
-    storage << "ground_plane" << g;
-  }
+  if (rig.ground) write_ground(storage, *rig.ground);
+  if (rig.rectification) write_rectification(storage, *rig.rectification);
   return storage.releaseAndGetString();
+}
+
+OpenCvStereoCalibTexts opencv_stereo_calib_texts(const StereoRig& rig,
+                                                 const StereoRectification& rectification,
+                                                 const std::string& where) {
+  validate_rig(rig, where);
+  OpenCvStereoCalibTexts out;
+  {
+    cv::FileStorage intrinsics = memory_storage(".yml", where);
+    if (rig.left.width > 0)
+      intrinsics << "image_width" << rig.left.width << "image_height" << rig.left.height;
+    intrinsics << "M1" << rig.left.camera_matrix() << "D1" << rig.left.dist_coeffs();
+    intrinsics << "M2" << rig.right.camera_matrix() << "D2" << rig.right.dist_coeffs();
+    out.intrinsics = intrinsics.releaseAndGetString();
+  }
+  cv::FileStorage extrinsics = memory_storage(".yml", where);
+  cv::Mat R, T;
+  const Eigen::Matrix3d R_e = rig.T_right_left.linear();
+  const Eigen::Vector3d T_e = rig.T_right_left.translation();
+  cv::eigen2cv(R_e, R);
+  cv::eigen2cv(T_e, T);
+  extrinsics << "R" << R << "T" << T;
+  write_rectification(extrinsics, rectification);
+  if (rig.ground) {
+    extrinsics.writeComment(
+        "ground_plane (stereoguide): the floor in the left camera frame, n.X + d = 0, n toward "
+        "the camera, d = camera height (m)",
+        false);
+    write_ground(extrinsics, *rig.ground);
+  }
+  out.extrinsics = extrinsics.releaseAndGetString();
+  return out;
 }
 
 void write_rig_file(const fs::path& path, const StereoRig& rig) {

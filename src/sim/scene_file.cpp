@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/camera/rig_formats.hpp"
 #include "stereoguide/core/document_reader.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/output_files.hpp"
@@ -507,7 +508,7 @@ SceneFile read_scene_file(const fs::path& path) {
       r.fail("rig file not found: " + rig_path.string() +
                  " (a relative path is relative to the scene file)",
              "rig_file");
-    out.rig = read_rig_file(rig_path);
+    out.rig = load_rig(rig_path.string());
   }
   if (!Reader::present(root["camera"]))
     r.fail("missing key (the left camera's pose in the world)", "camera");

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "support/test_support.hpp"
 
@@ -184,6 +186,66 @@ TEST(CliRig, OpenCvStereoCalibPairWithExplicitExtrinsics) {
   const auto missing = run_cli({"rig", "--rig", (dir / "cam_intr.yml").string()});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("--extrinsics"), std::string::npos) << missing.err;
+}
+
+TEST(CliRig, ReadsRosKalibrAndOpenCvFormsDetectedFromTheContent) {
+  const fs::path dir = data_path("rig-formats");
+  for (const auto& [spec, format] : std::vector<std::pair<std::string, std::string>>{
+           {(dir / "ros").string(), "ros"},
+           {(dir / "ros/left.yaml").string() + "," + (dir / "ros/right.yaml").string(), "ros"},
+           {(dir / "camchain.yaml").string(), "kalibr"},
+           {(dir / "opencv").string(), "opencv"}}) {
+    const auto r = run_cli({"rig", "--rig", spec});
+    ASSERT_EQ(r.exit_code, 0) << spec << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["format"], format) << spec;
+    EXPECT_NEAR(j["baseline_m"].get<double>(), 0.11981, 1e-4) << spec;
+    if (format == "opencv") {
+      EXPECT_TRUE(j["image_size"].is_null()) << spec;  // stereo_calib writes none
+    } else {
+      EXPECT_EQ(j["image_size"]["width_px"], 640) << spec;
+    }
+  }
+  const auto one = run_cli({"rig", "--rig", (dir / "ros/left.yaml").string()});
+  EXPECT_EQ(one.exit_code, 1);
+  EXPECT_NE(one.err.find("left.yaml,right.yaml"), std::string::npos) << one.err;
+}
+
+TEST(CliRig, ExportWritesEachFormatAndReadsBack) {
+  ScratchDir dir;
+  const fs::path rig = write(dir / "rig.yaml", rig_text());
+  const auto ros =
+      run_cli({"rig", "--rig", rig.string(), "--export", "ros", (dir / "ros").string()});
+  ASSERT_EQ(ros.exit_code, 0) << ros.err;
+  EXPECT_TRUE(fs::exists(dir / "ros/left.yaml") && fs::exists(dir / "ros/right.yaml"));
+  const auto kalibr_refused =
+      run_cli({"rig", "--rig", rig.string(), "--export", "kalibr", (dir / "chain.yaml").string()});
+  EXPECT_EQ(kalibr_refused.exit_code, 1);  // D1 has k3 = 0.01: radtan cannot hold it
+  EXPECT_NE(kalibr_refused.err.find("non-zero k3"), std::string::npos) << kalibr_refused.err;
+  EXPECT_FALSE(fs::exists(dir / "chain.yaml"));
+  const auto opencv = run_cli(
+      {"rig", "--rig", (dir / "ros").string(), "--export", "opencv", (dir / "cv").string()});
+  ASSERT_EQ(opencv.exit_code, 0) << opencv.err;
+  const auto back = run_cli({"rig", "--rig", (dir / "cv").string()});
+  ASSERT_EQ(back.exit_code, 0) << back.err;
+  const auto a = nlohmann::json::parse(ros.out), b = nlohmann::json::parse(back.out);
+  EXPECT_NEAR(b["baseline_m"].get<double>(), a["baseline_m"].get<double>(), 1e-12);
+  EXPECT_NEAR(b["camera_height_m"].get<double>(), 1.2, 1e-12);  // the side key came along
+  EXPECT_NEAR(b["right"]["fx"].get<double>(), 605.0, 1e-12);
+  // A kalibr export of a radtan-only rig.
+  const auto kalibr = run_cli({"rig", "--rig", data_path("rig-formats/camchain.yaml").string(),
+                               "--export", "kalibr", (dir / "chain.yaml").string()});
+  ASSERT_EQ(kalibr.exit_code, 0) << kalibr.err;
+  EXPECT_EQ(run_cli({"rig", "--rig", (dir / "chain.yaml").string()}).exit_code, 0);
+}
+
+TEST(CliRig, ExportUsageErrorsExitTwo) {
+  ScratchDir dir;
+  const fs::path rig = write(dir / "rig.yaml", rig_text());
+  const auto bad = run_cli({"rig", "--rig", rig.string(), "--export", "matlab", "x"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("ros DIR, kalibr FILE or opencv DIR"), std::string::npos) << bad.err;
+  EXPECT_EQ(run_cli({"rig", "--rig", rig.string(), "--export", "ros"}).exit_code, 2);
 }
 
 }  // namespace

@@ -33,11 +33,27 @@ struct GroundPlane {
                                             double roll_rad = 0);
 };
 
+// Rectification of a rig (OpenCV stereoRectify's outputs and names): R1 rotates left-camera
+// coordinates into the common rectified frame, R2 rotates right-camera coordinates into a frame
+// parallel to it; P1 = K'[I | 0] and P2 = K'[I | t] project points of the common frame into the
+// rectified left and right images (t = R2·T, so P2(0,3) = f'·t_x for a horizontal rig); Q maps
+// (u, v, disparity, 1) of the rectified left image to homogeneous 3-D points of that frame.
+struct StereoRectification {
+  Eigen::Matrix3d R1 = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d R2 = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 3, 4> P1 = Eigen::Matrix<double, 3, 4>::Zero();
+  Eigen::Matrix<double, 3, 4> P2 = Eigen::Matrix<double, 3, 4>::Zero();
+  Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
+};
+
 struct StereoRig {
   BrownCamera left;
   BrownCamera right;
   Eigen::Isometry3d T_right_left = Eigen::Isometry3d::Identity();
   std::optional<GroundPlane> ground;
+  // Present when the rig was rectified (`stereoguide rectify`) or read from a file that carries
+  // one (R1 R2 P1 P2 Q keys, a ROS camera_info pair).
+  std::optional<StereoRectification> rectification;
 
   double baseline_m() const { return T_right_left.translation().norm(); }
   // Angle between the two optical axes (0 for a parallel rig; vergence adds to it).
