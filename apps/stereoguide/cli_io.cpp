@@ -18,6 +18,7 @@ namespace stereoguide::cli {
 
 void add_all_commands(CLI::App& app) {
   add_rig_command(app);
+  add_rectify_command(app);
   add_calibrate_command(app);
   add_calibrate_arm_command(app);
   add_ground_command(app);

@@ -10,6 +10,7 @@
 namespace stereoguide::cli {
 
 void add_rig_command(CLI::App& app);
+void add_rectify_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_calibrate_arm_command(CLI::App& app);
 void add_ground_command(CLI::App& app);
