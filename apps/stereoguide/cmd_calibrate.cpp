@@ -27,6 +27,17 @@ nlohmann::json camera_json(const calib::CameraCalibration& c) {
   return {{"rms_px", c.rms_px}, {"parameters", params}, {"per_view_rms_px", c.per_view_rms_px}};
 }
 
+// 1σ of R (small rotation about the right camera's axes, degrees), T and the baseline (metres),
+// intrinsics held fixed; {"unavailable": reason} when the corners do not determine them.
+nlohmann::json extrinsics_sigma_json(const calib::StereoCalibration& cal) {
+  if (!cal.extrinsics_sigma) return {{"unavailable", cal.extrinsics_sigma_failure}};
+  const calib::ExtrinsicsUncertainty& u = *cal.extrinsics_sigma;
+  return {{"R_deg", {u.sigma_rotation_deg.x(), u.sigma_rotation_deg.y(), u.sigma_rotation_deg.z()}},
+          {"T_m", {u.sigma_T_m.x(), u.sigma_T_m.y(), u.sigma_T_m.z()}},
+          {"baseline_m", u.sigma_baseline_m},
+          {"intrinsics", "held fixed"}};
+}
+
 nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::string& rig_path) {
   nlohmann::json views = nlohmann::json::array();
   nlohmann::json flagged = nlohmann::json::array();
@@ -55,6 +66,7 @@ nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::stri
       {"rms_stereo_px", cal.rms_stereo_px},
       {"baseline_m", cal.rig.baseline_m()},
       {"T_right_left_translation_m", {t.x(), t.y(), t.z()}},
+      {"extrinsics_sigma", extrinsics_sigma_json(cal)},
       {"left", camera_json(cal.left)},
       {"right", camera_json(cal.right)},
       {"per_view", views},

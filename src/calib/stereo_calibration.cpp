@@ -221,6 +221,12 @@ StereoCalibration calibrate_stereo(const StereoCornerSet& corners, const BoardSp
                               ? calibrate_opencv(corners, board)
                               : calibrate_ekf(corners, board, ekf_options);
   out.skipped = corners.skipped;
+  Result<ExtrinsicsUncertainty> sigma = stereo_extrinsics_uncertainty(out.rig, corners, board);
+  if (sigma) {
+    out.extrinsics_sigma = sigma.value();
+  } else {
+    out.extrinsics_sigma_failure = sigma.message();
+  }
   return out;
 }
 

@@ -45,6 +45,12 @@ TEST(CalibrateCli, OpenCvMethodOnSampleSet) {
   EXPECT_EQ(j["per_view"].size(), 13u);
   EXPECT_TRUE(j["left"]["parameters"]["fx"]["sigma"].is_number());
   EXPECT_GT(j["baseline_m"].get<double>(), 0.05);
+  // The extrinsics' 1σ: 0.078 mm and 0.008-0.014 deg measured on this set.
+  const auto& sigma = j["extrinsics_sigma"];
+  EXPECT_NEAR(sigma["baseline_m"].get<double>(), 7.8e-5, 1e-5);
+  ASSERT_EQ(sigma["R_deg"].size(), 3u);
+  for (const auto& s : sigma["R_deg"]) EXPECT_NEAR(s.get<double>(), 0.011, 0.005);
+  ASSERT_EQ(sigma["T_m"].size(), 3u);
   EXPECT_TRUE(fs::exists(rig));
   // The rig file is readable by the rig command's reader (OpenCV FileStorage keys of DESIGN.md).
   cv::FileStorage fsr(rig.string(), cv::FileStorage::READ);

@@ -8,6 +8,7 @@
 
 #include "stereoguide/calib/chessboard.hpp"
 #include "stereoguide/calib/ekf_calibration.hpp"
+#include "stereoguide/calib/extrinsics_uncertainty.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
 
 namespace stereoguide::calib {
@@ -46,6 +47,10 @@ struct StereoCalibration {
   double rms_stereo_px = 0;  // stereoCalibrate's definition: sqrt(Σ both cameras ‖e‖² / (2N))
   std::vector<ViewReport> views;
   std::vector<SkippedPair> skipped;
+  // 1σ of R (angles), T and the baseline (extrinsics_uncertainty.hpp, intrinsics held fixed);
+  // nullopt when the corners do not determine them, with the reason in extrinsics_sigma_failure.
+  std::optional<ExtrinsicsUncertainty> extrinsics_sigma;
+  std::string extrinsics_sigma_failure;
   int ekf_passes = 0;         // EKF only
   bool ekf_converged = true;  // EKF only: every filter settled within EkfOptions::passes
 };
