@@ -11,20 +11,27 @@ namespace stereoguide::plain_yaml {
 
 namespace {
 
+// A rig file has a few hundred nodes; YAML aliases can make a small text expand to billions
+// ("billion laughs"), so the walk stops at this many.
+constexpr long kMaxNodes = 100000;  // the message below says it
+
 // yaml-cpp keeps every entry of a map and answers lookups with the first: refuse a repeated key
 // instead, so what a user edited last is never silently ignored.
-void check_unique_keys(const YAML::Node& node, const std::string& path, const std::string& file) {
+void check_unique_keys(const YAML::Node& node, const std::string& path, const std::string& file,
+                       long& budget) {
+  if (--budget < 0)
+    throw Error("more than 100000 YAML nodes (aliases expanding?): not a calibration file", file);
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& entry : node) {
       const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string("?");
       const std::string here = path.empty() ? key : path + "." + key;
       if (!seen.insert(key).second) throw Error("key given twice: " + key, file + ":" + here);
-      check_unique_keys(entry.second, here, file);
+      check_unique_keys(entry.second, here, file, budget);
     }
   } else if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)
-      check_unique_keys(node[i], path + "[" + std::to_string(i) + "]", file);
+      check_unique_keys(node[i], path + "[" + std::to_string(i) + "]", file, budget);
   }
 }
 
@@ -40,7 +47,8 @@ YAML::Node parse(const std::string& text, const std::string& file) {
                 file);
   }
   if (!root.IsMap()) throw Error("expected a YAML map of keys at the top level", file);
-  check_unique_keys(root, "", file);
+  long budget = kMaxNodes;
+  check_unique_keys(root, "", file, budget);
   return root;
 }
 

@@ -335,6 +335,21 @@ TEST(RigFormats, PlainYamlPassesTheBoundsCheckFirst) {
   EXPECT_NE(what.find("nest"), std::string::npos) << what;
 }
 
+TEST(RigFormats, AliasesExpandingWithoutBoundAreRefused) {
+  ScratchDir scratch;
+  std::ostringstream text;
+  text << "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i) {
+    text << "a" << i << ": &a" << i << " [";
+    for (int j = 0; j < 10; ++j) text << (j ? ", " : "") << "*a" << (i - 1);
+    text << "]\n";
+  }
+  text << "cam0: *a8\n";  // 10^9 nodes if walked
+  const std::string what =
+      error_of([&] { load_rig(put(scratch / "laughs.yaml", text.str()).string()); });
+  EXPECT_NE(what.find("YAML nodes"), std::string::npos) << what;
+}
+
 TEST(RigFormats, KalibrRefusesARigWithK3RatherThanTruncating) {
   const std::string what =
       error_of([&] { rig_export_files(truth_rig(), RigFormat::kalibr_camchain, "out.yaml"); });
