@@ -55,6 +55,8 @@ void bind_stairs(py::module_& m) {
       .def_readonly("reason", &stairs::StairObservation::reason, "why not found ('' when found)")
       .def_readonly("partial", &stairs::StairObservation::partial,
                     "the baseline touches the image border: only what is measurable")
+      .def_readonly("warnings", &stairs::StairObservation::warnings,
+                    "what in the images contradicts the rig (empty when they agree)")
       .def_property_readonly(
           "distance_m",
           [](const stairs::StairObservation& s) { return if_found(s, s.combined.distance_m); },

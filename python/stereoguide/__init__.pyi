@@ -42,6 +42,7 @@ class StairResult:
     found: bool
     reason: str
     partial: bool
+    warnings: list[str]
     distance_m: float | None
     yaw_deg: float | None
     step_height_m: float | None
