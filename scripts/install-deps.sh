@@ -10,10 +10,13 @@ packages=(
   libeigen3-dev        # linear algebra
   libcli11-dev         # command line
   nlohmann-json3-dev   # JSON output and inputs
+  libyaml-cpp-dev      # plain YAML rig files: ROS camera_info pairs, Kalibr camchains
   libgtest-dev libgmock-dev  # unit and accuracy tests
   libbenchmark-dev     # make bench
   chromium             # browser test of the demo report
   clang-14 libfuzzer-14-dev libclang-rt-14-dev  # make fuzz: libFuzzer targets (ASan + UBSan with them)
+  pybind11-dev python3-pybind11 python3-dev  # the Python module stereoguide (python/)
+  python3-numpy python3-pytest python3-opencv  # its arrays, its pytest suite (cv2 reads the test images)
 )
 
 missing=()
