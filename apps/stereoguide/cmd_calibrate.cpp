@@ -1,4 +1,4 @@
-// stereoguide calibrate: chessboard images → rig file + JSON summary (issue 3; library in calib/).
+// stereoguide calibrate: chessboard images → rig file + JSON summary (library in calib/).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +25,17 @@ nlohmann::json camera_json(const calib::CameraCalibration& c) {
                       {"estimated", p.sigma.has_value()}};
   }
   return {{"rms_px", c.rms_px}, {"parameters", params}, {"per_view_rms_px", c.per_view_rms_px}};
+}
+
+// 1σ of R (small rotation about the right camera's axes, degrees), T and the baseline (metres),
+// intrinsics held fixed; {"unavailable": reason} when the corners do not determine them.
+nlohmann::json extrinsics_sigma_json(const calib::StereoCalibration& cal) {
+  if (!cal.extrinsics_sigma) return {{"unavailable", cal.extrinsics_sigma_failure}};
+  const calib::ExtrinsicsUncertainty& u = *cal.extrinsics_sigma;
+  return {{"R_deg", {u.sigma_rotation_deg.x(), u.sigma_rotation_deg.y(), u.sigma_rotation_deg.z()}},
+          {"T_m", {u.sigma_T_m.x(), u.sigma_T_m.y(), u.sigma_T_m.z()}},
+          {"baseline_m", u.sigma_baseline_m},
+          {"intrinsics", "held fixed"}};
 }
 
 nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::string& rig_path) {
@@ -55,6 +66,7 @@ nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::stri
       {"rms_stereo_px", cal.rms_stereo_px},
       {"baseline_m", cal.rig.baseline_m()},
       {"T_right_left_translation_m", {t.x(), t.y(), t.z()}},
+      {"extrinsics_sigma", extrinsics_sigma_json(cal)},
       {"left", camera_json(cal.left)},
       {"right", camera_json(cal.right)},
       {"per_view", views},
@@ -73,14 +85,14 @@ std::string fmt(double v, const char* f = "%.6f") {
 }
 
 // The `calibration` section of the results doc: both methods on the same corners, side by side,
-// with issue 3's acceptance checks (ekf's stereo RMS within 2 % of opencv's; every intrinsic
-// within 3 σ, σ of both combined: abs(a − b) ≤ 3 √(σa² + σb²); no "|" in cells).
+// with the acceptance checks of docs/calibration.md (ekf's stereo RMS within 2 % of opencv's; every
+// intrinsic within 3 σ, σ of both combined: abs(a − b) ≤ 3 √(σa² + σb²); no "|" in cells).
 std::string comparison_markdown(const calib::StereoCalibration& cv,
                                 const calib::StereoCalibration& ekf, const std::string& command) {
   std::ostringstream md;
   md << "### Stereo calibration, opencv vs ekf on the same corners\n\n`" << command << "`\n\n"
      << cv.views.size() << " pairs used, " << cv.skipped.size() << " skipped.\n\n"
-     << "| | opencv (calibrateCamera + stereoCalibrate) | ekf (METHODS A1) | check "
+     << "| | opencv (calibrateCamera + stereoCalibrate) | ekf (docs/methods.md A1) | check "
         "|\n|---|---|---|---|\n";
   const double ratio = ekf.rms_stereo_px / cv.rms_stereo_px;
   md << "| rms left (px) | " << fmt(cv.left.rms_px) << " | " << fmt(ekf.left.rms_px)
@@ -178,8 +190,8 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option(
       "--results-doc", args->results_doc,
       "Also calibrate with the other method on the same corners and write both side by side, with "
-      "issue 3's checks (ekf RMS within 2 %, intrinsics within 3 sigma), into the `calibration` "
-      "section of this markdown file (docs/results.md)");
+      "the acceptance checks of docs/calibration.md (ekf RMS within 2 %, intrinsics within 3 "
+      "sigma), into the `calibration` section of this markdown file");
   cmd->callback([args] {
     // Every argument and output path is checked before the (slow) detection, so a typo fails in a
     // second and never after the rig file was written.

@@ -8,6 +8,8 @@
 #include "commands.hpp"
 #include "stereoguide/calib/ground_plane.hpp"
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/camera/rig_formats.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/atomic_file.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/obstacles/floor_plane_fit.hpp"
@@ -78,7 +80,7 @@ void add_ground_command(CLI::App& app) {
                   "--board/--height");
     // Arguments and output paths first, so a typo fails before the images are read and fitted.
     OutputFiles outputs;
-    outputs.add_input(a->rig, "--rig");
+    add_rig_input(outputs, a->rig);
     if (!a->left.empty()) outputs.add_input(a->left, "--left");
     if (!a->right.empty()) outputs.add_input(a->right, "--right");
     // `-o` may name the --rig it updates: the rig is read before the new one replaces it.
@@ -93,7 +95,7 @@ void add_ground_command(CLI::App& app) {
           "--square belongs to board mode (--board); kinematic mode takes --height and --pitch-deg",
           "--square");
     }
-    StereoRig rig = read_rig_file(a->rig);
+    StereoRig rig = load_rig(a->rig);
     nlohmann::json j;
     cv::Mat left, right;
     if (!a->left.empty()) left = read_image(a->left);
@@ -153,8 +155,8 @@ void add_ground_command(CLI::App& app) {
       if (!std::isfinite(*a->pitch_deg) || std::abs(*a->pitch_deg) >= 90)
         throw Error("must be in (-90, 90)", "--pitch-deg");
       if (!std::isfinite(a->roll_deg)) throw Error("must be finite", "--roll-deg");
-      rig.ground = calib::ground_from_kinematics(*a->height_m, *a->pitch_deg * M_PI / 180,
-                                                 a->roll_deg * M_PI / 180);
+      rig.ground = calib::ground_from_kinematics(*a->height_m, *a->pitch_deg * kPi / 180,
+                                                 a->roll_deg * kPi / 180);
       j = {{"mode", "kinematics"}};
     }
     j["ground_plane"] = plane_json(*rig.ground);

@@ -1,7 +1,6 @@
 #include "stereoguide/experiments/grasp_experiment.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -10,24 +9,18 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
-#include <thread>
 
-#include "experiments/percentile.hpp"
 #include "stereoguide/ball/stereo_ball_tracker.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/monte_carlo.hpp"
+#include "stereoguide/core/sample_statistics.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
 #include "stereoguide/sim/truth.hpp"
 
 namespace stereoguide::experiments {
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // The humanoid head rig (640×480, f ≈ 600 px, mild distortion) with issue 5's 10 cm baseline.
 StereoRig grasp_rig() {
@@ -49,7 +42,10 @@ sim::Scene grasp_scene(const GraspExperimentConfig& c) {
   table.size_m = Eigen::Vector3d(hi.x() - lo.x(), hi.y() - lo.y(), c.table_height_m);
   table.T_world_box.translation() =
       Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5 * c.table_height_m);
-  table.material = sim::Material{{0.62, 0.6, 0.56}, sim::Texture::noise, 0.04, 0.3};
+  table.material = sim::Material{.albedo_rgb = {0.62, 0.6, 0.56},
+                                 .texture = sim::Texture::noise,
+                                 .texture_scale_m = 0.04,
+                                 .texture_contrast = 0.3};
   scene.boxes.push_back(table);
   sim::Sphere ball;
   ball.radius_m = c.ball_radius_m;
@@ -87,8 +83,6 @@ double thread_cpu_ms() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-using detail::percentile;
-
 }  // namespace
 
 const char* to_string(GraspPerception p) {
@@ -123,13 +117,13 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
   SG_EXPECTS(c.frame_rate_hz > 0 && c.processing_latency_s >= 0 &&
              c.processing_latency_s < 1.0 / c.frame_rate_hz);
   // Everything random about the trial comes from (seed, trial), not from the speed or the mode.
-  std::mt19937_64 rng(splitmix(c.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
+  std::mt19937_64 rng(trial_seed(c.seed, static_cast<std::uint64_t>(trial)));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const Eigen::Vector2d inner_lo = c.table_min_xy.array() + 0.05,
                         inner_hi = c.table_max_xy.array() - 0.05;
   const Eigen::Vector2d start(inner_lo.x() + u01(rng) * (inner_hi.x() - inner_lo.x()),
                               inner_lo.y() + u01(rng) * (inner_hi.y() - inner_lo.y()));
-  const double heading = 2 * std::numbers::pi * u01(rng);
+  const double heading = 2 * kPi * u01(rng);
   const std::uint64_t ball_seed = rng(), noise_seed = rng();
 
   sim::BallMotionOptions bo;
@@ -311,7 +305,7 @@ GraspTrialOutcome run_grasp_trial(const GraspExperimentConfig& c, int trial, dou
     double s = 0;
     for (double l : latencies_ms) s += l;
     o.mean_latency_ms = s / static_cast<double>(latencies_ms.size());
-    o.p95_latency_ms = percentile(latencies_ms, 0.95);
+    o.p95_latency_ms = percentile(latencies_ms, 0.95).value_or(0);
   }
   return o;
 }
@@ -325,24 +319,14 @@ GraspExperimentResult run_grasp_experiment(const GraspExperimentConfig& c) {
   r.config = c;
   const std::size_t ns = c.speeds_mps.size(), np = c.predictions.size();
   const std::size_t per_trial = ns * np, jobs = static_cast<std::size_t>(c.trials) * per_trial;
-  r.trials.resize(jobs);
-  const int threads = c.threads > 0
-                          ? c.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  r.threads_used =
-      std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs))));
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  for (int k = 0; k < r.threads_used; ++k) {
-    pool.emplace_back([&] {
-      for (std::size_t j = next++; j < jobs; j = next++) {
-        const std::size_t in = j % per_trial;
-        r.trials[j] = run_grasp_trial(c, static_cast<int>(j / per_trial), c.speeds_mps[in / np],
+  r.threads_used = trial_thread_count(c.threads, static_cast<int>(jobs));
+  // One job per (trial, speed, prediction); the trial's randomness comes from (seed, trial).
+  r.trials = run_trials(static_cast<int>(jobs), c.threads, c.seed, [&](const Trial& job) {
+               const auto j = static_cast<std::size_t>(job.index);
+               const std::size_t in = j % per_trial;
+               return run_grasp_trial(c, static_cast<int>(j / per_trial), c.speeds_mps[in / np],
                                       c.predictions[in % np]);
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
+             }).value();
   for (std::size_t si = 0; si < ns; ++si) {
     for (std::size_t pi = 0; pi < np; ++pi) {
       GraspSummary s;
@@ -435,8 +419,8 @@ nlohmann::json to_json(const GraspExperimentResult& r) {
                        {"prediction", to_string(s.prediction)},
                        {"trials", s.trials},
                        {"success_rate", s.success_rate},
-                       {"median_time_to_grasp_s", s.median_time_to_grasp_s},
-                       {"median_distance_at_close_m", s.median_distance_at_close_m},
+                       {"median_time_to_grasp_s", opt(s.median_time_to_grasp_s)},
+                       {"median_distance_at_close_m", opt(s.median_distance_at_close_m)},
                        {"head_rms_error_px", s.head_rms_error_px},
                        {"mean_latency_ms", s.mean_latency_ms},
                        {"perception_rms_mm", s.perception_rms_mm},
@@ -475,7 +459,7 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
   const GraspExperimentConfig& c = r.config;
   std::ostringstream md;
   md << std::fixed << std::setprecision(2);
-  md << "Moving-ball grasp (issue 5, METHODS A7): " << c.trials
+  md << "Moving-ball grasp (docs/methods.md A7): " << c.trials
      << " trials per speed and mode, seed " << c.seed << ", perception `" << to_string(c.perception)
      << "`"
      << (c.perception == GraspPerception::rendered
@@ -514,11 +498,11 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
         "true ball centre's distance from the image centre, frames after the first 0.5 s; "
         "perception: CPU time "
         "of one tracking step per frame, not the rendering):\n\n";
-  auto or_dash = [](double v, bool have, int precision, double scale) {
+  auto or_dash = [](const std::optional<double>& v, int precision, double scale) {
     std::ostringstream o;
     o << std::fixed << std::setprecision(precision);
-    if (have) {
-      o << v * scale;
+    if (v) {
+      o << *v * scale;
     } else {
       o << "–";
     }
@@ -529,14 +513,10 @@ std::string to_markdown(const GraspExperimentResult& r, const std::string& comma
         "RMS error (px) | frames found | perception (ms/frame) "
         "|\n|---|---|---|---|---|---|---|---|\n";
   for (const GraspSummary& s : r.summary) {
-    bool closed = false;
-    for (const auto& t : r.trials)
-      if (t.speed_mps == s.speed_mps && t.prediction == s.prediction && t.distance_at_close_m)
-        closed = true;
     md << "| " << std::setprecision(1) << s.speed_mps << " | " << to_string(s.prediction) << " | "
        << std::setprecision(0) << s.success_rate * 100 << " % | "
-       << or_dash(s.median_time_to_grasp_s, s.success_rate > 0, 2, 1) << " | "
-       << or_dash(s.median_distance_at_close_m, closed, 1, 1000) << " | " << std::setprecision(1)
+       << or_dash(s.median_time_to_grasp_s, 2, 1) << " | "
+       << or_dash(s.median_distance_at_close_m, 1, 1000) << " | " << std::setprecision(1)
        << s.head_rms_error_px << " | " << std::setprecision(1) << s.found_rate * 100 << " % | "
        << std::setprecision(2) << s.mean_latency_ms << " |\n";
   }

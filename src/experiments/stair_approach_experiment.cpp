@@ -1,7 +1,6 @@
 #include "stereoguide/experiments/stair_approach_experiment.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -9,11 +8,12 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
-#include <thread>
 
-#include "experiments/percentile.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/monte_carlo.hpp"
+#include "stereoguide/core/sample_statistics.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/sim/default_scenes.hpp"
@@ -25,15 +25,7 @@ namespace stereoguide::experiments {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180;
 using navigation::MeasurementStrategy;
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 double yaw_of(const Eigen::Isometry3d& T) {
   const Eigen::Vector3d x = T.linear().col(0);
@@ -225,8 +217,6 @@ class RenderedStairSensor {
   std::vector<RecordedFrame>* frames_ = nullptr;
 };
 
-using detail::percentile;
-
 }  // namespace
 
 const char* to_string(StairPerception p) {
@@ -272,7 +262,7 @@ namespace {
 StairTrialOutcome run_trial(const StairApproachExperimentConfig& cfg, int trial,
                             MeasurementStrategy strategy, std::vector<RecordedFrame>* frames) {
   // Everything random about the trial comes from (seed, trial), independent of the strategy.
-  std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
+  std::mt19937_64 rng(trial_seed(cfg.seed, static_cast<std::uint64_t>(trial)));
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double distance_m =
       cfg.min_start_distance_m +
@@ -450,9 +440,9 @@ StairStrategySummary summarize(const std::vector<StairTrialOutcome>& outcomes) {
   s.p95_blind_walk_error_m = percentile(walk, 0.95);
   const double n = static_cast<double>(outcomes.size());
   s.success_rate = ok / n;
-  s.median_clearance_error_m = percentile(clearance, 0.5);
-  s.p95_clearance_error_m = percentile(clearance, 0.95);
-  s.p95_yaw_error_deg = percentile(yaw, 0.95);
+  s.median_clearance_error_m = percentile(clearance, 0.5).value_or(0);
+  s.p95_clearance_error_m = percentile(clearance, 0.95).value_or(0);
+  s.p95_yaw_error_deg = percentile(yaw, 0.95).value_or(0);
   s.mean_steps = steps / n;
   s.mean_measurements = meas / n;
   return s;
@@ -463,7 +453,7 @@ StairApproachExperimentResult run_stair_approach_experiment(
   SG_EXPECTS(cfg.trials >= 0 && !cfg.strategies.empty());
   if (cfg.perception == StairPerception::rendered && !rendered_stair_perception_available()) {
     throw Error(
-        "rendered stair perception needs the `stairs` pipeline (issue 4), which is not built in; "
+        "rendered stair perception needs the `stairs` pipeline, which is not built in; "
         "use "
         "--perception synthetic",
         "--perception");
@@ -474,24 +464,16 @@ StairApproachExperimentResult run_stair_approach_experiment(
   result.config.progress = nullptr;  // the listener need not outlive the run
   const std::size_t per_trial = cfg.strategies.size();
   const std::size_t jobs = static_cast<std::size_t>(cfg.trials) * per_trial;
-  result.trials.resize(jobs);
-  const int threads = cfg.threads > 0
-                          ? cfg.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0};
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, jobs)));
-       ++t) {
-    pool.emplace_back([&] {
-      for (std::size_t j = next++; j < jobs; j = next++) {
-        result.trials[j] = run_stair_approach_trial(cfg, static_cast<int>(j / per_trial),
-                                                    cfg.strategies[j % per_trial]);
-        if (cfg.progress) cfg.progress(++done, static_cast<int>(jobs));
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
+  // One job per (trial, strategy); every strategy of a trial sees the same random start, drawn
+  // from trial_seed(seed, trial) inside the trial.
+  result.trials = run_trials(static_cast<int>(jobs), cfg.threads, cfg.seed,
+                             [&](const Trial& job) {
+                               const auto j = static_cast<std::size_t>(job.index);
+                               return run_stair_approach_trial(cfg, static_cast<int>(j / per_trial),
+                                                               cfg.strategies[j % per_trial]);
+                             },
+                             {.progress = cfg.progress, .stop = {}})
+                      .value();
   for (MeasurementStrategy s : cfg.strategies) {
     std::vector<StairTrialOutcome> of;
     for (const auto& o : result.trials) {
@@ -502,6 +484,12 @@ StairApproachExperimentResult run_stair_approach_experiment(
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
+
+namespace {
+nlohmann::json json_or_null(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+}  // namespace
 
 nlohmann::json to_json(const StairApproachExperimentResult& r) {
   nlohmann::json trials = nlohmann::json::array();
@@ -542,8 +530,8 @@ nlohmann::json to_json(const StairApproachExperimentResult& r) {
                      {"p95_yaw_error_deg", s.p95_yaw_error_deg},
                      {"mean_steps", s.mean_steps},
                      {"mean_measurements", s.mean_measurements},
-                     {"p95_last_look_error_m", s.p95_last_look_error_m},
-                     {"p95_blind_walk_error_m", s.p95_blind_walk_error_m},
+                     {"p95_last_look_error_m", json_or_null(s.p95_last_look_error_m)},
+                     {"p95_blind_walk_error_m", json_or_null(s.p95_blind_walk_error_m)},
                      {"sensor_calls", s.sensor_calls},
                      {"render_s", s.render_seconds},
                      {"detect_s", s.detect_seconds},
@@ -578,7 +566,7 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
   std::ostringstream md;
   md << std::fixed;
   const StairApproachExperimentConfig& c = r.config;
-  md << "Humanoid stair approach (issue 6, METHODS A5–A6): " << c.trials << " trials, seed "
+  md << "Humanoid stair approach (docs/methods.md A5–A6): " << c.trials << " trials, seed "
      << c.seed << ", perception `" << to_string(c.perception) << "`"
      << (c.perception == StairPerception::synthetic
              ? " (SyntheticStairSensor: true end points through the lens "
@@ -631,8 +619,17 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
     if (it->first == "open_loop") {
       md << "– | – |\n";
     } else {
-      md << std::setprecision(2) << x.p95_last_look_error_m * 100 << " | "
-         << x.p95_blind_walk_error_m * 100 << " |\n";
+      auto cm_or_dash = [](const std::optional<double>& v) {
+        std::ostringstream o;
+        if (v) {
+          o << std::fixed << std::setprecision(2) << *v * 100;
+        } else {
+          o << "–";
+        }
+        return o.str();
+      };
+      md << cm_or_dash(x.p95_last_look_error_m) << " | " << cm_or_dash(x.p95_blind_walk_error_m)
+         << " |\n";
     }
   }
   // Final error by start distance (1 m bins): mean |clearance error| per strategy.

@@ -67,7 +67,8 @@ struct GraspExperimentConfig {
   sim::GraspingArmConfig arm{};
   Eigen::Vector3d hand_start_m{0.35, -0.30, 0.95};
   ball::GraspControllerOptions controller{};  // use_prediction set per run
-  sim::RenderOptions render{1, 2.0, 0.5, 0, std::nullopt};
+  sim::RenderOptions render{
+      .supersample = 1, .noise_sigma = 2.0, .blur_sigma_px = 0.5, .seed = 0, .roi = std::nullopt};
   double synthetic_pixel_sigma_px =
       0.03;         // matches the rendered tracker's 3-D error (≈ 0.3 mm at 0.8 m)
   int threads = 0;  // 0: hardware_concurrency
@@ -128,9 +129,9 @@ struct GraspSummary {
   GraspPrediction prediction = GraspPrediction::on;
   int trials = 0;
   double success_rate = 0;
-  double median_time_to_grasp_s = 0;      // of the successful trials
-  double median_distance_at_close_m = 0;  // of the trials that closed
-  double head_rms_error_px = 0;           // RMS over all trials' frames
+  std::optional<double> median_time_to_grasp_s;      // of the successful trials (none: nullopt)
+  std::optional<double> median_distance_at_close_m;  // of the trials that closed (none: nullopt)
+  double head_rms_error_px = 0;                      // RMS over all trials' frames
   double mean_latency_ms = 0;
   double perception_rms_mm = 0;  // RMS over all trials' found frames
   double found_rate = 0;         // frames with a measurement

@@ -69,7 +69,8 @@ struct StairApproachExperimentConfig {
   // Rendered perception: 1×1 samples per pixel (speed; 2×2 was not more reliable for the
   // detector, docs/navigation.md), noise σ 1 grey level, blur σ 0.5 px; the seed is set per frame
   // and only the stair's neighbourhood is rendered.
-  sim::RenderOptions render{1, 1.0, 0.5, 0, std::nullopt};
+  sim::RenderOptions render{
+      .supersample = 1, .noise_sigma = 1.0, .blur_sigma_px = 0.5, .seed = 0, .roi = std::nullopt};
   double success_clearance_m = 0.015;
   double success_yaw_deg = 2.0;
   int threads = 0;            // 0: hardware_concurrency
@@ -109,9 +110,9 @@ struct StairStrategySummary {
   double p95_yaw_error_deg = 0;  // of |yaw error|
   double mean_steps = 0, mean_measurements = 0;
   std::map<std::string, int> status_counts;
-  // Error budget over the trials with a blind finish (0 when none): p95 of |last-look error| and of
-  // |blind walk error|.
-  double p95_last_look_error_m = 0, p95_blind_walk_error_m = 0;
+  // Error budget over the trials with a blind finish (nullopt, JSON null, when none): p95 of
+  // |last-look error| and of |blind walk error|.
+  std::optional<double> p95_last_look_error_m, p95_blind_walk_error_m;
   double render_seconds = 0, detect_seconds = 0;  // summed over the trials
   int sensor_calls = 0;
 };

@@ -2,12 +2,14 @@
 // The stair detector's options (stairs/stair_detector.hpp; docs/stairs.md): one struct for every
 // stage, each field beside the reason for its value.
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "stereoguide/core/angles.hpp"
 #include "stereoguide/features/edges.hpp"
 #include "stereoguide/features/hough.hpp"
 #include "stereoguide/features/line_fit.hpp"
 #include "stereoguide/features/sad_matcher.hpp"
+#include "stereoguide/stairs/stereo_consistency.hpp"
 
 namespace stereoguide::stairs {
 
@@ -69,6 +71,16 @@ struct StairOptions {
   // (features/hough.hpp); ≥ 90 is the standard full-θ transform. Same accumulator for both
   // peak detectors.
   double hough_gradient_window_deg = 15;
+  // The right image as witness of the rig (stairs/stereo_consistency.hpp): warnings, and no stair
+  // reported when its corners lie rows off their epipolar lines.
+  StereoConsistencyOptions stereo_check{};
 };
+
+// Checks a stair colour range (StairOptions::hsv_low/hsv_high): each bound in OpenCV's HSV ranges
+// (H 0–180, S and V 0–255), low S and V not above the high ones, and a hue range through 0 (low H
+// above high H) no wider than half the hue circle — a wider one is more likely swapped bounds
+// (90..35 would be every hue but green's) than a colour. Throws Error naming `where`.
+void validate_colour_range(const cv::Scalar& hsv_low, const cv::Scalar& hsv_high,
+                           const std::string& where);
 
 }  // namespace stereoguide::stairs
