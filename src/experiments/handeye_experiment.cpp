@@ -10,7 +10,9 @@
 #include <sstream>
 #include <thread>
 
+#include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/monte_carlo.hpp"
 #include "stereoguide/geometry/triangulation.hpp"
 #include "stereoguide/handeye/plate_corner_tracker.hpp"
 #include "stereoguide/handeye/relative_disparity.hpp"
@@ -21,15 +23,7 @@ namespace stereoguide::experiments {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 using robot::HeadCamera;
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // The target depth the world's offsets and the servo's coarse probe are sized for (the paper's
 // setting, METHODS B3); nearer targets scale both down (make_world, run_trial).
@@ -541,7 +535,7 @@ void run_calibrated(const HandeyeExperimentConfig& cfg, const World& world,
 
 TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, HeadMode mode,
                        int trial, const CalibrationPerturbation* perturbation) {
-  std::mt19937_64 rng(splitmix(cfg.seed ^ splitmix(static_cast<std::uint64_t>(trial) + 1)));
+  std::mt19937_64 rng(trial_seed(cfg.seed, static_cast<std::uint64_t>(trial)));
   const World world = make_world(cfg, rng);
   sim::ActiveHeadConfig hc = make_head_config(cfg, world, rng);
   // The servo loop only zooms in (toward the final focal length): a final focal length below the
@@ -641,19 +635,6 @@ TrialOutcome run_trial(const HandeyeExperimentConfig& cfg, double focal_mm, Head
   return out;
 }
 
-// Runs fn(i) for i in [0, n) on a pool of `threads` workers.
-template <class Fn>
-void parallel_for(int n, int threads, Fn fn) {
-  std::atomic<int> next{0};
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min(threads, std::max(1, n)); ++t) {
-    pool.emplace_back([&] {
-      for (int i = next++; i < n; i = next++) fn(i);
-    });
-  }
-  for (auto& th : pool) th.join();
-}
-
 std::pair<double, double> mean_std(const std::vector<double>& x) {
   if (x.empty()) return {0, 0};
   double m = 0, v = 0;
@@ -661,11 +642,6 @@ std::pair<double, double> mean_std(const std::vector<double>& x) {
   m /= static_cast<double>(x.size());
   for (double a : x) v += (a - m) * (a - m);
   return {m, x.size() > 1 ? std::sqrt(v / static_cast<double>(x.size() - 1)) : 0.0};
-}
-
-int thread_count(const HandeyeExperimentConfig& cfg) {
-  return cfg.threads > 0 ? cfg.threads
-                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 }  // namespace
@@ -684,7 +660,6 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
   HandeyeExperimentResult result;
   result.config = cfg;
   result.config.progress = nullptr;  // the listener need not outlive the run
-  const int threads = thread_count(cfg);
   const int total = cfg.trials * static_cast<int>(cfg.focal_mm.size() * cfg.modes.size());
   // Before any trial runs: a geometry without a bound fails now, not after the Monte-Carlo run.
   std::vector<std::array<double, 3>> bounds;
@@ -700,7 +675,7 @@ HandeyeExperimentResult run_handeye_experiment(const HandeyeExperimentConfig& cf
       s.trials = cfg.trials;
       s.outcomes.resize(cfg.trials);
       const auto t0 = std::chrono::steady_clock::now();
-      parallel_for(cfg.trials, threads, [&](int i) {
+      run_indexed(cfg.trials, cfg.threads, [&](int i) {
         s.outcomes[i] = run_handeye_trial(cfg, f, mode, i);
         if (cfg.progress) cfg.progress(++done, total);
       });
@@ -839,7 +814,7 @@ RobustnessResult run_robustness_experiment(
   std::atomic<int> done{0};
   for (const CalibrationPerturbation& p : perturbations) {
     std::vector<TrialOutcome> outcomes(static_cast<std::size_t>(cfg.trials));
-    parallel_for(cfg.trials, thread_count(cfg), [&](int i) {
+    run_indexed(cfg.trials, cfg.threads, [&](int i) {
       outcomes[static_cast<std::size_t>(i)] =
           run_handeye_trial(cfg, result.focal_mm, HeadMode::static_cameras, i, p);
       if (cfg.progress) cfg.progress(++done, total);
