@@ -49,10 +49,11 @@ SANITIZER_ENV = ASAN_OPTIONS=exitcode=86:detect_leaks=1:abort_on_error=0 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0 \
 	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 TSAN_OPTIONS=exitcode=88:halt_on_error=1
 
-# AddressSanitizer + UndefinedBehaviorSanitizer over the whole test suite.
+# AddressSanitizer + UndefinedBehaviorSanitizer over the whole test suite. Without the Python
+# module: an uninstrumented interpreter cannot load instrumented libraries (ASan must come first).
 test-sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DSG_SANITIZE=address,undefined \
-		-DSG_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+		-DSG_BUILD_BENCH=OFF -DSG_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	$(SANITIZER_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
 
@@ -60,7 +61,7 @@ test-sanitize: deps
 TSAN_TESTS = test_experiments test_core
 test-tsan: deps
 	cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Release -DSG_SANITIZE=thread \
-		-DSG_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+		-DSG_BUILD_BENCH=OFF -DSG_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TESTS)
 	for t in $(TSAN_TESTS); do $(SANITIZER_ENV) $(TSAN_DIR)/bin/$$t || exit 1; done
 

@@ -27,8 +27,10 @@ add_test(NAME DemoReport.OpensInHeadlessChromium
                  ${PROJECT_BINARY_DIR}/browser-test)
 set_tests_properties(DemoReport.OpensInHeadlessChromium PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # The installed package (examples/): installed into a temporary prefix, the examples built against
-# it (not against this tree) and run. Needs the CLI to render its test pair.
-if(TARGET stereoguide)
+# it (not against this tree) and run. Needs the CLI to render its test pair. Not in sanitizer
+# builds: the examples are built as a user builds them, uninstrumented, and an uninstrumented
+# program cannot load instrumented libraries.
+if(TARGET stereoguide AND NOT SG_SANITIZE)
   add_test(NAME Install.ExamplesBuildAgainstInstalledPackage
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/examples_test.sh ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/install-test)
