@@ -41,13 +41,17 @@ format-check: deps
 
 # Reliability (docs/reliability.md). Each in its own build folder; a sanitizer finding aborts the
 # test with its own exit code (86 ASan, 87 UBSan, 88 TSan), never one a test expects.
+# OpenCV's USB camera backends (gphoto2, FireWire) are off in these runs: probing them for a missing
+# camera or a non-video file leaks libusb device lists inside those uninstrumented libraries (from a
+# plugin already unloaded, so no suppression can name it); CI machines have no such cameras.
 SANITIZE_DIR ?= build-sanitize
 TSAN_DIR ?= build-tsan
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 30
 SANITIZER_ENV = ASAN_OPTIONS=exitcode=86:detect_leaks=1:abort_on_error=0 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0 \
-	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 TSAN_OPTIONS=exitcode=88:halt_on_error=1
+	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 TSAN_OPTIONS=exitcode=88:halt_on_error=1 \
+	OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0 OPENCV_VIDEOIO_PRIORITY_FIREWIRE=0
 
 # AddressSanitizer + UndefinedBehaviorSanitizer over the whole test suite. Without the Python
 # module: an uninstrumented interpreter cannot load instrumented libraries (ASan must come first).
