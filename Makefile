@@ -62,12 +62,14 @@ test-sanitize: deps
 	$(SANITIZER_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
 
 # ThreadSanitizer over what runs on several threads: the Monte-Carlo experiments, the progress bar.
+# OpenCV's own thread pool (TBB, uninstrumented) is off: TSan cannot see its synchronisation and
+# reported a race on a mutex inside libopencv_imgproc; our threads are what this run checks.
 TSAN_TESTS = test_experiments test_core
 test-tsan: deps
 	cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Release -DSG_SANITIZE=thread \
 		-DSG_BUILD_BENCH=OFF -DSG_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TESTS)
-	for t in $(TSAN_TESTS); do $(SANITIZER_ENV) $(TSAN_DIR)/bin/$$t || exit 1; done
+	for t in $(TSAN_TESTS); do $(SANITIZER_ENV) OPENCV_FOR_THREADS_NUM=1 $(TSAN_DIR)/bin/$$t || exit 1; done
 
 # libFuzzer targets (fuzz/README.md), built with clang; each runs FUZZ_SECONDS from its corpus.
 fuzz-build: deps
