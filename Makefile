@@ -50,7 +50,7 @@ FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 30
 SANITIZER_ENV = ASAN_OPTIONS=exitcode=86:detect_leaks=1:abort_on_error=0 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0 \
-	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 TSAN_OPTIONS=exitcode=88:halt_on_error=1 \
+	UBSAN_OPTIONS=exitcode=87:print_stacktrace=1 TSAN_OPTIONS=exitcode=88:halt_on_error=1:suppressions=$(CURDIR)/tests/sanitizer/tsan.supp \
 	OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0 OPENCV_VIDEOIO_PRIORITY_FIREWIRE=0
 
 # AddressSanitizer + UndefinedBehaviorSanitizer over the whole test suite. Without the Python
@@ -62,14 +62,14 @@ test-sanitize: deps
 	$(SANITIZER_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
 
 # ThreadSanitizer over what runs on several threads: the Monte-Carlo experiments, the progress bar.
-# OpenCV's own thread pool (TBB, uninstrumented) is off: TSan cannot see its synchronisation and
-# reported a race on a mutex inside libopencv_imgproc; our threads are what this run checks.
+# Races inside uninstrumented OpenCV and TBB are suppressed (tests/sanitizer/tsan.supp): TSan cannot
+# see their synchronisation; our threads are what this run checks.
 TSAN_TESTS = test_experiments test_core
 test-tsan: deps
 	cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=Release -DSG_SANITIZE=thread \
 		-DSG_BUILD_BENCH=OFF -DSG_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
 	cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TESTS)
-	for t in $(TSAN_TESTS); do $(SANITIZER_ENV) OPENCV_FOR_THREADS_NUM=1 $(TSAN_DIR)/bin/$$t || exit 1; done
+	for t in $(TSAN_TESTS); do $(SANITIZER_ENV) $(TSAN_DIR)/bin/$$t || exit 1; done
 
 # libFuzzer targets (fuzz/README.md), built with clang; each runs FUZZ_SECONDS from its corpus.
 fuzz-build: deps
