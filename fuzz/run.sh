@@ -4,7 +4,7 @@
 # fails the run and leaves the input in $WORK/NAME/ (make it a regression test: fuzz/README.md).
 # Usage: fuzz/run.sh BIN_DIR SECONDS [TARGET...]
 set -euo pipefail
-bin=${1:?bin dir}
+bin=$(cd "${1:?bin dir}" && pwd)  # absolute: each target runs inside its scratch folder
 seconds=${2:-30}
 shift 2 || true
 here=$(cd "$(dirname "$0")" && pwd)
