@@ -304,6 +304,10 @@ fs::path sibling(const fs::path& path, const std::string& from, const std::strin
 StereoRig read_rig_file(const fs::path& path) {
   const std::string file = path.string();
   cv::FileStorage storage = open_for_reading(path);
+  // FileStorage's operator[] throws cv::Exception when the top level is not a map (fuzzing found
+  // a file whose text after a comment made it a scalar): refused here as the file's error.
+  if (!storage.root().isMap())
+    throw Error("the top level is not a map of keys (a rig file is `key: value` lines)", file);
   const bool has_size = has_key(storage, "image_width") || has_key(storage, "image_height");
   const bool has_R = has_key(storage, "R"), has_T = has_key(storage, "T"),
              has_M1 = has_key(storage, "M1");
