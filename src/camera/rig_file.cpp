@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "camera/file_storage_keys.hpp"
 #include "stereoguide/core/document_reader.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/output_files.hpp"
@@ -35,10 +36,7 @@ std::string shape_of(const cv::Mat& m) {
 // literals, no repeated key, before any value is read.
 cv::FileStorage open_for_reading(const fs::path& path) { return open_file_storage(path); }
 
-bool has_key(const cv::FileStorage& storage, const std::string& key) {
-  const cv::FileNode node = storage[key];
-  return !node.empty() && !node.isNone();
-}
+using detail::has_key;
 
 // A matrix written by cv::FileStorage (!!opencv-matrix: rows, cols, dt, data) or a plain YAML
 // sequence of numbers (read as 1×N), as CV_64F; its data must fit its dt exactly and be finite.
@@ -286,18 +284,7 @@ StereoRig read_opencv_stereo_calib(const fs::path& intrinsics, const fs::path& e
 
 namespace {
 
-// intrinsics.yml ↔ extrinsics.yml in the same folder (also left_intrinsics.yml ↔
-// left_extrinsics.yml).
-fs::path sibling(const fs::path& path, const std::string& from, const std::string& to) {
-  std::string name = path.filename().string();
-  const auto pos = name.find(from);
-  if (pos != std::string::npos) {
-    name.replace(pos, from.size(), to);
-  } else {
-    name = to + ".yml";
-  }
-  return path.parent_path() / name;
-}
+using detail::sibling;
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 
 #include <system_error>
 
+#include "camera/file_storage_keys.hpp"
 #include "plain_yaml.hpp"
 #include "stereoguide/camera/kalibr_camchain.hpp"
 #include "stereoguide/camera/rig_file.hpp"
@@ -35,24 +36,6 @@ bool is_file_storage_text(const std::string& text) {
   return text.compare(first, 5, "%YAML") == 0 || text[first] == '<' || text[first] == '{';
 }
 
-bool node_present(const cv::FileStorage& storage, const char* key) {
-  const cv::FileNode node = storage[key];
-  return !node.empty() && !node.isNone();
-}
-
-// stereo_calib's other file beside `path`: "intrinsics" <-> "extrinsics" in the name, else
-// extrinsics.yml / intrinsics.yml in the same folder (read_rig_file's rule).
-fs::path sibling(const fs::path& path, const std::string& from, const std::string& to) {
-  std::string name = path.filename().string();
-  const auto pos = name.find(from);
-  if (pos != std::string::npos) {
-    name.replace(pos, from.size(), to);
-  } else {
-    name = to + ".yml";
-  }
-  return path.parent_path() / name;
-}
-
 bool regular_file(const fs::path& path) {
   std::error_code ec;
   return fs::is_regular_file(path, ec);
@@ -64,13 +47,15 @@ FileKind classify(const fs::path& path) {
   if (is_file_storage_text(text)) {
     check_document_bounds(text, file);
     const cv::FileStorage storage = parse_file_storage(text, file);
-    const bool size = node_present(storage, "image_width") || node_present(storage, "image_height");
-    const bool M1 = node_present(storage, "M1"), R = node_present(storage, "R"),
-               T = node_present(storage, "T");
+    const bool size =
+        detail::has_key(storage, "image_width") || detail::has_key(storage, "image_height");
+    const bool M1 = detail::has_key(storage, "M1"), R = detail::has_key(storage, "R"),
+               T = detail::has_key(storage, "T");
     // stereo_calib writes no image size; stereoguide's export adds one, and then the extrinsics
     // file beside it says which this is (a rig file that lost its R stays a rig file, whose
     // reader names the missing key).
-    if (M1 && !R && !T && (!size || regular_file(sibling(path, "intrinsics", "extrinsics"))))
+    if (M1 && !R && !T &&
+        (!size || regular_file(detail::sibling(path, "intrinsics", "extrinsics"))))
       return FileKind::opencv_intrinsics;
     if (!M1 && R && !size) return FileKind::opencv_extrinsics;
     if (size || (M1 && R)) return FileKind::stereoguide_rig;
@@ -174,13 +159,13 @@ RigSource locate_rig(const std::string& spec) {
     case FileKind::kalibr_camchain:
       return {RigFormat::kalibr_camchain, {path}};
     case FileKind::opencv_intrinsics: {
-      const fs::path extrinsics = sibling(path, "intrinsics", "extrinsics");
+      const fs::path extrinsics = detail::sibling(path, "intrinsics", "extrinsics");
       if (!regular_file(extrinsics))
         return {RigFormat::opencv_stereo_calib, {path}};  // read_rig_file says what is missing
       return pair_of(path, extrinsics, spec);
     }
     case FileKind::opencv_extrinsics: {
-      const fs::path intrinsics = sibling(path, "extrinsics", "intrinsics");
+      const fs::path intrinsics = detail::sibling(path, "extrinsics", "intrinsics");
       if (!regular_file(intrinsics)) return {RigFormat::opencv_stereo_calib, {path}};
       return pair_of(intrinsics, path, spec);
     }
