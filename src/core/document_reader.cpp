@@ -290,6 +290,63 @@ void check_integer_literals(std::string_view text, const std::string& file) {
   }
 }
 
+// OpenCV 4.6's YAML parser loops forever on some malformed streams: its stream loop neither
+// advances nor fails on a '-' that does not begin '---' after the first document, and a root
+// that starts past column 0 ends that document early, so the parser resumes mid-line (the fuzzer
+// found `%YAML:1.0\n t:0\n--\n-`). A root at column 0 ends only at `...` or the end of the
+// text, so one document whose root starts at column 0, with nothing after a closing `...`, never
+// reaches that loop; every file stereoguide, OpenCV or a user writes by hand is one. A NUL byte
+// makes FileStorage read a line short: no text file has one.
+void check_single_yaml_document(std::string_view text, const std::string& file) {
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos)
+    throw Error("byte 0 on line " +
+                    std::to_string(1 + std::count(text.begin(), text.begin() + nul, '\n')) +
+                    ": not a text file",
+                file);
+  if (starts_json(text) || starts_xml(text)) return;
+  const auto blank_or_comment = [](std::string_view row) {
+    const auto first = row.find_first_not_of(" \r");
+    return first == std::string_view::npos || row[first] == '#';
+  };
+  // `---` or `...` alone on its line, with spaces or a comment after it.
+  const auto marker = [&](std::string_view row, std::string_view mark) {
+    return row.substr(0, 3) == mark && blank_or_comment(row.substr(3));
+  };
+  bool started = false, content = false, ended = false;
+  int line = 0;
+  for (std::size_t i = 0; i < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', i), text.size());
+    const std::string_view row = text.substr(i, end - i);
+    i = end + 1;
+    if (blank_or_comment(row)) continue;
+    const std::string at = " (line " + std::to_string(line + 1) + ")";
+    if (ended)
+      throw Error("text after the document's end marker `...`" + at +
+                      ": a FileStorage file holds one YAML document",
+                  file);
+    if (!content) {
+      if (row.find_first_not_of(' ') != std::string_view::npos &&
+          row[row.find_first_not_of(' ')] == '%')
+        continue;  // a directive (%YAML:1.0)
+      if (marker(row, "---")) {
+        if (started) throw Error("a second `---`" + at + " before any key", file);
+        started = true;
+        continue;
+      }
+      if (row[0] == ' ' || row[0] == '\r' || row.substr(0, 3) == "---")
+        throw Error("the document's first key must start a line of its own at column 0" + at, file);
+      content = true;
+      continue;
+    }
+    if (marker(row, "...")) {
+      ended = true;
+      continue;
+    }
+    if (row.substr(0, 3) == "---" || row.substr(0, 3) == "...")
+      throw Error("a second YAML document" + at + ": a FileStorage file holds one", file);
+  }
+}
+
 void check_unique_keys(const cv::FileNode& node, const std::string& path, const std::string& file) {
   if (node.isMap()) {
     std::set<std::string> seen;
@@ -312,6 +369,7 @@ void check_unique_keys(const cv::FileNode& node, const std::string& path, const 
 }  // namespace
 
 cv::FileStorage parse_file_storage(const std::string& text, const std::string& file) {
+  check_single_yaml_document(text, file);
   check_integer_literals(text, file);
   cv::FileStorage storage;
   try {

@@ -101,6 +101,30 @@ TEST(DocumentReader, RefusesAKeyGivenTwiceAtAnyLevel) {
             std::string::npos);
 }
 
+// OpenCV 4.6's YAML parser never returns on these (the first was found by fuzz_scene_reader; its
+// whole input is fuzz/corpus/fuzz_scene_reader/regression-opencv-yaml-parser-hang): each is
+// refused before FileStorage sees it, naming the line.
+TEST(DocumentReader, RefusesYamlStreamsOnWhichFileStorageNeverReturns) {
+  const std::pair<std::string, std::string> refused[] = {
+      {"%YAML:1.0\n t:0\n--\n-", "first key must start a line of its own at column 0 (line 2)"},
+      {"%YAML:1.0\n--- a: 1\n-\n", "first key must start a line of its own at column 0 (line 2)"},
+      {"%YAML:1.0\na: 1\n...\n-x\n", "text after the document's end marker `...` (line 4)"},
+      {"%YAML:1.0\na: 1\n... -\n", "a second YAML document (line 3)"},
+      {"%YAML:1.0\na: 1\n---\n-\n", "a second YAML document (line 3)"},
+      {"%YAML:1.0\n---\n---\na: 1\n", "a second `---` (line 3) before any key"},
+      {std::string("%YAML:1.0\na: 1\n\0\n", 17), "byte 0 on line 3: not a text file"},
+  };
+  for (const auto& [text, message] : refused)
+    EXPECT_NE(error_of([&] { parse_file_storage(text, "s.yaml"); }).find(message),
+              std::string::npos)
+        << text << " -> " << error_of([&] { parse_file_storage(text, "s.yaml"); });
+  // What FileStorage itself writes, and hand-written files around the same rules, still parse.
+  for (const std::string ok :
+       {"%YAML:1.0\n---\na: 1\nb:\n   - 1\n   - 2\n", "%YAML:1.0\n# c\n\na: 1\n...\n# end\n",
+        "%YAML:1.0\n--- # start\na: { b: 1 }\n", "{\"a\": 1}"})
+    EXPECT_NO_THROW(parse_file_storage(ok, "s.yaml")) << ok;
+}
+
 cv::Mat matrix(const std::string& dt, const std::string& data, int rows = 1, int cols = 3) {
   const std::string text = "%YAML:1.0\nM: !!opencv-matrix\n  rows: " + std::to_string(rows) +
                            "\n  cols: " + std::to_string(cols) + "\n  dt: " + dt + "\n  data: [ " +

@@ -12,7 +12,9 @@
 //     and JSON, XML elements) at most `max_depth`, before any parser sees the text. It knows
 //     nothing of FileStorage: readers of other formats (yaml-cpp for ROS camera_info or Kalibr)
 //     call it on their text too;
-//  3. for FileStorage: parse_file_storage() refuses integer literals outside 32 bits (checked as
+//  3. for FileStorage: parse_file_storage() refuses a NUL byte, YAML that is not one document
+//     whose root starts at column 0 (OpenCV 4.6's parser loops forever on some such texts),
+//     integer literals outside 32 bits (checked as
 //     64-bit numbers, before any narrowing) and decimal integers with a leading zero, parses, and
 //     refuses a key given twice in any map; read_file_storage_matrix() reads a matrix's data
 //     itself and converts it to double only when that is exact for its `dt`.
@@ -46,9 +48,10 @@ void check_document_bounds(std::string_view text, const std::string& file,
 // The nesting depth check_document_bounds() measures (for tests and for other readers' messages).
 int document_depth(std::string_view text);
 
-// FileStorage (YAML, JSON or XML, detected from the text) parsed from a checked text: integer
-// literals within 32 bits and without a leading zero, then no key repeated in any map. Throws
-// Error naming `file` and the key; a parse error keeps OpenCV's message.
+// FileStorage (YAML, JSON or XML, detected from the text) parsed from a checked text: one YAML
+// document rooted at column 0, no NUL byte, integer literals within 32 bits and without a leading
+// zero, then no key repeated in any map. Throws Error naming `file` and the key; a parse error
+// keeps OpenCV's message.
 cv::FileStorage parse_file_storage(const std::string& text, const std::string& file);
 
 // read_document_text + check_document_bounds + parse_file_storage.
