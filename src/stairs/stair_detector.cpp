@@ -62,8 +62,13 @@ std::optional<std::string> not_a_step(const StairEstimate& floor_constraint,
 
 // Stages 6–8 on a chosen baseline: floor-constraint estimate, step check, end-point matching,
 // off-floor check, triangulated estimate, combination. Fills `obs` (found or the reason).
+// `off_plane_failure`: the off-plane check refused the candidate. A pair that does not fit the
+// rig fails that check too (it compares the left image with the floor-warped right one), so the
+// stereo check still runs and, when it finds the pair misaligned, names that instead of "on the
+// floor plane"; otherwise the off-plane reason stands.
 void measure_from_baseline(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                            const BaselineChoice& choice, const StairOptions& options,
+                           const std::optional<std::string>& off_plane_failure,
                            StairObservation& obs) {
   const features::RefinedLine& B = choice.baseline;
   // Partial: a baseline end at the image (or colour-region) border is not the stair's corner.
@@ -73,13 +78,13 @@ void measure_from_baseline(const StereoRig& rig, const cv::Mat& left_bgr, const 
     if (!rig.left.contains(q, options.border_margin_px)) obs.partial = true;
   const auto fc = estimate_floor_constraint(rig, B, choice.riser_top, options);
   if (!fc) {
-    obs.reason = fc.message();
+    obs.reason = off_plane_failure.value_or(fc.message());
     return;
   }
   obs.floor_constraint = fc->estimate;
   obs.floor_constraint_sigma = fc->sigma;
   if (const auto why = not_a_step(fc->estimate, options)) {
-    obs.reason = *why;
+    obs.reason = off_plane_failure.value_or(*why);
     return;
   }
   const auto t0 = Clock::now();
@@ -102,6 +107,10 @@ void measure_from_baseline(const StereoRig& rig, const cv::Mat& left_bgr, const 
   obs.warnings = stereo.warnings;
   if (stereo.contradicts) {
     obs.reason = stereo.warnings.front();
+    return;
+  }
+  if (off_plane_failure) {
+    obs.reason = *off_plane_failure;
     return;
   }
   if (!obs.partial)
@@ -138,32 +147,36 @@ StairObservation detect_stairs(const StereoRig& rig, const cv::Mat& left_bgr,
   obs.timing.colour_ms = ms_since(t0);
   if (!candidate) return not_found(candidate.message());
   obs.candidate_px = candidate->region;
+  std::optional<std::string> off_plane_failure;
   if (options.require_off_plane) {
     t0 = Clock::now();
     const auto off = check_off_plane(rig, left_bgr, right_bgr, *candidate, options);
     obs.timing.off_plane_ms = ms_since(t0);
-    if (!off) return not_found(off.message());
+    if (!off) off_plane_failure = off.message();
   }
+  // Past a failed off-plane check the stages run on only to let the stereo check name a
+  // misaligned pair (measure_from_baseline); any other failure reports the off-plane reason.
+  auto refused = [&](const std::string& why) { return not_found(off_plane_failure.value_or(why)); };
   t0 = Clock::now();
   const auto contrast = colour_contrast_image(left_bgr, *candidate);
-  if (!contrast) return not_found(contrast.message());
+  if (!contrast) return refused(contrast.message());
   const EdgeSet edges = region_edge_points(rig.left, *contrast, candidate->region, options.edges);
   obs.timing.edges_ms = ms_since(t0);
-  if (edges.points_ideal_px.size() < 20) return not_found("too few edges in the colour region");
+  if (edges.points_ideal_px.size() < 20) return refused("too few edges in the colour region");
   t0 = Clock::now();
   const auto lines = hough_stair_lines(edges, options);
   obs.hough_lines = static_cast<int>(lines.size());
   obs.timing.hough_ms = ms_since(t0);
-  if (lines.size() < 2) return not_found("fewer than two lines in the colour region");
+  if (lines.size() < 2) return refused("fewer than two lines in the colour region");
   t0 = Clock::now();
   const RegionMask stair{candidate->blob_mask, candidate->region};
   auto choice = choose_baseline(rig, edges, lines, stair, options);
-  if (!choice) return not_found(choice.message());
+  if (!choice) return refused(choice.message());
   obs.family_lines_px = std::move(choice->family);
   obs.baseline_px = segment_px(rig.left, choice->baseline);
   if (choice->riser_top) obs.riser_top_px = segment_px(rig.left, *choice->riser_top);
   obs.timing.lines_ms = ms_since(t0);
-  measure_from_baseline(rig, left_bgr, right_bgr, *choice, options, obs);
+  measure_from_baseline(rig, left_bgr, right_bgr, *choice, options, off_plane_failure, obs);
   obs.timing.total_ms = ms_since(t_start);
   return obs;
 }

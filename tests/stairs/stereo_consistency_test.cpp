@@ -53,20 +53,18 @@ TEST(StereoConsistency, AFittingRigPutsTheCornersOnTheirEpipolarCurves) {
 // Measured before the check: 40 rows gave found, 1.757 m for 2.000 m with a 25 µm σ.
 TEST(StereoConsistency, ALeftImageShiftedByRowsIsNotAConfidentStair) {
   const auto p = default_pair(2.0, 0.0, 4);
-  int reached_corners = 0;
   for (const int rows : {8, 20, 40}) {
     const auto obs =
         sg::stairs::detect_stairs(p.head.rig, shifted_down(p.img.left, rows), p.img.right);
     EXPECT_FALSE(obs.found) << rows;
     // The off-plane check compares the left image with the floor-warped right one, so a shift
-    // can already fail it there (20 rows: "on the floor plane"); past it, the corners decide.
-    if (!obs.baseline_px) continue;
+    // can fail it too (20 rows did); the reason must still name the misalignment, not "on the
+    // floor plane".
+    ASSERT_TRUE(obs.baseline_px) << rows << ": " << obs.reason;
     EXPECT_NE(obs.reason.find("epipolar"), std::string::npos) << rows << ": " << obs.reason;
     ASSERT_TRUE(obs.epipolar_error_px) << rows;
     EXPECT_NEAR(*obs.epipolar_error_px, rows, 0.25 * rows) << rows;
-    ++reached_corners;
   }
-  EXPECT_GE(reached_corners, 2);
 }
 
 // Between "fits" and "contradicts": a 1.5-row shift is reported, and the stair still is.
