@@ -1,7 +1,10 @@
-// The command line (apps/stereoguide): every command registered as the CLI does, with its
-// callback replaced by nothing, so that the parser, every option's conversion and check, and the
-// list check run on any argument vector (one argument per line of the input) without running a
-// command. Expected outcomes: parsed, a CLI11 parse error, or a stereoguide::Error.
+// The command line (apps/stereoguide): every command registered as the CLI does, so that the
+// parser, every option's conversion and check, and the list check run on any argument vector (one
+// argument per line of the input) without running a command: the root's parse-complete callback,
+// which CLI11 runs after every option's check and before any subcommand's callback, stops there.
+// (Replacing the commands' callbacks instead frees the options their checks write into: a
+// use-after-free of the harness's own making.) Expected outcomes: parsed, a CLI11 parse error, or
+// a stereoguide::Error.
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <cstdint>
@@ -12,12 +15,7 @@
 #include "stereoguide/core/error.hpp"
 
 namespace {
-void disable_callbacks(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-    sub->callback([] {});
-    disable_callbacks(*sub);
-  }
-}
+struct ParsedWithoutRunning {};
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -38,10 +36,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   app.require_subcommand(1);
   app.fallthrough();
   stereoguide::cli::add_all_commands(app);
-  disable_callbacks(app);
+  app.parse_complete_callback([] { throw ParsedWithoutRunning{}; });
   try {
     stereoguide::cli::check_list_arguments(app, static_cast<int>(argv.size()), argv.data());
     app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const ParsedWithoutRunning&) {
   } catch (const CLI::Error&) {
   } catch (const stereoguide::Error&) {
   }

@@ -381,6 +381,11 @@ cv::FileStorage parse_file_storage(const std::string& text, const std::string& f
                                  ? " (the first line of a FileStorage YAML file must be %YAML:1.0)"
                                  : "";
     throw Error("malformed file, OpenCV FileStorage cannot parse it: " + e.err + hint, file);
+  } catch (const std::exception& e) {
+    // FileStorage lets some C++ exceptions out of its parser (std::length_error for a matrix
+    // whose size key has no value, found by fuzz_rig_reader).
+    throw Error(std::string("malformed file, OpenCV FileStorage failed on it (") + e.what() + ")",
+                file);
   }
   if (!storage.isOpened())
     throw Error("not a FileStorage file (YAML starting with %YAML:1.0, JSON or XML)", file);

@@ -352,6 +352,27 @@ TEST_F(Hostile, DeeplyNestedFilesAreRefusedByEveryReader) {
   check({"calibrate-arm", "--moves", s("deep.json")}, nested);
 }
 
+// Each input a fuzzer once crashed or hung on (fuzz/README.md) is a clear error from the command
+// that reads that kind of file, within the test's time limit.
+TEST_F(Hostile, EveryFuzzFindingIsAClearErrorFromTheCommand) {
+  const fs::path corpus = fs::path(SG_SOURCE_DIR) / "fuzz" / "corpus";
+  int inputs = 0;
+  for (const auto& [target, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"fuzz_rig_reader", {"rig", "--rig"}},
+           {"fuzz_scene_reader", {"sim", "render", "--scene"}}})
+    for (const auto& entry : fs::directory_iterator(corpus / target)) {
+      if (entry.path().filename().string().rfind("regression-", 0) != 0) continue;
+      fs::copy_file(entry.path(), p("finding.yaml"), fs::copy_options::overwrite_existing);
+      std::vector<std::string> command = args;
+      command.push_back(s("finding.yaml"));
+      if (target == "fuzz_scene_reader") command.insert(command.end(), {"--out", s("out")});
+      SCOPED_TRACE(entry.path().string());
+      check(command, {1, "error: "});
+      ++inputs;
+    }
+  EXPECT_GE(inputs, 3);
+}
+
 // ---- 5. silent wrong values ----
 
 TEST_F(Hostile, RigValuesFileStorageWouldChangeAreRefused) {
