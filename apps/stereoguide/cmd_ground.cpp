@@ -127,9 +127,8 @@ void add_ground_command(CLI::App& app) {
       calib::BoardGroundOptions o;
       o.max_normal_angle_deg = a->max_angle_deg;
       o.max_offset_difference_m = a->max_offset_m;
-      std::string failure;
-      const auto g = calib::ground_from_board(rig, left, right, *board, o, &failure);
-      if (!g) throw Error(failure, a->left + " / " + a->right);
+      const auto g = calib::ground_from_board(rig, left, right, *board, o);
+      if (!g) throw Error(g.message(), a->left + " / " + a->right);
       j = {{"mode", "board"},
            {"left_only", plane_json(g->plane_left_only)},
            {"right_only", plane_json(g->plane_right_only)},
@@ -163,8 +162,7 @@ void add_ground_command(CLI::App& app) {
     j["camera_height_m"] = rig.ground->d_m;
     // Stereo-only robust floor fit (obstacles module): a bumped camera shows as disagreement.
     if (!left.empty() && !right.empty()) {
-      obstacles::FloorFitFailure why;
-      const auto fit = obstacles::estimate_floor_plane_from_stereo(rig, left, right, {}, &why);
+      const auto fit = obstacles::estimate_floor_plane_from_stereo(rig, left, right);
       if (fit && fit->normal_angle_deg && fit->height_difference_m) {
         const bool agrees = *fit->normal_angle_deg <= a->check_angle_deg &&
                             std::abs(*fit->height_difference_m) <= a->check_height_m;
@@ -182,7 +180,7 @@ void add_ground_command(CLI::App& app) {
       } else if (fit) {
         j["stereo_floor_fit"] = {{"plane", plane_json(fit->plane)}, {"inliers", fit->inliers}};
       } else {
-        j["stereo_floor_fit"] = {{"failed", why.reason}};
+        j["stereo_floor_fit"] = {{"failed", fit.message()}};
       }
     }
     validate_rig(rig, "ground result");

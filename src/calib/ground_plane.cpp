@@ -64,24 +64,21 @@ double plane_normal_angle_deg(const GroundPlane& a, const GroundPlane& b) {
   return std::acos(std::clamp(a.normal_left.dot(b.normal_left), -1.0, 1.0)) * 180 / kPi;
 }
 
-std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left,
-                                             const cv::Mat& right, const BoardSpec& board,
-                                             const BoardGroundOptions& options,
-                                             std::string* failure) {
+Result<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left,
+                                      const cv::Mat& right, const BoardSpec& board,
+                                      const BoardGroundOptions& options) {
   BoardGround out;
   std::vector<cv::Point2f> q_left, q_right;
   const auto T_left_board = board_pose(left, rig.left, board, &out.rms_left_px, &q_left);
   const auto T_right_board = board_pose(right, rig.right, board, &out.rms_right_px, &q_right);
   if (!T_left_board || !T_right_board) {
-    if (failure) {
-      *failure = std::string("board ") + std::to_string(board.cols) + "x" +
-                 std::to_string(board.rows) + " not found in the " +
-                 (!T_left_board && !T_right_board ? "left and right"
-                  : !T_left_board                 ? "left"
-                                                  : "right") +
-                 " image";
-    }
-    return std::nullopt;
+    return Failure{FailureKind::not_found, std::string("board ") + std::to_string(board.cols) +
+                                               "x" + std::to_string(board.rows) +
+                                               " not found in the " +
+                                               (!T_left_board && !T_right_board ? "left and right"
+                                                : !T_left_board                 ? "left"
+                                                                                : "right") +
+                                               " image"};
   }
   // The square as the rig measures it: solvePnP takes --square on trust, so a wrong one scales the
   // plane's distance (d halves for a square given half its size) while both cameras still agree
@@ -112,17 +109,13 @@ std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat
     const Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
     out.stereo_square_m = T.block<3, 1>(0, 0).norm();
     if (!(std::abs(*out.stereo_square_m / board.square_m - 1) <= options.max_square_scale_error)) {
-      if (failure) {
-        char buf[320];
-        std::snprintf(buf, sizeof buf,
-                      "the board's squares measure %.4f m by stereo triangulation with this rig, "
-                      "but the square size "
-                      "given is %.4f m: wrong --square (or --board), or the rig's baseline or "
-                      "extrinsics are wrong",
-                      *out.stereo_square_m, board.square_m);
-        *failure = buf;
-      }
-      return std::nullopt;
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "the board's squares measure %.4f m by stereo triangulation with this rig, "
+                    "but the square size given is %.4f m: wrong --square (or --board), or the "
+                    "rig's baseline or extrinsics are wrong",
+                    *out.stereo_square_m, board.square_m);
+      return Failure{FailureKind::rejected, std::string(buf)};
     }
   }
   out.plane_left_only = plane_of_board(*T_left_board);

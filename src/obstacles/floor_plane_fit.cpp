@@ -41,14 +41,10 @@ std::pair<Eigen::Vector3d, double> fit_plane(const std::vector<Eigen::Vector3d>&
 
 }  // namespace
 
-std::optional<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, const cv::Mat& left,
-                                                         const cv::Mat& right,
-                                                         const FloorFitOptions& options,
-                                                         FloorFitFailure* failure) {
-  auto fail = [&](const std::string& why) -> std::optional<FloorFit> {
-    if (failure) failure->reason = why;
-    return std::nullopt;
-  };
+Result<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, const cv::Mat& left,
+                                                  const cv::Mat& right,
+                                                  const FloorFitOptions& options) {
+  auto fail = [](const std::string& why) { return Failure{FailureKind::degenerate, why}; };
   if (left.size() != rig.image_size() || right.size() != rig.image_size())
     throw Error("image size differs from the rig's image_width × image_height", "floor fit");
   const cv::Mat lg = to_gray(left), rg = to_gray(right);

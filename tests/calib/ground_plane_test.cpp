@@ -4,9 +4,20 @@
 #include <gtest/gtest.h>
 
 #include "stereoguide/geometry/poses.hpp"
+#include "stereoguide/sim/default_scenes.hpp"
 
 namespace stereoguide::calib {
 namespace {
+
+// The expected failure is a value with its reason, never a plane: no board in either view.
+TEST(GroundFromBoard, NoBoardInViewIsNotFoundNamingBothImages) {
+  const StereoRig rig = sim::humanoid_head_rig();
+  const cv::Mat grey(rig.image_size(), CV_8UC3, cv::Scalar(128, 128, 128));
+  const auto g = ground_from_board(rig, grey, grey, BoardSpec{});
+  ASSERT_FALSE(g);
+  EXPECT_EQ(g.reason(), FailureKind::not_found);
+  EXPECT_EQ(g.message(), "board 9x6 not found in the left and right image");
+}
 
 TEST(GroundFromKinematics, LevelCameraSeesFloorBelow) {
   const GroundPlane g = ground_from_kinematics(1.5, 0.0);

@@ -64,10 +64,8 @@ TEST(FloorPlaneFit, AgreesWithTheTruePlane) {
   const auto head = sg::testing::random_head(23);
   auto scene = sg::sim::default_stair_scene(3.0, 0.0, 3);
   const auto img = sg::testing::render(scene, head, 3);
-  sg::obstacles::FloorFitFailure why;
-  const auto fit =
-      sg::obstacles::estimate_floor_plane_from_stereo(head.rig, img.left, img.right, {}, &why);
-  ASSERT_TRUE(fit) << why.reason;
+  const auto fit = sg::obstacles::estimate_floor_plane_from_stereo(head.rig, img.left, img.right);
+  ASSERT_TRUE(fit) << fit.message();
   std::printf("floor fit: %d matched, %d inliers, rms %.4f m, angle %.3f deg, height diff %.4f m\n",
               fit->matched_points, fit->inliers, fit->rms_m, *fit->normal_angle_deg,
               *fit->height_difference_m);

@@ -8,6 +8,7 @@
 
 #include "stereoguide/calib/chessboard.hpp"
 #include "stereoguide/camera/stereo_rig.hpp"
+#include "stereoguide/core/result.hpp"
 
 namespace stereoguide::calib {
 
@@ -32,13 +33,12 @@ struct BoardGround {
 };
 
 // Board printed face up on the floor (its corners on the floor plane; board thickness ignored).
-// solvePnP (iterative) in each camera with the rig's intrinsics. Expected failures (board not found
-// in a view; the square size disagreeing with the stereo-triangulated corners) come back as nullopt
-// with the reason in *failure.
-std::optional<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left,
-                                             const cv::Mat& right, const BoardSpec& board,
-                                             const BoardGroundOptions& options = {},
-                                             std::string* failure = nullptr);
+// solvePnP (iterative) in each camera with the rig's intrinsics. Expected failures: the board not
+// found in a view (not_found), the square size disagreeing with the stereo-triangulated corners
+// (rejected).
+Result<BoardGround> ground_from_board(const StereoRig& rig, const cv::Mat& left,
+                                      const cv::Mat& right, const BoardSpec& board,
+                                      const BoardGroundOptions& options = {});
 
 // From the head's kinematics: the left camera `height_m` above the floor, pitched down by
 // `pitch_down_rad` (optical axis below the horizon), rolled by `roll_rad` about the optical axis

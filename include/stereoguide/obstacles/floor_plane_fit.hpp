@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "stereoguide/camera/stereo_rig.hpp"
+#include "stereoguide/core/result.hpp"
 
 namespace stereoguide::obstacles {
 
@@ -34,15 +35,10 @@ struct FloorFit {
   std::optional<double> height_difference_m;  // fitted d − rig d
 };
 
-// nullopt (with a reason) when too few points match or no plane has enough inliers.
-struct FloorFitFailure {
-  std::string reason;
-};
-
-// Images BGR or grey, the rig's size.
-std::optional<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, const cv::Mat& left,
-                                                         const cv::Mat& right,
-                                                         const FloorFitOptions& options = {},
-                                                         FloorFitFailure* failure = nullptr);
+// Images BGR or grey, the rig's size. Expected failure (degenerate): too few points match, or no
+// plane has enough inliers.
+Result<FloorFit> estimate_floor_plane_from_stereo(const StereoRig& rig, const cv::Mat& left,
+                                                  const cv::Mat& right,
+                                                  const FloorFitOptions& options = {});
 
 }  // namespace stereoguide::obstacles
