@@ -5,16 +5,13 @@
 //
 // Reach: targets must lie inside the box `workspace` AND within [min_reach_m, max_reach_m] of the
 // shoulder; others are refused (robot::ArmRefusal::outside_workspace) and change nothing.
-// Motion: after latency_s a command becomes the active target; the hand's velocity tracks
-//   v_des = (target − p)/|target − p| · min(v_max, √(2 a_max |target − p|))
-// (the fastest approach that still stops at the target) with |dv/dt| ≤ a_max, in sub-steps of
-// ≤ 1 ms. Retargeting every frame (a moving intercept point) keeps the current velocity: only
-// the acceleration limit shapes the turn. The kinematic model has no repeatability error, so the
-// reported position is the true one; the ball does not react to the hand (no contact model).
+// Motion: the simulated arms' one model (sim/arm_motion.hpp), retargeted every frame toward a
+// moving intercept point. It has no repeatability error, so the reported position is the true
+// one; the ball does not react to the hand (no contact model).
 #include <Eigen/Core>
-#include <deque>
 
 #include "stereoguide/robot/arm.hpp"
+#include "stereoguide/sim/arm_motion.hpp"
 
 namespace stereoguide::sim {
 
@@ -34,7 +31,7 @@ class GraspingArm final : public robot::Arm {
 
   std::optional<robot::ArmRefusal> move_to(const Eigen::Vector3d& p_base) override;
   Eigen::Vector3d commanded_position() const override { return commanded_; }
-  Eigen::Vector3d reported_position() const override { return position_; }
+  Eigen::Vector3d reported_position() const override { return motion_.position(); }
   bool motion_done() const override;
   void advance(double dt_s) override;
   void open_gripper() override;
@@ -49,23 +46,14 @@ class GraspingArm final : public robot::Arm {
   // the box): what a controller aims at when the ball is out of reach.
   Eigen::Vector3d nearest_reachable(const Eigen::Vector3d& p_base) const;
   // Simulator only.
-  Eigen::Vector3d velocity_mps() const { return velocity_; }
-  double time_s() const { return time_s_; }
+  Eigen::Vector3d velocity_mps() const { return motion_.velocity(); }
+  double time_s() const { return motion_.time_s(); }
 
  private:
-  struct Pending {
-    double activate_at_s;
-    Eigen::Vector3d target;
-  };
-  void step(double h);
-
   GraspingArmConfig config_;
-  double time_s_ = 0;
-  Eigen::Vector3d commanded_, active_target_, position_;
-  Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
-  std::deque<Pending> pending_;
-  bool closed_ = false;
-  double gripper_ready_at_s_ = 0;
+  Eigen::Vector3d commanded_;
+  ArmMotion motion_;
+  TimedGripper gripper_;
 };
 
 }  // namespace stereoguide::sim
