@@ -42,3 +42,4 @@ run sim grasp --trials 20 --seed 1 --speed-mps 0.1,0.3,0.5 --perception rendered
 run sim stairs --trials 20 --seed 1 --perception rendered
 run sim stairs --trials 20 --seed 1 --perception rendered --source triangulation
 run sim stairs --trials 20 --seed 1 --perception rendered --source combined
+run sim stairs --trials 20 --seed 1 --perception rendered --strategy staged --filter paper,mean,variance

@@ -543,6 +543,8 @@ nlohmann::json to_json(const StairApproachExperimentResult& r) {
                            {"perception", to_string(c.perception)},
                            {"source", to_string(c.source)},
                            {"stage_steps", c.controller.stage_steps},
+                           {"filter", navigation::filter_name(c.controller.averaging.rule)},
+                           {"fixed_fraction", c.controller.averaging.fixed_fraction},
                            {"target_clearance_m", c.controller.target_clearance_m},
                            {"success_clearance_m", c.success_clearance_m},
                            {"success_yaw_deg", c.success_yaw_deg},
@@ -572,15 +574,17 @@ std::string to_markdown(const StairApproachExperimentResult& r, const std::strin
              ? " (SyntheticStairSensor: true end points through the lens "
                "model + pixel noise, no rendering)"
              : " (ray-cast stereo images → `stairs` pipeline)")
-     << ", source `" << to_string(c.source) << "`, staged K = " << c.controller.stage_steps
-     << ". Starts " << std::setprecision(0) << c.min_start_distance_m << "–"
-     << c.max_start_distance_m << " m from the stair, ±" << c.max_start_yaw_deg
-     << "° yaw; walker forward scale 1 ± " << std::setprecision(2) << c.forward_scale_spread
-     << ", turn bias ± " << c.turn_bias_spread_deg << "°/step, head sway σ "
-     << c.walker.sway.rotation_sigma_rad / kDeg << "°. Success: stepped up with |toe clearance − "
-     << std::setprecision(0) << c.controller.target_clearance_m * 100 << " cm| ≤ "
-     << std::setprecision(1) << c.success_clearance_m * 100 << " cm and |yaw| ≤ "
-     << c.success_yaw_deg << "°. Run time " << std::setprecision(1) << r.seconds << " s.\n\n";
+     << ", source `" << to_string(c.source) << "`, filter `"
+     << navigation::filter_name(c.controller.averaging.rule)
+     << "`, staged K = " << c.controller.stage_steps << ". Starts " << std::setprecision(0)
+     << c.min_start_distance_m << "–" << c.max_start_distance_m << " m from the stair, ±"
+     << c.max_start_yaw_deg << "° yaw; walker forward scale 1 ± " << std::setprecision(2)
+     << c.forward_scale_spread << ", turn bias ± " << c.turn_bias_spread_deg
+     << "°/step, head sway σ " << c.walker.sway.rotation_sigma_rad / kDeg
+     << "°. Success: stepped up with |toe clearance − " << std::setprecision(0)
+     << c.controller.target_clearance_m * 100 << " cm| ≤ " << std::setprecision(1)
+     << c.success_clearance_m * 100 << " cm and |yaw| ≤ " << c.success_yaw_deg << "°. Run time "
+     << std::setprecision(1) << r.seconds << " s.\n\n";
   md << "    " << command << "\n\n";
   if (c.perception == StairPerception::rendered) {
     md << "Rendering: " << c.render.supersample << "×" << c.render.supersample

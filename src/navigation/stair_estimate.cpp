@@ -9,6 +9,25 @@
 
 namespace stereoguide::navigation {
 
+const char* filter_name(FractionRule rule) {
+  switch (rule) {
+    case FractionRule::fixed:
+      return "paper";
+    case FractionRule::running_mean:
+      return "mean";
+    case FractionRule::variance_weighted:
+      return "variance";
+  }
+  return "?";
+}
+
+std::optional<FractionRule> fraction_rule_from_filter_name(const std::string& name) {
+  for (const FractionRule r :
+       {FractionRule::fixed, FractionRule::running_mean, FractionRule::variance_weighted})
+    if (name == filter_name(r)) return r;
+  return std::nullopt;
+}
+
 double wrap_angle_rad(double angle_rad) {
   const double two_pi = 2 * kPi;
   double a = std::fmod(angle_rad + kPi, two_pi);

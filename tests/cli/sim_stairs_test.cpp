@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -55,6 +56,45 @@ TEST(SimStairsCli, OneStrategyToStdout) {
   EXPECT_EQ(j["trials"].size(), 2u);
   EXPECT_EQ(j["summary"].size(), 1u);
   EXPECT_TRUE(j["summary"].contains("staged"));
+}
+
+// The paper's drift correction against a running mean and today's variance weighting, on the
+// same trials. Measured (synthetic, 30 staged trials, seeds 3, 5, 7, 11): paper 93–97 % success,
+// variance 93–100 %, mean 43–67 % with a p95 clearance error over 0.16 m — a running mean keeps
+// the far, drifted first looks at full weight.
+TEST(SimStairsCli, DriftFiltersRunOnTheSameTrialsInOneTable) {
+  const auto r = run_cli({"sim", "stairs", "--trials", "30", "--seed", "5", "--strategy", "staged",
+                          "--perception", "synthetic", "--filter", "paper,mean,variance"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["config"]["filter"], "paper");  // the first listed: trials and summary are its
+  EXPECT_EQ(j["config"]["fixed_fraction"], 0.5);
+  ASSERT_EQ(j["filter_comparison"].size(), 3u);
+  std::map<std::string, nlohmann::json> by_filter;
+  for (const auto& row : j["filter_comparison"]) {
+    EXPECT_EQ(row["strategy"], "staged");
+    EXPECT_EQ(row["trials"], 30);
+    by_filter[row["filter"].get<std::string>()] = row;
+  }
+  EXPECT_EQ(by_filter["paper"]["success_rate"], j["summary"]["staged"]["success_rate"]);
+  EXPECT_GE(by_filter["paper"]["success_rate"].get<double>(), 0.85);
+  EXPECT_GE(by_filter["variance"]["success_rate"].get<double>(), 0.85);
+  EXPECT_LT(by_filter["mean"]["success_rate"].get<double>(),
+            by_filter["variance"]["success_rate"].get<double>());
+  EXPECT_GT(by_filter["mean"]["p95_clearance_error_m"].get<double>(),
+            2 * by_filter["variance"]["p95_clearance_error_m"].get<double>());
+  EXPECT_NE(r.err.find("| `mean` | staged |"), std::string::npos) << r.err;
+
+  for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--filter", "kalman"}, "unknown filter 'kalman'"},
+           {{"--filter", "mean,mean"}, "the filter mean is listed twice"},
+           {{"--fraction", "0"}, "must lie in (0, 1]"}}) {
+    std::vector<std::string> command{"sim", "stairs", "--trials", "2", "--perception", "synthetic"};
+    command.insert(command.end(), args.begin(), args.end());
+    const auto bad = run_cli(command);
+    EXPECT_EQ(bad.exit_code, 1) << bad.err;
+    EXPECT_NE(bad.err.find(message), std::string::npos) << bad.err;
+  }
 }
 
 TEST(SimStairsCli, UnknownStrategyIsAnErrorWithoutOutputFile) {

@@ -19,6 +19,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include "stereoguide/robot/walker.hpp"
 
@@ -77,6 +78,11 @@ enum class FractionRule {
   variance_weighted,  // a_k = P/(P + R): P grows with commanded motion, R from the measurement's σ
                       // (a scalar Kalman gain; goes beyond the paper)
 };
+
+// The names `sim stairs --filter` takes: `paper` (the paper's step-wise fractional averaging with
+// a fixed fraction), `mean` (running mean), `variance` (variance-weighted).
+const char* filter_name(FractionRule rule);
+std::optional<FractionRule> fraction_rule_from_filter_name(const std::string& name);
 
 struct AveragingConfig {
   FractionRule rule = FractionRule::variance_weighted;
