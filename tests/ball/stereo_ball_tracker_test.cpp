@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
 
 #include "ball_scene.hpp"
 #include "stereoguide/ball/crude_baseline.hpp"
@@ -137,6 +138,25 @@ TEST(StereoBallTracker, NoTrackOnFramesWithoutABall) {
   EXPECT_FALSE(tracker.tracking());
   StereoBallTracker fresh(rig);
   EXPECT_FALSE(fresh.process(img.left, img.right, 0).found());
+}
+
+// A pair that does not fit the rig (the left image shifted by whole rows: a cropped or re-timed
+// capture) is never a confident ball: the right image is searched only inside the epipolar band of
+// the left centre, so a shift past the band is no stereo match — never a position.
+TEST(StereoBallTracker, ALeftImageShiftedByRowsIsNoStereoMatchNotAPosition) {
+  const StereoRig rig = ball_test_rig();
+  const Eigen::Isometry3d T = ball_test_pose();
+  const auto img = render_around_spheres(ball_scene(ball_in_view(2.0, 0.0, 0.0)), rig, T,
+                                         ball_render_options(3));
+  ASSERT_TRUE(StereoBallTracker(rig).process(img.left, img.right, 0).found());
+  for (const int rows : {8, 20, 40}) {
+    cv::Mat shifted;
+    const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, 0, 0, 1, rows);
+    cv::warpAffine(img.left, shifted, M, img.left.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    const BallFrame f = StereoBallTracker(rig).process(shifted, img.right, 0);
+    EXPECT_EQ(f.status, BallStatus::no_stereo_match) << rows << ": " << to_string(f.status);
+    EXPECT_FALSE(f.measurement) << rows;
+  }
 }
 
 TEST(StereoBallTracker, SecondRedObjectIsGated) {
