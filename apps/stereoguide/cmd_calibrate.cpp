@@ -7,6 +7,7 @@
 
 #include "cli_outputs.hpp"
 #include "commands.hpp"
+#include "stereoguide/calib/calibration_json.hpp"
 #include "stereoguide/calib/stereo_calibration.hpp"
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/core/error.hpp"
@@ -16,67 +17,6 @@
 namespace stereoguide::cli {
 
 namespace {
-
-nlohmann::json camera_json(const calib::CameraCalibration& c) {
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& p : c.parameters) {
-    params[p.name] = {{"value", p.value},
-                      {"sigma", p.sigma ? nlohmann::json(*p.sigma) : nlohmann::json(nullptr)},
-                      {"estimated", p.sigma.has_value()}};
-  }
-  return {{"rms_px", c.rms_px}, {"parameters", params}, {"per_view_rms_px", c.per_view_rms_px}};
-}
-
-// 1σ of R (small rotation about the right camera's axes, degrees), T and the baseline (metres),
-// intrinsics held fixed; {"unavailable": reason} when the corners do not determine them.
-nlohmann::json extrinsics_sigma_json(const calib::StereoCalibration& cal) {
-  if (!cal.extrinsics_sigma) return {{"unavailable", cal.extrinsics_sigma_failure}};
-  const calib::ExtrinsicsUncertainty& u = *cal.extrinsics_sigma;
-  return {{"R_deg", {u.sigma_rotation_deg.x(), u.sigma_rotation_deg.y(), u.sigma_rotation_deg.z()}},
-          {"T_m", {u.sigma_T_m.x(), u.sigma_T_m.y(), u.sigma_T_m.z()}},
-          {"baseline_m", u.sigma_baseline_m},
-          {"intrinsics", "held fixed"}};
-}
-
-nlohmann::json summary_json(const calib::StereoCalibration& cal, const std::string& rig_path) {
-  nlohmann::json views = nlohmann::json::array();
-  nlohmann::json flagged = nlohmann::json::array();
-  for (const auto& v : cal.views) {
-    views.push_back({{"left", v.left_name},
-                     {"right", v.right_name},
-                     {"rms_left_px", v.rms_left_px},
-                     {"rms_right_px", v.rms_right_px},
-                     {"rms_px", v.rms_px},
-                     {"outlier", v.outlier}});
-    if (v.outlier) flagged.push_back(v.left_name);
-  }
-  nlohmann::json skipped = nlohmann::json::array();
-  for (const auto& s : cal.skipped)
-    skipped.push_back({{"left", s.left_name}, {"right", s.right_name}, {"reason", s.reason}});
-  const Eigen::Vector3d t = cal.rig.T_right_left.translation();
-  nlohmann::json out = {
-      {"method", cal.method == calib::CalibrationMethod::opencv ? "opencv" : "ekf"},
-      {"rig", rig_path},
-      {"image_width", cal.rig.left.width},
-      {"image_height", cal.rig.left.height},
-      {"pairs_used", cal.views.size()},
-      {"pairs_skipped", skipped},
-      {"rms_left_px", cal.left.rms_px},
-      {"rms_right_px", cal.right.rms_px},
-      {"rms_stereo_px", cal.rms_stereo_px},
-      {"baseline_m", cal.rig.baseline_m()},
-      {"T_right_left_translation_m", {t.x(), t.y(), t.z()}},
-      {"extrinsics_sigma", extrinsics_sigma_json(cal)},
-      {"left", camera_json(cal.left)},
-      {"right", camera_json(cal.right)},
-      {"per_view", views},
-      {"outlier_views", flagged}};
-  if (cal.method == calib::CalibrationMethod::ekf) {
-    out["ekf_passes"] = cal.ekf_passes;
-    out["ekf_converged"] = cal.ekf_converged;
-  }
-  return out;
-}
 
 std::string fmt(double v, const char* f = "%.6f") {
   char buf[64];
@@ -275,7 +215,7 @@ void add_calibrate_command(CLI::App& app) {
           args->results_doc, "calibration",
           comparison_markdown(cv_first ? cal : other, cv_first ? other : cal, command));
     }
-    write_json(json, summary_json(cal, args->out));
+    write_json(json, calib::calibration_json(cal, args->out));
     outputs.commit();
   });
 }

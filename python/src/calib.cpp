@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "stereoguide/calib/calibration_json.hpp"
 #include "stereoguide/calib/stereo_calibration.hpp"
 #include "stereoguide/core/error.hpp"
 
@@ -40,7 +41,20 @@ void bind_calib(py::module_& m) {
             return out;
           },
           "pairs without the board in one image: dicts with left, right, reason")
-      .def_readonly("ekf_converged", &StereoCalibration::ekf_converged);
+      .def_readonly("ekf_converged", &StereoCalibration::ekf_converged,
+                    "method \"ekf\": every filter settled (always True for \"opencv\")")
+      .def(
+          "to_dict",
+          [](const StereoCalibration& c, const std::string& rig_path) {
+            return to_python(calib::calibration_json(c, rig_path));
+          },
+          py::arg("rig_path") = "",
+          "The object `stereoguide calibrate` prints, same keys and values; its \"rig\" is "
+          "rig_path (None when not given: calibrate() writes no file).")
+      .def("__repr__", [](const StereoCalibration& c) {
+        return "<Calibration " + std::to_string(c.views.size()) + " pairs, rms_stereo_px " +
+               std::to_string(c.rms_stereo_px) + ">";
+      });
   m.def(
       "calibrate",
       [](const std::vector<std::filesystem::path>& left,

@@ -152,6 +152,9 @@ def test_calibrate_matches_the_cli(tmp_path):
     assert cal.baseline_m == cli["baseline_m"] and cal.rms_stereo_px == cli["rms_stereo_px"]
     assert cal.pairs_used == cli["pairs_used"]
     np.testing.assert_array_equal(cal.rig.T, cli["T_right_left_translation_m"])
+    # to_dict() is the CLI's object: same keys, same values to the last digit.
+    assert cal.to_dict(rig_path=str(tmp_path / "rig.yaml")) == cli
+    assert cal.to_dict()["rig"] is None and set(cal.to_dict()) == set(cli)
     with pytest.raises(sg.Error, match="method"):
         sg.calibrate(left, right, method="zhang")
 
