@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/handeye/servo_loop.hpp"
+#include "stereoguide/robot/pan_tilt_head.hpp"
 
 namespace stereoguide::python {
 
@@ -87,6 +88,40 @@ class PyHead : public robot::ActiveStereoHead {
   robot::SensorSpec sensor() const override {
     PYBIND11_OVERRIDE_PURE(robot::SensorSpec, robot::ActiveStereoHead, sensor, );
   }
+};
+
+// T_base_left returns a 4x4 homogeneous matrix in Python (numpy), an Isometry3d here.
+class PyPanTiltHead : public robot::PanTiltHead {
+ public:
+  void command_rate(const robot::PanTiltRate& rate) override {
+    PYBIND11_OVERRIDE_PURE(void, robot::PanTiltHead, command_rate, rate);
+  }
+  void command_target(const PanTilt& target) override {
+    PYBIND11_OVERRIDE_PURE(void, robot::PanTiltHead, command_target, target);
+  }
+  PanTilt joint_angles() const override {
+    PYBIND11_OVERRIDE_PURE(PanTilt, robot::PanTiltHead, joint_angles, );
+  }
+  robot::PanTiltHeadLimits limits() const override {
+    PYBIND11_OVERRIDE_NAME(robot::PanTiltHeadLimits, PyPanTiltHead, "limits", limits_default, );
+  }
+  Eigen::Isometry3d T_base_left(const PanTilt& joints) const override {
+    py::gil_scoped_acquire gil;
+    const py::function f =
+        py::get_override(static_cast<const robot::PanTiltHead*>(this), "T_base_left");
+    if (!f) throw Error("the head's T_base_left() is not implemented", "PanTiltHead.T_base_left");
+    Eigen::Isometry3d T;
+    try {
+      T.matrix() = f(joints).cast<Eigen::Matrix4d>();
+    } catch (const py::cast_error&) {
+      throw Error("must return a 4x4 homogeneous matrix", "PanTiltHead.T_base_left");
+    }
+    return T;
+  }
+  void advance(double dt_s) override {
+    PYBIND11_OVERRIDE_PURE(void, robot::PanTiltHead, advance, dt_s);
+  }
+  robot::PanTiltHeadLimits limits_default() const { return {}; }
 };
 
 // measure() returns a StereoMeasurement, or None when F or T is not seen (the loop re-measures).
@@ -197,6 +232,52 @@ void bind_servo(py::module_& m) {
       "set_pan_tilt(camera, PanTilt), pan_tilt(camera), set_focal_mm(f), focal_mm(), "
       "zoom_range() -> ZoomRange, sensor() -> SensorSpec.")
       .def(py::init<>());
+  py::class_<robot::PanTiltRate>(m, "PanTiltRate", "Joint rates of a pan/tilt neck, rad/s.")
+      .def(py::init([](double pan, double tilt) {
+             return robot::PanTiltRate{pan, tilt};
+           }),
+           py::arg("pan_radps") = 0.0, py::arg("tilt_radps") = 0.0)
+      .def_readwrite("pan_radps", &robot::PanTiltRate::pan_radps)
+      .def_readwrite("tilt_radps", &robot::PanTiltRate::tilt_radps);
+  py::class_<robot::PanTiltHeadLimits>(m, "PanTiltHeadLimits",
+                                       "Joint limits of a pan/tilt neck (radians, rad/s, rad/s^2).")
+      .def(py::init<>())
+      .def_readwrite("min_pan_rad", &robot::PanTiltHeadLimits::min_pan_rad)
+      .def_readwrite("max_pan_rad", &robot::PanTiltHeadLimits::max_pan_rad)
+      .def_readwrite("min_tilt_rad", &robot::PanTiltHeadLimits::min_tilt_rad)
+      .def_readwrite("max_tilt_rad", &robot::PanTiltHeadLimits::max_tilt_rad)
+      .def_readwrite("max_rate_radps", &robot::PanTiltHeadLimits::max_rate_radps)
+      .def_readwrite("max_accel_radps2", &robot::PanTiltHeadLimits::max_accel_radps2)
+      .def("clamp", &robot::PanTiltHeadLimits::clamp, py::arg("q"),
+           "q with each joint clipped to its limits");
+  py::class_<robot::PanTiltHead, PyPanTiltHead>(
+      m, "PanTiltHead",
+      "Subclass to drive your stereo head on a pan/tilt neck (robot/pan_tilt_head.hpp): "
+      "command_rate(PanTiltRate), command_target(PanTilt), joint_angles() -> PanTilt, "
+      "T_base_left(PanTilt) -> 4x4 numpy pose of the left camera in the base frame (OpenCV "
+      "camera axes), advance(dt_s); optionally limits() -> PanTiltHeadLimits. Pan positive "
+      "turns the optical axis left, tilt positive up; (0, 0) looks along base +x.")
+      .def(py::init<>())
+      .def("command_rate", &robot::PanTiltHead::command_rate, py::arg("rate"))
+      .def("command_target", &robot::PanTiltHead::command_target, py::arg("target"))
+      .def("joint_angles", &robot::PanTiltHead::joint_angles)
+      .def("limits", &robot::PanTiltHead::limits)
+      .def(
+          "T_base_left",
+          [](const robot::PanTiltHead& h, const PanTilt& q) -> Eigen::Matrix4d {
+            return h.T_base_left(q).matrix();
+          },
+          py::arg("joints"))
+      .def("advance", &robot::PanTiltHead::advance, py::arg("dt_s"));
+  m.def(
+      "aim_left_camera_at",
+      [](const robot::PanTiltHead& head, const Eigen::Vector3d& p_base, const PanTilt& start) {
+        return robot::aim_left_camera_at(head, p_base, start);
+      },
+      py::arg("head"), py::arg("p_base"), py::arg("start") = PanTilt{},
+      "Joint angles (within head.limits()) that put the base-frame point p_base on the left "
+      "camera's optical axis, from the head's own T_base_left (a few Gauss-Newton steps from "
+      "start).");
   py::class_<handeye::StereoPixel>(m, "StereoPixel", "One point in both images (pixels).")
       .def(py::init([](Eigen::Vector2d l, Eigen::Vector2d r) {
              return handeye::StereoPixel{l, r};

@@ -102,3 +102,79 @@ def test_servo_loop_refusal_and_missing_methods():
         sg.ServoLoop().run(Incomplete(), FixedHead(), LinearCorners(arm, target))
     with pytest.raises(sg.Error, match="unknown option"):
         sg.ServoLoop(max_iteration=3)
+
+
+def rotation_z(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def rotation_y(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+class PythonNeck(sg.PanTiltHead):
+    """A user's pan/tilt neck: the left camera 0.1 m above the joints, which sit 1.2 m up.
+
+    Camera axes (OpenCV: x right, y down, z forward) in the base frame (x forward, y left, z up)
+    at (0, 0); pan turns about base z, then tilt about the panned y axis (positive looks up)."""
+
+    CAMERA_IN_BASE = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+
+    def __init__(self):
+        super().__init__()
+        self.q = sg.PanTilt()
+        self.rate = sg.PanTiltRate()
+
+    def command_rate(self, rate):
+        self.rate = rate
+
+    def command_target(self, target):
+        self.q = self.limits().clamp(target)
+
+    def joint_angles(self):
+        return self.q
+
+    def T_base_left(self, joints):
+        R = rotation_z(joints.pan_rad) @ rotation_y(-joints.tilt_rad)
+        T = np.eye(4)
+        T[:3, :3] = R @ self.CAMERA_IN_BASE
+        T[:3, 3] = np.array([0, 0, 1.2]) + R @ np.array([0, 0, 0.1])
+        return T
+
+    def advance(self, dt_s):
+        self.q = self.limits().clamp(sg.PanTilt(self.q.pan_rad + dt_s * self.rate.pan_radps,
+                                                self.q.tilt_rad + dt_s * self.rate.tilt_radps))
+
+
+def test_python_pan_tilt_head_is_driven_through_the_cpp_interface():
+    neck = PythonNeck()
+    target = np.array([1.5, 0.4, 0.3])
+    # The C++ aim_left_camera_at calls the Python T_base_left and limits().
+    q = sg.aim_left_camera_at(neck, target)
+    T = neck.T_base_left(q)
+    p_left = np.linalg.inv(T) @ np.append(target, 1.0)
+    assert p_left[2] > 0
+    assert abs(p_left[0] / p_left[2]) < 1e-6 and abs(p_left[1] / p_left[2]) < 1e-6
+    assert q.pan_rad > 0 and q.tilt_rad < 0  # left of the head, below it
+    # Limits are honoured: a point far above asks for more tilt than the neck has.
+    limits = neck.limits()
+    high = sg.aim_left_camera_at(neck, np.array([0.2, 0.0, 5.0]))
+    assert high.tilt_rad == limits.max_tilt_rad
+    neck.command_rate(sg.PanTiltRate(0.5, 0.0))
+    neck.advance(0.2)
+    assert neck.joint_angles().pan_rad == pytest.approx(0.1)
+
+    class NoPose(sg.PanTiltHead):
+        pass
+
+    with pytest.raises((sg.Error, RuntimeError), match="T_base_left"):
+        sg.aim_left_camera_at(NoPose(), target)
+
+    class BadPose(PythonNeck):
+        def T_base_left(self, joints):
+            return np.eye(3)
+
+    with pytest.raises(sg.Error, match="4x4"):
+        sg.aim_left_camera_at(BadPose(), target)
