@@ -88,10 +88,12 @@ void bind_ball(py::module_& m) {
   py::class_<BallFrame>(m, "BallFrame",
                         "One frame of the ball tracker: the `stereoguide ball` JSON Lines record. "
                         "Positions in the left camera frame, metres; None when not measured.")
-      .def_readonly("frame", &BallFrame::frame)
-      .def_readonly("time_s", &BallFrame::time_s)
-      .def_property_readonly("found", &BallFrame::found)
-      .def_property_readonly("status", [](const BallFrame& b) { return ball::to_string(b.status); })
+      .def_readonly("frame", &BallFrame::frame, "0, 1, ... since the tracker was made")
+      .def_readonly("time_s", &BallFrame::time_s, "the t given to update(), seconds")
+      .def_property_readonly("found", &BallFrame::found, "a ball was measured in this frame")
+      .def_property_readonly(
+          "status", [](const BallFrame& b) { return ball::to_string(b.status); },
+          "'found', or why not (e.g. 'no_candidate', 'no_stereo_match')")
       .def_property_readonly(
           "position_m",
           [](const BallFrame& b) -> std::optional<Eigen::Vector3d> {
@@ -99,11 +101,13 @@ void bind_ball(py::module_& m) {
             return b.measurement->sphere.center_left;
           },
           "this frame's stereo measurement of the centre")
-      .def_property_readonly("radius_m",
-                             [](const BallFrame& b) -> std::optional<double> {
-                               if (!b.measurement) return std::nullopt;
-                               return b.measurement->sphere.radius_m;
-                             })
+      .def_property_readonly(
+          "radius_m",
+          [](const BallFrame& b) -> std::optional<double> {
+            if (!b.measurement) return std::nullopt;
+            return b.measurement->sphere.radius_m;
+          },
+          "the fitted sphere's radius, metres")
       .def_readonly("filtered_position_m", &BallFrame::filtered_position_left,
                     "the Kalman filter after this frame")
       .def_property_readonly(

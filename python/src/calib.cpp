@@ -16,21 +16,26 @@ void bind_calib(py::module_& m) {
   using calib::StereoCalibration;
   py::class_<StereoCalibration>(m, "Calibration", "The result of calibrate().")
       .def_readonly("rig", &StereoCalibration::rig, "the calibrated StereoRig (no ground plane)")
-      .def_property_readonly("method",
-                             [](const StereoCalibration& c) {
-                               return c.method == calib::CalibrationMethod::opencv ? "opencv"
-                                                                                   : "ekf";
-                             })
-      .def_property_readonly("rms_left_px",
-                             [](const StereoCalibration& c) { return c.left.rms_px; })
-      .def_property_readonly("rms_right_px",
-                             [](const StereoCalibration& c) { return c.right.rms_px; })
+      .def_property_readonly(
+          "method",
+          [](const StereoCalibration& c) {
+            return c.method == calib::CalibrationMethod::opencv ? "opencv" : "ekf";
+          },
+          "'opencv' or 'ekf'")
+      .def_property_readonly(
+          "rms_left_px", [](const StereoCalibration& c) { return c.left.rms_px; },
+          "the left camera's reprojection RMS, pixels")
+      .def_property_readonly(
+          "rms_right_px", [](const StereoCalibration& c) { return c.right.rms_px; },
+          "the right camera's reprojection RMS, pixels")
       .def_readonly("rms_stereo_px", &StereoCalibration::rms_stereo_px,
                     "stereoCalibrate's RMS over both cameras")
-      .def_property_readonly("baseline_m",
-                             [](const StereoCalibration& c) { return c.rig.baseline_m(); })
-      .def_property_readonly("pairs_used",
-                             [](const StereoCalibration& c) { return c.views.size(); })
+      .def_property_readonly(
+          "baseline_m", [](const StereoCalibration& c) { return c.rig.baseline_m(); },
+          "|T| of the calibrated rig, metres")
+      .def_property_readonly(
+          "pairs_used", [](const StereoCalibration& c) { return c.views.size(); },
+          "pairs with the board found in both images")
       .def_property_readonly(
           "pairs_skipped",
           [](const StereoCalibration& c) {

@@ -21,10 +21,12 @@ struct ObstacleResult {
 void bind_obstacles(py::module_& m) {
   py::class_<ObstacleResult>(m, "ObstacleResult",
                              "Off-floor regions, largest first (left camera frame, metres).")
-      .def_property_readonly("count",
-                             [](const ObstacleResult& r) { return r.json["count"].get<int>(); })
       .def_property_readonly(
-          "threshold", [](const ObstacleResult& r) { return r.json["threshold"].get<double>(); })
+          "count", [](const ObstacleResult& r) { return r.json["count"].get<int>(); },
+          "number of regions")
+      .def_property_readonly(
+          "threshold", [](const ObstacleResult& r) { return r.json["threshold"].get<double>(); },
+          "the grey-level difference above which a pixel is off the floor")
       .def_property_readonly(
           "regions", [](const ObstacleResult& r) { return to_python(r.json["regions"]); },
           "dicts with bbox_px, area_px, footprint_m, nearest_m, nearest_distance_m, "

@@ -171,11 +171,12 @@ void bind_servo(py::module_& m) {
   py::enum_<ArmRefusal>(m, "ArmRefusal", "Why an arm refused a move (return it from Arm.move_to).")
       .value("outside_workspace", ArmRefusal::outside_workspace)
       .value("fault", ArmRefusal::fault);
-  py::enum_<GripperState>(m, "GripperState")
+  py::enum_<GripperState>(m, "GripperState", "What Arm.gripper() reports.")
       .value("open", GripperState::open)
       .value("closed", GripperState::closed)
       .value("moving", GripperState::moving);
-  py::enum_<HeadCamera>(m, "HeadCamera")
+  py::enum_<HeadCamera>(m, "HeadCamera",
+                        "Which camera of an ActiveStereoHead (each has its own pan/tilt unit).")
       .value("left", HeadCamera::left)
       .value("right", HeadCamera::right);
   py::class_<PanTilt>(m, "PanTilt", "Joint angles of one camera's pan/tilt unit, radians.")
@@ -183,35 +184,41 @@ void bind_servo(py::module_& m) {
              return PanTilt{pan, tilt};
            }),
            py::arg("pan_rad") = 0.0, py::arg("tilt_rad") = 0.0)
-      .def_readwrite("pan_rad", &PanTilt::pan_rad)
-      .def_readwrite("tilt_rad", &PanTilt::tilt_rad);
-  py::class_<robot::ZoomRange>(m, "ZoomRange")
+      .def_readwrite("pan_rad", &PanTilt::pan_rad, "positive turns the optical axis left")
+      .def_readwrite("tilt_rad", &PanTilt::tilt_rad, "positive turns the optical axis up");
+  py::class_<robot::ZoomRange>(m, "ZoomRange",
+                               "The focal lengths a zoom lens reaches, millimetres.")
       .def(py::init([](double lo, double hi) {
              return robot::ZoomRange{lo, hi};
            }),
            py::arg("min_focal_mm"), py::arg("max_focal_mm"))
-      .def_readwrite("min_focal_mm", &robot::ZoomRange::min_focal_mm)
-      .def_readwrite("max_focal_mm", &robot::ZoomRange::max_focal_mm);
-  py::class_<robot::SensorSpec>(m, "SensorSpec")
+      .def_readwrite("min_focal_mm", &robot::ZoomRange::min_focal_mm, "widest")
+      .def_readwrite("max_focal_mm", &robot::ZoomRange::max_focal_mm, "narrowest");
+  py::class_<robot::SensorSpec>(
+      m, "SensorSpec",
+      "A camera's sensor: size in millimetres and pixels (default 2/3\", 768x576).")
       .def(py::init([](double w_mm, double h_mm, int w_px, int h_px) {
              return robot::SensorSpec{w_mm, h_mm, w_px, h_px};
            }),
            py::arg("width_mm") = 8.8, py::arg("height_mm") = 6.6, py::arg("width_px") = 768,
            py::arg("height_px") = 576)
-      .def_readwrite("width_px", &robot::SensorSpec::width_px)
-      .def_readwrite("height_px", &robot::SensorSpec::height_px);
-  py::class_<ArmLimits>(m, "ArmLimits")
+      .def_readwrite("width_px", &robot::SensorSpec::width_px, "image width, pixels")
+      .def_readwrite("height_px", &robot::SensorSpec::height_px, "image height, pixels");
+  py::class_<ArmLimits>(m, "ArmLimits", "Motion limits of an arm's reference point.")
       .def(py::init<>())
-      .def_readwrite("max_speed_mps", &ArmLimits::max_speed_mps)
-      .def_readwrite("max_accel_mps2", &ArmLimits::max_accel_mps2)
-      .def_readwrite("latency_s", &ArmLimits::latency_s);
-  py::class_<ArmWorkspace>(m, "ArmWorkspace")
+      .def_readwrite("max_speed_mps", &ArmLimits::max_speed_mps, "|velocity| limit, m/s")
+      .def_readwrite("max_accel_mps2", &ArmLimits::max_accel_mps2, "|acceleration| limit, m/s^2")
+      .def_readwrite("latency_s", &ArmLimits::latency_s,
+                     "delay from a command to the start of its execution, s");
+  py::class_<ArmWorkspace>(
+      m, "ArmWorkspace",
+      "Axis-aligned box of reachable reference-point positions, base frame, metres.")
       .def(py::init([](Eigen::Vector3d lo, Eigen::Vector3d hi) {
              return ArmWorkspace{lo, hi};
            }),
            py::arg("min_base_m"), py::arg("max_base_m"))
-      .def_readwrite("min_base_m", &ArmWorkspace::min_base_m)
-      .def_readwrite("max_base_m", &ArmWorkspace::max_base_m);
+      .def_readwrite("min_base_m", &ArmWorkspace::min_base_m, "lower corner (3,)")
+      .def_readwrite("max_base_m", &ArmWorkspace::max_base_m, "upper corner (3,)");
   py::class_<robot::Arm, PyArm>(
       m, "Arm",
       "Subclass to drive your arm: move_to(p) (return None or an ArmRefusal), "
@@ -219,13 +226,19 @@ void bind_servo(py::module_& m) {
       "reported_position(), motion_done(), advance(dt_s); optionally limits(), workspace() and the "
       "gripper methods. Base frame, metres.")
       .def(py::init<>())
-      .def("move_to", &robot::Arm::move_to)
-      .def("commanded_position", &robot::Arm::commanded_position)
-      .def("reported_position", &robot::Arm::reported_position)
-      .def("motion_done", &robot::Arm::motion_done)
-      .def("advance", &robot::Arm::advance)
-      .def("limits", &robot::Arm::limits)
-      .def("workspace", &robot::Arm::workspace);
+      .def("move_to", &robot::Arm::move_to, py::arg("p_base"),
+           "Start a move of the reference point to p_base (3,), metres; non-blocking. Return None, "
+           "or an ArmRefusal when the arm will not go there.")
+      .def("commanded_position", &robot::Arm::commanded_position,
+           "The last target accepted by move_to, base frame (3,).")
+      .def("reported_position", &robot::Arm::reported_position,
+           "Where the arm's encoders say the reference point is, base frame (3,).")
+      .def("motion_done", &robot::Arm::motion_done, "True once the last move has settled.")
+      .def("advance", &robot::Arm::advance, py::arg("dt_s"),
+           "Let dt_s seconds pass (a real arm waits; a simulated one steps).")
+      .def("limits", &robot::Arm::limits, "The arm's ArmLimits (default: the interface's).")
+      .def("workspace", &robot::Arm::workspace,
+           "The reachable ArmWorkspace (default: a 2 m cube about the base).");
   py::class_<robot::ActiveStereoHead, PyHead>(
       m, "ActiveStereoHead",
       "Subclass to drive your pan/tilt/zoom stereo head: capture() -> (left, right), "
@@ -237,17 +250,21 @@ void bind_servo(py::module_& m) {
              return robot::PanTiltRate{pan, tilt};
            }),
            py::arg("pan_radps") = 0.0, py::arg("tilt_radps") = 0.0)
-      .def_readwrite("pan_radps", &robot::PanTiltRate::pan_radps)
-      .def_readwrite("tilt_radps", &robot::PanTiltRate::tilt_radps);
+      .def_readwrite("pan_radps", &robot::PanTiltRate::pan_radps, "pan rate, rad/s")
+      .def_readwrite("tilt_radps", &robot::PanTiltRate::tilt_radps, "tilt rate, rad/s");
   py::class_<robot::PanTiltHeadLimits>(m, "PanTiltHeadLimits",
                                        "Joint limits of a pan/tilt neck (radians, rad/s, rad/s^2).")
       .def(py::init<>())
-      .def_readwrite("min_pan_rad", &robot::PanTiltHeadLimits::min_pan_rad)
-      .def_readwrite("max_pan_rad", &robot::PanTiltHeadLimits::max_pan_rad)
-      .def_readwrite("min_tilt_rad", &robot::PanTiltHeadLimits::min_tilt_rad)
-      .def_readwrite("max_tilt_rad", &robot::PanTiltHeadLimits::max_tilt_rad)
-      .def_readwrite("max_rate_radps", &robot::PanTiltHeadLimits::max_rate_radps)
-      .def_readwrite("max_accel_radps2", &robot::PanTiltHeadLimits::max_accel_radps2)
+      .def_readwrite("min_pan_rad", &robot::PanTiltHeadLimits::min_pan_rad, "rightmost pan")
+      .def_readwrite("max_pan_rad", &robot::PanTiltHeadLimits::max_pan_rad, "leftmost pan")
+      .def_readwrite("min_tilt_rad", &robot::PanTiltHeadLimits::min_tilt_rad,
+                     "lowest tilt (looking down)")
+      .def_readwrite("max_tilt_rad", &robot::PanTiltHeadLimits::max_tilt_rad,
+                     "highest tilt (looking up)")
+      .def_readwrite("max_rate_radps", &robot::PanTiltHeadLimits::max_rate_radps,
+                     "per joint, rad/s")
+      .def_readwrite("max_accel_radps2", &robot::PanTiltHeadLimits::max_accel_radps2,
+                     "per joint, rad/s^2")
       .def("clamp", &robot::PanTiltHeadLimits::clamp, py::arg("q"),
            "q with each joint clipped to its limits");
   py::class_<robot::PanTiltHead, PyPanTiltHead>(
@@ -258,17 +275,23 @@ void bind_servo(py::module_& m) {
       "camera axes), advance(dt_s); optionally limits() -> PanTiltHeadLimits. Pan positive "
       "turns the optical axis left, tilt positive up; (0, 0) looks along base +x.")
       .def(py::init<>())
-      .def("command_rate", &robot::PanTiltHead::command_rate, py::arg("rate"))
-      .def("command_target", &robot::PanTiltHead::command_target, py::arg("target"))
-      .def("joint_angles", &robot::PanTiltHead::joint_angles)
-      .def("limits", &robot::PanTiltHead::limits)
+      .def("command_rate", &robot::PanTiltHead::command_rate, py::arg("rate"),
+           "Joint rates (a PanTiltRate), held until replaced; a joint stops at its limit.")
+      .def("command_target", &robot::PanTiltHead::command_target, py::arg("target"),
+           "Absolute joint target (a PanTilt, clamped to the limits), approached within the rate "
+           "and acceleration limits.")
+      .def("joint_angles", &robot::PanTiltHead::joint_angles, "The encoders' PanTilt.")
+      .def("limits", &robot::PanTiltHead::limits,
+           "The neck's PanTiltHeadLimits (default: the interface's).")
       .def(
           "T_base_left",
           [](const robot::PanTiltHead& h, const PanTilt& q) -> Eigen::Matrix4d {
             return h.T_base_left(q).matrix();
           },
-          py::arg("joints"))
-      .def("advance", &robot::PanTiltHead::advance, py::arg("dt_s"));
+          py::arg("joints"),
+          "Left-camera pose in the base frame at these joint angles (4x4; OpenCV camera axes), "
+          "from the neck's kinematic model.")
+      .def("advance", &robot::PanTiltHead::advance, py::arg("dt_s"), "Let dt_s >= 0 seconds pass.");
   m.def(
       "aim_left_camera_at",
       [](const robot::PanTiltHead& head, const Eigen::Vector3d& p_base, const PanTilt& start) {
@@ -283,8 +306,8 @@ void bind_servo(py::module_& m) {
              return handeye::StereoPixel{l, r};
            }),
            py::arg("left_px"), py::arg("right_px"))
-      .def_readwrite("left_px", &handeye::StereoPixel::left_px)
-      .def_readwrite("right_px", &handeye::StereoPixel::right_px);
+      .def_readwrite("left_px", &handeye::StereoPixel::left_px, "(u, v) in the left image")
+      .def_readwrite("right_px", &handeye::StereoPixel::right_px, "(u, v) in the right image");
   py::class_<handeye::StereoMeasurement>(m, "StereoMeasurement",
                                          "The target corner T and the arm's reference corner F.")
       .def(py::init([](handeye::StereoPixel target, handeye::StereoPixel reference) {
@@ -298,16 +321,21 @@ void bind_servo(py::module_& m) {
       m, "CornerSource",
       "Subclass: measure(point_set) -> StereoMeasurement, or None when a corner is not seen.")
       .def(py::init<>());
-  py::class_<handeye::ServoResult>(m, "ServoResult")
+  py::class_<handeye::ServoResult>(m, "ServoResult", "How ServoLoop.run ended and what it took.")
       .def_property_readonly(
-          "status", [](const handeye::ServoResult& r) { return handeye::to_string(r.status); })
-      .def_readonly("reason", &handeye::ServoResult::reason)
-      .def_readonly("iterations", &handeye::ServoResult::iterations)
-      .def_readonly("moves", &handeye::ServoResult::moves)
-      .def_readonly("measurements", &handeye::ServoResult::measurements)
-      .def_readonly("final_residual_m", &handeye::ServoResult::final_residual_m)
-      .def_readonly("final_move_base_m", &handeye::ServoResult::final_move_base_m)
-      .def_readonly("residual_history_m", &handeye::ServoResult::residual_history_m)
+          "status", [](const handeye::ServoResult& r) { return handeye::to_string(r.status); },
+          "'converged', or why it stopped (e.g. 'outside_workspace', 'iteration_limit')")
+      .def_readonly("reason", &handeye::ServoResult::reason, "the stop in words")
+      .def_readonly("iterations", &handeye::ServoResult::iterations, "approach and fine steps")
+      .def_readonly("moves", &handeye::ServoResult::moves, "arm moves, probes included")
+      .def_readonly("measurements", &handeye::ServoResult::measurements,
+                    "CornerSource.measure calls")
+      .def_readonly("final_residual_m", &handeye::ServoResult::final_residual_m,
+                    "|d| at the end of the fine stage, metres")
+      .def_readonly("final_move_base_m", &handeye::ServoResult::final_move_base_m,
+                    "the last move, base frame (3,), metres")
+      .def_readonly("residual_history_m", &handeye::ServoResult::residual_history_m,
+                    "|d| after each fine step, metres")
       .def_readonly("M", &handeye::ServoResult::M, "the image-to-robot map at the end");
   py::class_<handeye::ServoLoop>(
       m, "ServoLoop",

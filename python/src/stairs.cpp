@@ -51,7 +51,7 @@ void bind_stairs(py::module_& m) {
       m, "StairResult",
       "What detect_stairs measured. The measured attributes are None when found is False. "
       "Frames: left camera (x right, y down, z forward), metres and degrees.")
-      .def_readonly("found", &stairs::StairObservation::found)
+      .def_readonly("found", &stairs::StairObservation::found, "a stair was measured")
       .def_readonly("reason", &stairs::StairObservation::reason, "why not found ('' when found)")
       .def_readonly("partial", &stairs::StairObservation::partial,
                     "the baseline touches the image border: only what is measurable")
