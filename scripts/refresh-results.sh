@@ -32,6 +32,9 @@ trap 'rm -rf "$rig"' EXIT
 run calibrate --board 9x6 --square 0.025 --left 'tests/data/opencv-samples/left*.jpg' \
   --right 'tests/data/opencv-samples/right*.jpg' -o "$rig/rig.yaml" --method opencv \
   --subpix-window fixed
+# The Python binding's overhead against the same C++ calls (needs the module in build/python).
+echo "+ bench/python/overhead.py" >&2
+PYTHONPATH=build/python /usr/bin/python3 bench/python/overhead.py --results-doc "$doc" > /dev/null
 if [[ $quick == 1 ]]; then exit 0; fi
 
 run sim stair-accuracy --detections 9 --seed 1 --distances 1 1.5 2 2.5 3 3.5 4
