@@ -29,15 +29,14 @@ ball::BallTrackerOptions tracker_options(const py::kwargs& kwargs) {
   k.read("hue_histogram_bins", hist_bins);
   k.read("max_coast_frames", o.max_coast_frames);
   k.finish();
-  if (!(o.min_depth_m > 0 && o.max_depth_m > o.min_depth_m))
-    throw Error("need 0 < min_depth_m < max_depth_m", "BallTracker:min_depth_m/max_depth_m");
+  ball::validate_tracker_options(o, "BallTracker");
   o.color = ball::ColorModel(hsv);  // checks the hue range
   o.learn_hue_histogram_bins = hist_bins;
   return o;
 }
 
-// The tracker with the checks its precondition asks of every frame (SG_EXPECTS would abort the
-// interpreter): images of the rig's size, time increasing.
+// The tracker with the checks its precondition asks of every frame (a broken precondition would
+// abort the interpreter): check_frame() throws instead.
 class BallTracker {
  public:
   BallTracker(const StereoRig& rig, const py::kwargs& kwargs)
@@ -46,14 +45,7 @@ class BallTracker {
     py::object keep_left, keep_right;
     const cv::Mat l = bgr_image_view(left, "BallTracker.update:left", keep_left);
     const cv::Mat r = bgr_image_view(right, "BallTracker.update:right", keep_right);
-    const cv::Size size = tracker_.rig().image_size();
-    if (l.size() != size || r.size() != size)
-      throw Error("images must have the rig's size " + std::to_string(size.width) + "x" +
-                      std::to_string(size.height),
-                  "BallTracker.update");
-    if (last_t_s_ && !(t_s > *last_t_s_))
-      throw Error("t must increase from frame to frame", "BallTracker.update:t");
-    last_t_s_ = t_s;
+    tracker_.check_frame(l, r, t_s, "BallTracker.update");
     py::gil_scoped_release release;
     const auto start = std::chrono::steady_clock::now();
     ball::BallFrame frame = tracker_.process(l, r, t_s);
@@ -62,14 +54,10 @@ class BallTracker {
     return frame;
   }
   double last_process_s() const { return last_process_s_; }
-  void reset() {
-    tracker_.reset();
-    last_t_s_.reset();
-  }
+  void reset() { tracker_.reset(); }
 
  private:
   ball::StereoBallTracker tracker_;
-  std::optional<double> last_t_s_;
   double last_process_s_ = 0;
 };
 
@@ -137,7 +125,8 @@ hue_histogram_bins (learn a hue histogram from the first fix), max_coast_frames 
            "Releases the GIL.")
       .def_property_readonly("last_process_s", &BallTracker::last_process_s,
                              "seconds the C++ tracker spent on the last update (latency budget)")
-      .def("reset", &BallTracker::reset, "Forget the track.");
+      .def("reset", &BallTracker::reset,
+           "Forget the track and the last frame's time (a new sequence may start at t = 0).");
 }
 
 }  // namespace stereoguide::python

@@ -19,6 +19,7 @@ void bind_sim(py::module_& m);
 void bind_calib(py::module_& m);
 void bind_obstacles(py::module_& m);
 void bind_servo(py::module_& m);
+void bind_grasp(py::module_& m);
 
 // A BGR image from an H×W×3 uint8 numpy array: a view of the array's memory when it is
 // C-contiguous (no copy), else a contiguous copy held by `keep`. Throws Error naming `what`

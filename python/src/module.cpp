@@ -33,4 +33,5 @@ PYBIND11_MODULE(_stereoguide, m) {
   stereoguide::python::bind_calib(m);
   stereoguide::python::bind_obstacles(m);
   stereoguide::python::bind_servo(m);
+  stereoguide::python::bind_grasp(m);  // after bind_servo: uses its Arm and PanTiltHead
 }

@@ -156,12 +156,7 @@ handeye::ServoConfig servo_config(const py::kwargs& kwargs) {
   k.read("target_focal_mm", c.target_focal_mm);
   k.read("fixate", c.fixate);
   k.finish();
-  if (c.max_iterations < 1) throw Error("must be at least 1", "ServoLoop:max_iterations");
-  for (const auto& [v, key] : {std::pair{c.coarse_probe_m, "coarse_probe_m"},
-                               {c.fine_probe_m, "fine_probe_m"},
-                               {c.max_step_m, "max_step_m"},
-                               {c.fine_tolerance_m, "fine_tolerance_m"}})
-    if (!(v > 0)) throw Error("must be positive (metres)", std::string("ServoLoop:") + key);
+  handeye::validate_servo_config(c, "ServoLoop");
   return c;
 }
 

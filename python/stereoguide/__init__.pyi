@@ -256,3 +256,44 @@ class ServoLoop:
         fixate: bool = ...,
     ) -> None: ...
     def run(self, arm: Arm, head: ActiveStereoHead, corners: CornerSource) -> ServoResult: ...
+
+# Paper A's ball grasp with Python implementations of the neck and the arm.
+class GraspStep:
+    phase: str
+    ball_base: Array | None
+    ball_velocity_base: Array | None
+    arm_target_base: Array | None
+    intercept_s: float | None
+    image_error_rad: Array | None
+    measurement_used: bool
+    predicted_close_distance_m: float | None
+    relative_speed_mps: float | None
+    close_commanded: bool
+
+class GraspController:
+    def __init__(
+        self,
+        head: PanTiltHead,
+        arm: Arm,
+        *,
+        use_prediction: bool = ...,
+        head_gain_per_s: float = ...,
+        head_feedforward: bool = ...,
+        close_tolerance_m: float = ...,
+        gripper_close_time_s: float = ...,
+        max_intercept_horizon_s: float = ...,
+        ride_along_radius_m: float = ...,
+        lost_timeout_s: float = ...,
+        horizontal_motion: bool = ...,
+        ball_region: tuple[tuple[float, float], tuple[float, float]] | None = ...,
+    ) -> None: ...
+    def update(
+        self,
+        capture_time_s: float,
+        joints_at_capture: PanTilt,
+        p_left: Array | None = None,
+        covariance_left: Array | None = None,
+        now_s: float | None = None,
+    ) -> GraspStep: ...
+    @property
+    def phase(self) -> str: ...

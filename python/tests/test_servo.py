@@ -102,6 +102,9 @@ def test_servo_loop_refusal_and_missing_methods():
         sg.ServoLoop().run(Incomplete(), FixedHead(), LinearCorners(arm, target))
     with pytest.raises(sg.Error, match="unknown option"):
         sg.ServoLoop(max_iteration=3)
+    with pytest.raises(sg.Error) as e:
+        sg.ServoLoop(fine_probe_m=-0.01)  # the library's check, named as a keyword
+    assert e.value.where == "ServoLoop:fine_probe_m"
 
 
 def rotation_z(a):
@@ -178,3 +181,50 @@ def test_python_pan_tilt_head_is_driven_through_the_cpp_interface():
 
     with pytest.raises(sg.Error, match="4x4"):
         sg.aim_left_camera_at(BadPose(), target)
+
+
+class GrippingArm(InstantArm):
+    """InstantArm with a gripper that closes at once and the default limits."""
+
+    def __init__(self, start):
+        super().__init__(start)
+        self.state = sg.GripperState.open
+
+    def close_gripper(self):
+        self.state = sg.GripperState.closed
+
+    def open_gripper(self):
+        self.state = sg.GripperState.open
+
+    def gripper(self):
+        return self.state
+
+
+def test_grasp_controller_drives_a_python_neck_and_arm_to_a_still_ball():
+    neck, arm = PythonNeck(), GrippingArm([0.3, -0.3, 0.4])
+    ball = np.array([0.7, 0.15, 0.25])  # base frame, in reach of the default workspace
+    controller = sg.GraspController(neck, arm)
+    dt = 1 / 30
+    errors = []
+    for k in range(90):
+        t = k * dt
+        q = neck.joint_angles()
+        T = neck.T_base_left(q)
+        p_left = (np.linalg.inv(T) @ np.append(ball, 1.0))[:3]  # what the tracker would measure
+        step = controller.update(t, q, p_left)
+        if step.image_error_rad is not None:
+            errors.append(np.hypot(*step.image_error_rad))
+        neck.advance(dt)
+        if step.phase == "closed":
+            break
+    assert controller.phase == "closed", step
+    assert np.linalg.norm(arm.position - ball) < 0.008  # close_tolerance_m
+    # The head turned toward the ball through the Python neck: the pan/tilt rate law -k atan(x/z)
+    # (k = head_gain_per_s = 12/s, a still ball: no feed-forward) shrinks the image error by about
+    # 1 - k dt = 0.6 a frame (measured 0.61, 0.61, 0.61 from 1.0 rad).
+    assert len(errors) >= 3 and errors[0] > 0.5
+    for before, after in zip(errors, errors[1:]):
+        assert 0.5 < after / before < 0.7, errors
+    with pytest.raises(sg.Error) as e:
+        sg.GraspController(neck, arm, close_tolerance_m=0)
+    assert e.value.where == "GraspController:close_tolerance_m"

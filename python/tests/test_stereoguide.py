@@ -107,8 +107,18 @@ def test_ball_tracker_frames_are_the_cli_records(stair_pair):
     if frame.found:
         np.testing.assert_array_equal(frame.position_m, cli[0]["position_m"])
         assert frame.velocity_mps is None  # a track's first frame has no velocity estimate
-    with pytest.raises(sg.Error, match="increase"):
+    with pytest.raises(sg.Error, match="increase") as e:
         tracker.update(left, right, 0.0)
+    assert e.value.where == "BallTracker.update:t"
+    with pytest.raises(sg.Error) as e:
+        tracker.update(left, right[:100], 1.0)
+    assert e.value.where == "BallTracker.update:right"
+    tracker.reset()  # a new sequence may start again at t = 0
+    again = tracker.update(left, right, 0.0).to_dict()
+    assert again.pop("frame") == 1 and again == {k: v for k, v in cli[0].items() if k != "frame"}
+    with pytest.raises(sg.Error) as e:
+        sg.BallTracker(sg.read_rig(stair_pair / "rig.yaml"), min_depth_m=3, max_depth_m=2)
+    assert e.value.where == "BallTracker:min_depth_m/max_depth_m"
     with pytest.raises(sg.Error, match="unknown option"):
         sg.BallTracker(sg.read_rig(stair_pair / "rig.yaml"), min_depth=0.1)
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "stereoguide/core/angles.hpp"
 #include "stereoguide/core/error.hpp"
@@ -21,6 +22,18 @@ const char* to_string(GraspPhase p) {
       return "closed";
   }
   return "?";
+}
+
+void validate_grasp_options(const GraspControllerOptions& o, const std::string& where) {
+  if (!(o.head_gain_per_s >= 0)) throw Error("must be at least 0", where + ":head_gain_per_s");
+  for (const auto& [v, key] : {std::pair{o.close_tolerance_m, "close_tolerance_m"},
+                               {o.max_intercept_horizon_s, "max_intercept_horizon_s"},
+                               {o.lost_timeout_s, "lost_timeout_s"}})
+    if (!(v > 0)) throw Error("must be positive", where + ":" + key);
+  if (!(o.gripper_close_time_s >= 0))
+    throw Error("must be at least 0", where + ":gripper_close_time_s");
+  if (o.ball_region && !(o.ball_region->min_xy.array() < o.ball_region->max_xy.array()).all())
+    throw Error("needs min_xy < max_xy in x and y", where + ":ball_region");
 }
 
 GraspController::GraspController(robot::PanTiltHead& head, robot::Arm& arm,

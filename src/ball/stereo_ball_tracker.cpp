@@ -48,10 +48,42 @@ StereoBallTracker::StereoBallTracker(StereoRig rig, BallTrackerOptions options)
   SG_EXPECTS(options_.min_depth_m > 0 && options_.max_depth_m > options_.min_depth_m);
 }
 
+void validate_tracker_options(const BallTrackerOptions& o, const std::string& where) {
+  if (!(o.min_depth_m > 0 && o.max_depth_m > o.min_depth_m))
+    throw Error("need 0 < min_depth_m < max_depth_m (got " + std::to_string(o.min_depth_m) + ", " +
+                    std::to_string(o.max_depth_m) + ")",
+                where + ":min_depth_m/max_depth_m");
+  if (o.max_coast_frames < 0) throw Error("must be at least 0", where + ":max_coast_frames");
+}
+
+void StereoBallTracker::check_frame(const cv::Mat& left, const cv::Mat& right, double time_s,
+                                    const std::string& where) const {
+  struct Side {
+    const cv::Mat& image;
+    const BrownCamera& camera;
+    const char* name;
+  };
+  for (const Side& s : {Side{left, rig_.left, ":left"}, Side{right, rig_.right, ":right"}}) {
+    if (s.image.type() != CV_8UC3)
+      throw Error("expected an 8-bit 3-channel BGR image", where + s.name);
+    if (s.image.cols != s.camera.width || s.image.rows != s.camera.height)
+      throw Error("image is " + std::to_string(s.image.cols) + "x" + std::to_string(s.image.rows) +
+                      ", the rig's camera is " + std::to_string(s.camera.width) + "x" +
+                      std::to_string(s.camera.height),
+                  where + s.name);
+  }
+  if (!std::isfinite(time_s)) throw Error("the time must be finite", where + ":t");
+  if (last_time_s_ && !(time_s > *last_time_s_))
+    throw Error("t must increase from frame to frame (" + std::to_string(time_s) + " after " +
+                    std::to_string(*last_time_s_) + "; reset() to start over)",
+                where + ":t");
+}
+
 void StereoBallTracker::reset() {
   filter_.reset();
   track_radius_m_.reset();
   last_update_s_.reset();
+  last_time_s_.reset();
   misses_ = 0;
 }
 

@@ -4,8 +4,24 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
+
+#include "stereoguide/core/error.hpp"
 
 namespace stereoguide::handeye {
+
+void validate_servo_config(const ServoConfig& c, const std::string& where) {
+  if (c.max_iterations < 1) throw Error("must be at least 1", where + ":max_iterations");
+  for (const auto& [v, key] : {std::pair{c.coarse_probe_m, "coarse_probe_m"},
+                               {c.fine_probe_m, "fine_probe_m"},
+                               {c.max_step_m, "max_step_m"},
+                               {c.fine_tolerance_m, "fine_tolerance_m"}})
+    if (!(v > 0)) throw Error("must be positive (metres)", where + ":" + key);
+  if (!(c.vertical_offset_m >= 0))
+    throw Error("must be at least 0 (metres)", where + ":vertical_offset_m");
+  if (c.target_focal_mm && !(*c.target_focal_mm > 0))
+    throw Error("must be positive (millimetres)", where + ":target_focal_mm");
+}
 
 const char* to_string(ServoStatus status) {
   switch (status) {

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <string>
 
+#include "stereoguide/core/error.hpp"
 #include "stereoguide/sim/grasping_arm.hpp"
 #include "stereoguide/sim/neck_head.hpp"
 
@@ -135,6 +137,28 @@ TEST(GraspController, HandMeetsAStraightRollingBallMovingWithItAndRidesAlongWith
   EXPECT_LT(max_relative_touching_mps, 0.15);  // measured 0.11
   ASSERT_GT(lag_n, 0);
   EXPECT_LT(std::abs(lag_sum_m / lag_n), 0.003);  // measured ≈ 0.3 mm
+}
+
+// Options from outside (the Python binding's keywords) are checked, each bad one named.
+TEST(GraspController, ValidateOptionsNamesTheBadOption) {
+  auto where = [](const GraspControllerOptions& o) -> std::string {
+    try {
+      validate_grasp_options(o, "grasp");
+    } catch (const Error& e) {
+      return e.where();
+    }
+    return "valid";
+  };
+  EXPECT_EQ(where({}), "valid");
+  GraspControllerOptions o;
+  o.close_tolerance_m = 0;
+  EXPECT_EQ(where(o), "grasp:close_tolerance_m");
+  o = {};
+  o.head_gain_per_s = std::nan("");
+  EXPECT_EQ(where(o), "grasp:head_gain_per_s");
+  o = {};
+  o.ball_region = GraspControllerOptions::Region{Eigen::Vector2d(1, 0), Eigen::Vector2d(0.5, 1)};
+  EXPECT_EQ(where(o), "grasp:ball_region");
 }
 
 }  // namespace

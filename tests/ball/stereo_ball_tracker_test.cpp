@@ -8,9 +8,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "ball_scene.hpp"
 #include "stereoguide/ball/crude_baseline.hpp"
+#include "stereoguide/core/error.hpp"
 
 namespace stereoguide::ball::testing {
 namespace {
@@ -217,6 +219,40 @@ TEST(StereoBallTracker, ASecondBallOnTheSameEpipolarBandDoesNotHideTheFirst) {
     EXPECT_NEAR(f.measurement->sphere.radius_m, 0.08, 0.003) << "the largest ball, el = " << el;
   }
   EXPECT_EQ(found, 3);
+}
+
+// Input from outside (the Python binding) is checked, not asserted: each bad frame or option is an
+// Error naming the argument; a good one passes; reset() lets a new sequence start at t = 0.
+TEST(StereoBallTracker, CheckFrameAndOptionsNameTheBadArgument) {
+  const StereoRig rig = ball_test_rig();
+  StereoBallTracker tracker(rig);
+  const cv::Mat good(rig.image_size(), CV_8UC3, cv::Scalar::all(0));
+  const cv::Mat small(rig.image_size() / 2, CV_8UC3), grey(rig.image_size(), CV_8UC1);
+  auto where = [&](const cv::Mat& l, const cv::Mat& r, double t) -> std::string {
+    try {
+      tracker.check_frame(l, r, t, "update");
+    } catch (const Error& e) {
+      return e.where();
+    }
+    return "passed";
+  };
+  EXPECT_EQ(where(good, good, 0.0), "passed");
+  EXPECT_EQ(where(small, good, 0.0), "update:left");
+  EXPECT_EQ(where(good, grey, 0.0), "update:right");
+  EXPECT_EQ(where(good, good, std::nan("")), "update:t");
+  tracker.process(good, good, 1.0);
+  EXPECT_EQ(where(good, good, 1.0), "update:t");
+  EXPECT_EQ(where(good, good, 1.1), "passed");
+  tracker.reset();
+  EXPECT_EQ(where(good, good, 0.0), "passed");
+
+  BallTrackerOptions o;
+  EXPECT_NO_THROW(validate_tracker_options(o, "opts"));
+  o.max_depth_m = o.min_depth_m;
+  EXPECT_THROW(validate_tracker_options(o, "opts"), Error);
+  o = {};
+  o.max_coast_frames = -1;
+  EXPECT_THROW(validate_tracker_options(o, "opts"), Error);
 }
 
 }  // namespace

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
+#include <string>
 
+#include "stereoguide/core/error.hpp"
 #include "stereoguide/sim/active_head.hpp"
 #include "stereoguide/sim/cartesian_arm.hpp"
 
@@ -204,4 +207,29 @@ TEST(CartesianArm, RespectsSpeedLimitLatencyAndRepeatability) {
   EXPECT_LT((arm.true_position() - arm.reported_position()).norm(), 5 * 50e-6);
   EXPECT_GT((arm.true_position() - arm.reported_position()).norm(), 0.0);
   EXPECT_TRUE(arm.move_to(Eigen::Vector3d(5, 0, 0)).has_value());  // outside the workspace
+}
+
+// A configuration from outside (the Python binding's keywords) is checked field by field.
+TEST(ServoLoop, ValidateConfigNamesTheBadField) {
+  auto where = [](const ServoConfig& c) -> std::string {
+    try {
+      validate_servo_config(c, "ServoLoop");
+    } catch (const Error& e) {
+      return e.where();
+    }
+    return "valid";
+  };
+  EXPECT_EQ(where(ServoConfig{}), "valid");
+  ServoConfig c;
+  c.max_iterations = 0;
+  EXPECT_EQ(where(c), "ServoLoop:max_iterations");
+  c = {};
+  c.fine_probe_m = -0.01;
+  EXPECT_EQ(where(c), "ServoLoop:fine_probe_m");
+  c = {};
+  c.fine_tolerance_m = std::nan("");
+  EXPECT_EQ(where(c), "ServoLoop:fine_tolerance_m");
+  c = {};
+  c.target_focal_mm = 0.0;
+  EXPECT_EQ(where(c), "ServoLoop:target_focal_mm");
 }

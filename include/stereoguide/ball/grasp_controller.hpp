@@ -41,6 +41,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
+#include <string>
 
 #include "stereoguide/ball/ball_filter.hpp"
 #include "stereoguide/robot/arm.hpp"
@@ -117,6 +118,12 @@ struct GraspControlStep {
   std::optional<double> relative_speed_mps;
   bool close_commanded = false;  // the gripper was told to close this frame
 };
+
+// The constructor's precondition on options from outside the program (a Python caller): throws
+// Error naming `where` and the option unless head_gain_per_s >= 0, close_tolerance_m > 0,
+// max_intercept_horizon_s > 0, gripper_close_time_s >= 0, lost_timeout_s > 0 and a ball_region
+// has min_xy < max_xy.
+void validate_grasp_options(const GraspControllerOptions& options, const std::string& where);
 
 class GraspController {
  public:

@@ -20,6 +20,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "stereoguide/ball/ball_filter.hpp"
@@ -91,6 +92,11 @@ struct BallFrame {
   bool found() const { return status == BallStatus::found; }
 };
 
+// The constructor's precondition on options from outside the program (a Python caller, a config
+// file): throws Error naming `where` and the option instead (0 < min_depth_m < max_depth_m,
+// max_coast_frames >= 0).
+void validate_tracker_options(const BallTrackerOptions& options, const std::string& where);
+
 class StereoBallTracker {
  public:
   StereoBallTracker(StereoRig rig, BallTrackerOptions options = {});
@@ -115,6 +121,12 @@ class StereoBallTracker {
   // Prediction of the ball centre horizon_s after the last processed frame (nullopt: no track).
   std::optional<Eigen::Vector3d> predict(double horizon_s) const;
   const StereoRig& rig() const { return rig_; }
+  // process()'s precondition on frames from outside the program (a Python caller): throws Error
+  // naming `where` unless both images are CV_8UC3 of the rig's size and time_s is later than the
+  // last processed frame's (since construction or reset()).
+  void check_frame(const cv::Mat& left_bgr, const cv::Mat& right_bgr, double time_s,
+                   const std::string& where) const;
+  // Forgets the track and the last frame's time (a new sequence may start again at t = 0).
   void reset();
 
  private:

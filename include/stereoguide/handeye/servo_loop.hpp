@@ -129,6 +129,11 @@ struct ServoResult {
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
 };
 
+// A configuration from outside the program (a Python caller, a config file) checked: throws Error
+// naming `where` and the field unless max_iterations >= 1, the probe and step lengths and the
+// tolerance are positive (metres) and target_focal_mm, when given, is positive.
+void validate_servo_config(const ServoConfig& config, const std::string& where);
+
 class ServoLoop {
  public:
   explicit ServoLoop(const ServoConfig& config) : config_(config) {}
