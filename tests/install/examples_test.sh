@@ -56,7 +56,28 @@ PY
   "$src/tests/data/opencv-samples/right0[1-5].jpg" "$work/rig.yaml" 2> /dev/null
 [ -s "$work/rig.yaml" ]
 "$work/examples/track_ball" "$work/pair/rig.yaml" "$work/pair/left.png" "$work/pair/right.png"
-# The installed Python module, imported from outside the repository (README "Python").
-(cd "$work" && PYTHONPATH=$(dirname "$(find "$prefix" -name __init__.py -path '*stereoguide*' -print -quit)")/.. \
-  /usr/bin/python3 -c "import stereoguide as sg; print('python', sg.__file__); rig = sg.read_rig('pair/rig.yaml'); print(rig)")
+# The installed Python module, imported from outside the repository (README "Python"): it must be
+# the prefix's copy, measure the rendered stair as the installed CLI does, and run the notebook
+# example.
+pydir=$(dirname "$(dirname "$(find "$prefix" -name __init__.py -path '*stereoguide*' -print -quit)")")
+[ -f "$pydir/stereoguide/__init__.pyi" ] || { echo "FAIL: no type stub installed" >&2; exit 1; }
+"$prefix/bin/stereoguide" stairs --rig "$work/pair/rig.yaml" --left "$work/pair/left.png" \
+  --right "$work/pair/right.png" --json "$work/stair_cli.json" 2> /dev/null
+(cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 - "$prefix" <<'PY'
+import json, sys
+import cv2
+import stereoguide as sg
+print("python", sg.__file__)
+assert sg.__file__.startswith(sys.argv[1] + "/"), "not the installed module"
+rig = sg.read_rig("pair/rig.yaml")
+stair = sg.detect_stairs(rig, cv2.imread("pair/left.png"), cv2.imread("pair/right.png")).to_dict()
+cli = json.load(open("stair_cli.json"))
+stair.pop("timing_ms"), cli.pop("timing_ms")
+assert stair == cli, "installed module and CLI differ"
+print("python detect_stairs == CLI:", stair["distance_m"], stair["yaw_deg"])
+PY
+)
+(cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 "$src/examples/python/stairs_notebook.py") \
+  | tee "$work/notebook.txt"
+grep -q '^distance ' "$work/notebook.txt" || { echo "FAIL: the notebook example measured no stair" >&2; exit 1; }
 echo PASS
