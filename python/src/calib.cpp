@@ -65,15 +65,13 @@ void bind_calib(py::module_& m) {
       [](const std::vector<std::filesystem::path>& left,
          const std::vector<std::filesystem::path>& right, std::pair<int, int> board,
          double square_m, const std::string& method) {
-        if (board.first < 2 || board.second < 2)
-          throw Error("a board needs at least 2 x 2 inner corners", "calibrate:board");
-        if (!(square_m > 0)) throw Error("must be positive (metres)", "calibrate:square_m");
         if (left.size() != right.size())
           throw Error("left and right lists differ in length (" + std::to_string(left.size()) +
                           " vs " + std::to_string(right.size()) + ")",
                       "calibrate:left_paths/right_paths");
         const calib::BoardSpec spec{
             .cols = board.first, .rows = board.second, .square_m = square_m};
+        calib::validate_board(spec, "calibrate:board", "calibrate:square_m");
         const calib::CalibrationMethod how =
             calib::parse_calibration_method(method, "calibrate:method");
         py::gil_scoped_release release;

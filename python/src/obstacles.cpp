@@ -44,17 +44,10 @@ void bind_obstacles(py::module_& m) {
         k.read("threshold_factor", o.threshold_factor);
         k.read("min_threshold", o.min_threshold);
         k.finish();
-        if (!rig.ground)
-          throw Error("the rig has no ground_plane (stereoguide ground adds one)",
-                      "detect_obstacles:rig");
-        if (o.min_area_px < 1) throw Error("must be at least 1", "detect_obstacles:min_area_px");
         py::object keep_left, keep_right;
         const cv::Mat l = bgr_image_view(left, "detect_obstacles:left", keep_left);
         const cv::Mat r = bgr_image_view(right, "detect_obstacles:right", keep_right);
-        if (l.size() != rig.image_size() || r.size() != rig.image_size())
-          throw Error("images must have the rig's size " + std::to_string(rig.left.width) + "x" +
-                          std::to_string(rig.left.height),
-                      "detect_obstacles");
+        obstacles::check_off_plane_input(rig, l, r, o, "detect_obstacles");
         py::gil_scoped_release release;
         return ObstacleResult{
             obstacles::off_plane_json(obstacles::segment_off_plane(rig, l, r, o))};

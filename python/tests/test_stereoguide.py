@@ -167,6 +167,12 @@ def test_calibrate_matches_the_cli(tmp_path):
     assert cal.to_dict()["rig"] is None and set(cal.to_dict()) == set(cli)
     with pytest.raises(sg.Error, match="method"):
         sg.calibrate(left, right, method="zhang")
+    with pytest.raises(sg.Error) as e:
+        sg.calibrate(left, right, board=(1, 6))
+    assert e.value.where == "calibrate:board"
+    with pytest.raises(sg.Error) as e:
+        sg.calibrate(left, right, square_m=-1)
+    assert e.value.where == "calibrate:square_m"
 
 
 def test_help_teaches():
@@ -185,3 +191,6 @@ def test_detect_obstacles_gives_the_cli_record(stair_pair):
     assert found.count == cli["count"] >= 1  # the stair stands off the floor
     with pytest.raises(sg.Error, match="unknown option"):
         sg.detect_obstacles(sg.read_rig(stair_pair / "rig.yaml"), left, right, min_area=3)
+    with pytest.raises(sg.Error) as e:
+        sg.detect_obstacles(sg.read_rig(stair_pair / "rig.yaml"), left[:100], right)
+    assert e.value.where == "detect_obstacles:left"

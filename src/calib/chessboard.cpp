@@ -36,10 +36,16 @@ BoardSpec parse_board(const std::string& text, double square_m, const std::strin
   b.cols = std::stoi(m[1].str());
   b.rows = std::stoi(m[2].str());
   b.square_m = square_m;
-  if (b.cols < 2 || b.rows < 2) throw Error("board needs at least 2x2 inner corners", where);
-  if (!(square_m > 0) || !std::isfinite(square_m))
-    throw Error("square size must be positive (metres)", "--square");
+  validate_board(b, where, "--square");
   return b;
+}
+
+void validate_board(const BoardSpec& b, const std::string& board_where,
+                    const std::string& square_where) {
+  if (b.cols < 2 || b.rows < 2) throw Error("board needs at least 2x2 inner corners", board_where);
+  if (b.cols >= 1000 || b.rows >= 1000) throw Error("board counts must be below 1000", board_where);
+  if (!(b.square_m > 0) || !std::isfinite(b.square_m))
+    throw Error("square size must be positive (metres)", square_where);
 }
 
 std::vector<std::filesystem::path> expand_image_glob(const std::string& pattern,

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <utility>
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/geometry/plane_homography.hpp"
@@ -26,6 +28,26 @@ int histogram_median(const std::vector<int>& hist, long total) {
 }
 
 }  // namespace
+
+void check_off_plane_input(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                           const OffPlaneOptions& options, const std::string& where) {
+  if (!rig.ground)
+    throw Error("the rig has no ground_plane (stereoguide ground adds one)", where + ":rig");
+  for (const auto& [image, side] :
+       {std::pair{&left_bgr, ":left"}, std::pair{&right_bgr, ":right"}}) {
+    if (image->type() != CV_8UC3)
+      throw Error("expected an 8-bit 3-channel BGR image", where + side);
+    if (image->size() != rig.image_size())
+      throw Error("image is " + std::to_string(image->cols) + "x" + std::to_string(image->rows) +
+                      ", the rig's size is " + std::to_string(rig.image_size().width) + "x" +
+                      std::to_string(rig.image_size().height),
+                  where + side);
+  }
+  if (options.min_area_px < 1) throw Error("must be at least 1", where + ":min_area_px");
+  if (!(options.threshold_factor >= 0))
+    throw Error("must be at least 0", where + ":threshold_factor");
+  if (!(options.min_threshold >= 0)) throw Error("must be at least 0", where + ":min_threshold");
+}
 
 OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr,
                                  const cv::Mat& right_bgr, const OffPlaneOptions& options) {

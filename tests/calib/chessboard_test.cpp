@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <string>
 
 #include "stereoguide/calib/stereo_calibration.hpp"
 #include "stereoguide/core/error.hpp"
@@ -30,6 +31,23 @@ TEST(ParseBoard, HugeCountIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("--board"), std::string::npos) << e.what();
   }
   EXPECT_EQ(parse_board("11x8", 0.02).corner_count(), 88);
+}
+
+// A board from outside (the Python binding's board=(cols, rows), square_m) names what is wrong.
+TEST(ParseBoard, ValidateBoardNamesTheBadArgument) {
+  auto where = [](const BoardSpec& b) -> std::string {
+    try {
+      validate_board(b, "board", "square");
+    } catch (const Error& e) {
+      return e.where();
+    }
+    return "valid";
+  };
+  EXPECT_EQ(where({.cols = 9, .rows = 6, .square_m = 0.025}), "valid");
+  EXPECT_EQ(where({.cols = 1, .rows = 6, .square_m = 0.025}), "board");
+  EXPECT_EQ(where({.cols = 9, .rows = 1000, .square_m = 0.025}), "board");
+  EXPECT_EQ(where({.cols = 9, .rows = 6, .square_m = 0}), "square");
+  EXPECT_EQ(where({.cols = 9, .rows = 6, .square_m = std::nan("")}), "square");
 }
 
 TEST(ImageGlob, NaturalOrderPairsUnpaddedWithPaddedNumbers) {

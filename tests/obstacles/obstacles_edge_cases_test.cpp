@@ -2,9 +2,12 @@
 // camera, and obstacles cut by the image border.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
+#include <string>
 
 #include "stairs/stair_scene_support.hpp"
+#include "stereoguide/core/error.hpp"
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
 
 namespace sg = stereoguide;
@@ -83,4 +86,34 @@ TEST(OffPlaneEdgeCases, RegionCutByTheImageBorderIsFlagged) {
   for (const auto& r : res.regions)
     listed << r.bbox_px << " area " << r.area_px << " cut " << r.cut_by_image_border << "; ";
   EXPECT_TRUE(any_left) << "no region at the left border: " << listed.str();
+}
+
+// Input from outside (the Python binding) is checked, not asserted: each bad argument is an Error
+// naming it; the good input passes.
+TEST(OffPlaneEdgeCases, CheckInputNamesTheBadArgument) {
+  const auto head = sg::testing::default_head(1.2, 20.0);
+  const cv::Mat good(head.rig.image_size(), CV_8UC3, cv::Scalar::all(0));
+  const cv::Mat small(head.rig.image_size() / 2, CV_8UC3), grey(head.rig.image_size(), CV_8UC1);
+  auto where = [&](const sg::StereoRig& rig, const cv::Mat& l, const cv::Mat& r,
+                   const sg::obstacles::OffPlaneOptions& o) -> std::string {
+    try {
+      sg::obstacles::check_off_plane_input(rig, l, r, o, "obstacles");
+    } catch (const sg::Error& e) {
+      return e.where();
+    }
+    return "passed";
+  };
+  ASSERT_TRUE(head.rig.ground.has_value());
+  EXPECT_EQ(where(head.rig, good, good, {}), "passed");
+  EXPECT_EQ(where(head.rig, small, good, {}), "obstacles:left");
+  EXPECT_EQ(where(head.rig, good, grey, {}), "obstacles:right");
+  sg::obstacles::OffPlaneOptions o;
+  o.min_area_px = 0;
+  EXPECT_EQ(where(head.rig, good, good, o), "obstacles:min_area_px");
+  o = {};
+  o.threshold_factor = std::nan("");
+  EXPECT_EQ(where(head.rig, good, good, o), "obstacles:threshold_factor");
+  sg::StereoRig no_floor = head.rig;
+  no_floor.ground.reset();
+  EXPECT_EQ(where(no_floor, good, good, {}), "obstacles:rig");
 }

@@ -25,6 +25,10 @@ struct BoardSpec {
 // Parses "COLSxROWS" (e.g. "9x6"); throws Error naming `where` when malformed or < 2x2.
 BoardSpec parse_board(const std::string& text, double square_m,
                       const std::string& where = "--board");
+// A board from outside the program (a Python caller) checked: throws Error naming board_where
+// unless it has 2 to 999 inner corners a side, square_where unless square_m is positive and finite.
+void validate_board(const BoardSpec& board, const std::string& board_where,
+                    const std::string& square_where);
 
 // Files matching a glob (wildcards in the file-name part; cv::glob semantics), in natural order
 // (core/natural_order.hpp: left2 before left10), so 'left1..left12' pairs with

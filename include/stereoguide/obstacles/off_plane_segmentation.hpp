@@ -14,6 +14,7 @@
 // Pixels: docs/conventions.md; metres, left camera frame.
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "stereoguide/camera/stereo_rig.hpp"
@@ -68,6 +69,12 @@ struct OffPlaneResult {
   std::vector<OffPlaneRegion> regions;  // largest first (boxes and footprints in full-image pixels)
   cv::Rect region;                      // the region processed (clipped to the image)
 };
+
+// segment_off_plane()'s precondition on input from outside the program (a Python caller):
+// throws Error naming `where` (and the argument or option) unless the rig has a ground plane,
+// both images are BGR CV_8UC3 of the rig's size, min_area_px >= 1 and the thresholds are >= 0.
+void check_off_plane_input(const StereoRig& rig, const cv::Mat& left_bgr, const cv::Mat& right_bgr,
+                           const OffPlaneOptions& options, const std::string& where);
 
 // Precondition: rig.ground has a value; images BGR CV_8UC3 of the rig's size.
 OffPlaneResult segment_off_plane(const StereoRig& rig, const cv::Mat& left_bgr,
