@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "stereoguide/calib/calibration_json.hpp"
 #include "stereoguide/calib/stereo_calibration.hpp"
 #include "stereoguide/core/error.hpp"
 
@@ -15,21 +16,26 @@ void bind_calib(py::module_& m) {
   using calib::StereoCalibration;
   py::class_<StereoCalibration>(m, "Calibration", "The result of calibrate().")
       .def_readonly("rig", &StereoCalibration::rig, "the calibrated StereoRig (no ground plane)")
-      .def_property_readonly("method",
-                             [](const StereoCalibration& c) {
-                               return c.method == calib::CalibrationMethod::opencv ? "opencv"
-                                                                                   : "ekf";
-                             })
-      .def_property_readonly("rms_left_px",
-                             [](const StereoCalibration& c) { return c.left.rms_px; })
-      .def_property_readonly("rms_right_px",
-                             [](const StereoCalibration& c) { return c.right.rms_px; })
+      .def_property_readonly(
+          "method",
+          [](const StereoCalibration& c) {
+            return c.method == calib::CalibrationMethod::opencv ? "opencv" : "ekf";
+          },
+          "'opencv' or 'ekf'")
+      .def_property_readonly(
+          "rms_left_px", [](const StereoCalibration& c) { return c.left.rms_px; },
+          "the left camera's reprojection RMS, pixels")
+      .def_property_readonly(
+          "rms_right_px", [](const StereoCalibration& c) { return c.right.rms_px; },
+          "the right camera's reprojection RMS, pixels")
       .def_readonly("rms_stereo_px", &StereoCalibration::rms_stereo_px,
                     "stereoCalibrate's RMS over both cameras")
-      .def_property_readonly("baseline_m",
-                             [](const StereoCalibration& c) { return c.rig.baseline_m(); })
-      .def_property_readonly("pairs_used",
-                             [](const StereoCalibration& c) { return c.views.size(); })
+      .def_property_readonly(
+          "baseline_m", [](const StereoCalibration& c) { return c.rig.baseline_m(); },
+          "|T| of the calibrated rig, metres")
+      .def_property_readonly(
+          "pairs_used", [](const StereoCalibration& c) { return c.views.size(); },
+          "pairs with the board found in both images")
       .def_property_readonly(
           "pairs_skipped",
           [](const StereoCalibration& c) {
@@ -40,21 +46,32 @@ void bind_calib(py::module_& m) {
             return out;
           },
           "pairs without the board in one image: dicts with left, right, reason")
-      .def_readonly("ekf_converged", &StereoCalibration::ekf_converged);
+      .def_readonly("ekf_converged", &StereoCalibration::ekf_converged,
+                    "method \"ekf\": every filter settled (always True for \"opencv\")")
+      .def(
+          "to_dict",
+          [](const StereoCalibration& c, const std::string& rig_path) {
+            return to_python(calib::calibration_json(c, rig_path));
+          },
+          py::arg("rig_path") = "",
+          "The object `stereoguide calibrate` prints, same keys and values; its \"rig\" is "
+          "rig_path (None when not given: calibrate() writes no file).")
+      .def("__repr__", [](const StereoCalibration& c) {
+        return "<Calibration " + std::to_string(c.views.size()) + " pairs, rms_stereo_px " +
+               std::to_string(c.rms_stereo_px) + ">";
+      });
   m.def(
       "calibrate",
       [](const std::vector<std::filesystem::path>& left,
          const std::vector<std::filesystem::path>& right, std::pair<int, int> board,
          double square_m, const std::string& method) {
-        if (board.first < 2 || board.second < 2)
-          throw Error("a board needs at least 2 x 2 inner corners", "calibrate:board");
-        if (!(square_m > 0)) throw Error("must be positive (metres)", "calibrate:square_m");
         if (left.size() != right.size())
           throw Error("left and right lists differ in length (" + std::to_string(left.size()) +
                           " vs " + std::to_string(right.size()) + ")",
                       "calibrate:left_paths/right_paths");
         const calib::BoardSpec spec{
             .cols = board.first, .rows = board.second, .square_m = square_m};
+        calib::validate_board(spec, "calibrate:board", "calibrate:square_m");
         const calib::CalibrationMethod how =
             calib::parse_calibration_method(method, "calibrate:method");
         py::gil_scoped_release release;

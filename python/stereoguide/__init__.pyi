@@ -112,6 +112,7 @@ class Calibration:
     pairs_used: int
     pairs_skipped: list[dict[str, str]]
     ekf_converged: bool
+    def to_dict(self, rig_path: str = "") -> dict[str, Any]: ...
 
 def calibrate(
     left_paths: Sequence[PathLike],
@@ -194,6 +195,31 @@ class ActiveStereoHead:
     def zoom_range(self) -> ZoomRange: ...
     def sensor(self) -> SensorSpec: ...
 
+class PanTiltRate:
+    pan_radps: float
+    tilt_radps: float
+    def __init__(self, pan_radps: float = 0.0, tilt_radps: float = 0.0) -> None: ...
+
+class PanTiltHeadLimits:
+    min_pan_rad: float
+    max_pan_rad: float
+    min_tilt_rad: float
+    max_tilt_rad: float
+    max_rate_radps: float
+    max_accel_radps2: float
+    def __init__(self) -> None: ...
+    def clamp(self, q: PanTilt) -> PanTilt: ...
+
+class PanTiltHead:
+    def command_rate(self, rate: PanTiltRate) -> None: ...
+    def command_target(self, target: PanTilt) -> None: ...
+    def joint_angles(self) -> PanTilt: ...
+    def limits(self) -> PanTiltHeadLimits: ...
+    def T_base_left(self, joints: PanTilt) -> Array: ...
+    def advance(self, dt_s: float) -> None: ...
+
+def aim_left_camera_at(head: PanTiltHead, p_base: Array, start: PanTilt = ...) -> PanTilt: ...
+
 class StereoPixel:
     left_px: Array
     right_px: Array
@@ -230,3 +256,44 @@ class ServoLoop:
         fixate: bool = ...,
     ) -> None: ...
     def run(self, arm: Arm, head: ActiveStereoHead, corners: CornerSource) -> ServoResult: ...
+
+# Paper A's ball grasp with Python implementations of the neck and the arm.
+class GraspStep:
+    phase: str
+    ball_base: Array | None
+    ball_velocity_base: Array | None
+    arm_target_base: Array | None
+    intercept_s: float | None
+    image_error_rad: Array | None
+    measurement_used: bool
+    predicted_close_distance_m: float | None
+    relative_speed_mps: float | None
+    close_commanded: bool
+
+class GraspController:
+    def __init__(
+        self,
+        head: PanTiltHead,
+        arm: Arm,
+        *,
+        use_prediction: bool = ...,
+        head_gain_per_s: float = ...,
+        head_feedforward: bool = ...,
+        close_tolerance_m: float = ...,
+        gripper_close_time_s: float = ...,
+        max_intercept_horizon_s: float = ...,
+        ride_along_radius_m: float = ...,
+        lost_timeout_s: float = ...,
+        horizontal_motion: bool = ...,
+        ball_region: tuple[tuple[float, float], tuple[float, float]] | None = ...,
+    ) -> None: ...
+    def update(
+        self,
+        capture_time_s: float,
+        joints_at_capture: PanTilt,
+        p_left: Array | None = None,
+        covariance_left: Array | None = None,
+        now_s: float | None = None,
+    ) -> GraspStep: ...
+    @property
+    def phase(self) -> str: ...

@@ -107,8 +107,18 @@ def test_ball_tracker_frames_are_the_cli_records(stair_pair):
     if frame.found:
         np.testing.assert_array_equal(frame.position_m, cli[0]["position_m"])
         assert frame.velocity_mps is None  # a track's first frame has no velocity estimate
-    with pytest.raises(sg.Error, match="increase"):
+    with pytest.raises(sg.Error, match="increase") as e:
         tracker.update(left, right, 0.0)
+    assert e.value.where == "BallTracker.update:t"
+    with pytest.raises(sg.Error) as e:
+        tracker.update(left, right[:100], 1.0)
+    assert e.value.where == "BallTracker.update:right"
+    tracker.reset()  # a new sequence may start again at t = 0
+    again = tracker.update(left, right, 0.0).to_dict()
+    assert again.pop("frame") == 1 and again == {k: v for k, v in cli[0].items() if k != "frame"}
+    with pytest.raises(sg.Error) as e:
+        sg.BallTracker(sg.read_rig(stair_pair / "rig.yaml"), min_depth_m=3, max_depth_m=2)
+    assert e.value.where == "BallTracker:min_depth_m/max_depth_m"
     with pytest.raises(sg.Error, match="unknown option"):
         sg.BallTracker(sg.read_rig(stair_pair / "rig.yaml"), min_depth=0.1)
 
@@ -152,8 +162,17 @@ def test_calibrate_matches_the_cli(tmp_path):
     assert cal.baseline_m == cli["baseline_m"] and cal.rms_stereo_px == cli["rms_stereo_px"]
     assert cal.pairs_used == cli["pairs_used"]
     np.testing.assert_array_equal(cal.rig.T, cli["T_right_left_translation_m"])
+    # to_dict() is the CLI's object: same keys, same values to the last digit.
+    assert cal.to_dict(rig_path=str(tmp_path / "rig.yaml")) == cli
+    assert cal.to_dict()["rig"] is None and set(cal.to_dict()) == set(cli)
     with pytest.raises(sg.Error, match="method"):
         sg.calibrate(left, right, method="zhang")
+    with pytest.raises(sg.Error) as e:
+        sg.calibrate(left, right, board=(1, 6))
+    assert e.value.where == "calibrate:board"
+    with pytest.raises(sg.Error) as e:
+        sg.calibrate(left, right, square_m=-1)
+    assert e.value.where == "calibrate:square_m"
 
 
 def test_help_teaches():
@@ -172,3 +191,6 @@ def test_detect_obstacles_gives_the_cli_record(stair_pair):
     assert found.count == cli["count"] >= 1  # the stair stands off the floor
     with pytest.raises(sg.Error, match="unknown option"):
         sg.detect_obstacles(sg.read_rig(stair_pair / "rig.yaml"), left, right, min_area=3)
+    with pytest.raises(sg.Error) as e:
+        sg.detect_obstacles(sg.read_rig(stair_pair / "rig.yaml"), left[:100], right)
+    assert e.value.where == "detect_obstacles:left"
