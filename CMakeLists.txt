@@ -70,6 +70,7 @@ sg_module(core       DEPS opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Ei
 sg_module(camera     DEPS sg_core opencv_calib3d yaml-cpp)
 sg_module(geometry   DEPS sg_camera)
 sg_module(robot      DEPS sg_geometry)
+sg_module(stream     DEPS sg_robot opencv_videoio)
 sg_module(sim        DEPS sg_robot)
 sg_module(calib      DEPS sg_geometry)
 sg_module(features   DEPS sg_geometry)
