@@ -56,17 +56,21 @@ cv::Mat read_bgr_image(const std::string& path, bool& greyscale) {
   return bgr;
 }
 
+void check_floor_rig(const StereoRig& rig, const std::string& rig_path) {
+  if (!rig.ground)
+    throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + rig_path +
+                    " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " +
+                    rig_path + "`",
+                rig_path + ":ground_plane");
+}
+
 FloorStereoInput read_floor_stereo_input(const std::string& rig_path, const std::string& left_path,
                                          const std::string& right_path) {
   FloorStereoInput in{load_rig(rig_path), {}, {}, {}};
   bool left_grey = false, right_grey = false;
   in.left = read_bgr_image(left_path, left_grey);
   in.right = read_bgr_image(right_path, right_grey);
-  if (!in.rig.ground)
-    throw Error("the rig has no ground_plane; add one with `stereoguide ground --rig " + rig_path +
-                    " --left L --right R (--board 9x6 --square S | --height H --pitch-deg P) -o " +
-                    rig_path + "`",
-                rig_path + ":ground_plane");
+  check_floor_rig(in.rig, rig_path);
   const auto size_text = [](const cv::Mat& m) {
     return std::to_string(m.cols) + "x" + std::to_string(m.rows);
   };

@@ -49,6 +49,9 @@ struct FloorStereoInput {
 FloorStereoInput read_floor_stereo_input(const std::string& rig_path, const std::string& left_path,
                                          const std::string& right_path);
 
+// Throws Error (naming the rig file's ground_plane) when the rig has no ground plane.
+void check_floor_rig(const StereoRig& rig, const std::string& rig_path);
+
 // The Error for a greyscale image given to a command that finds things by colour.
 Error greyscale_image_error(const std::string& path);
 

@@ -2,9 +2,12 @@
 #include <sstream>
 
 #include "cli_outputs.hpp"
+#include "cli_stream.hpp"
 #include "commands.hpp"
 #include "stereoguide/camera/rig_file.hpp"
+#include "stereoguide/camera/rig_formats.hpp"
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/usage_error.hpp"
 #include "stereoguide/stairs/stair_detector.hpp"
 #include "stereoguide/stairs/stair_json.hpp"
 
@@ -30,18 +33,20 @@ cv::Scalar parse_hsv(const std::string& text, const std::string& option) {
 
 void add_stairs_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "stairs", "Detect a stair and measure its baseline, step height, distance and yaw");
+      "stairs",
+      "Detect a stair and measure its baseline, step height, distance and yaw: one JSON object "
+      "for one pair, JSON Lines (one record per pair, with frame and t_s) for a stream");
   struct Args {
-    std::string rig, left, right, json, overlay, hsv_low, hsv_high;
+    std::string rig, overlay, hsv_low, hsv_high;
+    SourceArgs source;
     bool no_off_plane = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--rig", args->rig, "Rig file (with ground_plane; see `stereoguide ground`)")
       ->required();
-  cmd->add_option("--left", args->left, "Left image")->required();
-  cmd->add_option("--right", args->right, "Right image")->required();
-  cmd->add_option("--json", args->json, "Write the JSON here instead of stdout");
-  cmd->add_option("--overlay", args->overlay, "Write an overlay PNG of what was found");
+  add_source_options(*cmd, args->source);
+  cmd->add_option("--overlay", args->overlay,
+                  "Write an overlay PNG of what was found (one pair only)");
   cmd->add_option("--hsv-low", args->hsv_low,
                   "Stair colour, lower HSV bound H,S,V (default 35,70,30: green; a low H above the "
                   "high H is a hue "
@@ -51,17 +56,37 @@ void add_stairs_command(CLI::App& app) {
   cmd->add_flag("--no-off-plane-check", args->no_off_plane,
                 "Do not require the colour region to stand off the floor");
   cmd->callback([args] {
+    const SourceArgs& src = args->source;
     // Outputs checked before any work (core/output_files.hpp), staged, committed together.
     OutputFiles outputs;
-    add_stereo_inputs(outputs, args->rig, args->left, args->right);
+    const bool single = is_single_pair(src);
+    if (single) {
+      add_stereo_inputs(outputs, args->rig, src.left, src.right);
+    } else {
+      add_rig_input(outputs, args->rig);
+      add_source_inputs(outputs, src);
+      if (!args->overlay.empty())
+        throw UsageError("takes one pair (two image files); a stream has no single overlay",
+                         "--overlay");
+    }
     Output* overlay = add_image_output(outputs, args->overlay, "--overlay");
-    Output& json = add_json_output(outputs, args->json);
+    Output& json = single ? add_json_output(outputs, src.json) : add_stream_output(outputs, src);
     stairs::StairOptions options;
     if (!args->hsv_low.empty()) options.hsv_low = parse_hsv(args->hsv_low, "--hsv-low");
     if (!args->hsv_high.empty()) options.hsv_high = parse_hsv(args->hsv_high, "--hsv-high");
     stairs::validate_colour_range(options.hsv_low, options.hsv_high, "--hsv-low/--hsv-high");
     options.require_off_plane = !args->no_off_plane;
-    const FloorStereoInput in = read_floor_stereo_input(args->rig, args->left, args->right);
+    if (!single) {
+      const StereoRig rig = load_rig(args->rig);
+      check_floor_rig(rig, args->rig);
+      run_stream_command(src, rig, json, [&](const robot::StereoFrame& f) {
+        const auto obs = stairs::detect_stairs(rig, f.left, f.right, options);
+        return Measurement{stairs::stair_observation_json(obs), obs.found};
+      });
+      outputs.commit();
+      return;
+    }
+    const FloorStereoInput in = read_floor_stereo_input(args->rig, src.left, src.right);
     if (!in.greyscale_path.empty()) throw greyscale_image_error(in.greyscale_path);
     const StereoRig& rig = in.rig;
     const cv::Mat &left = in.left, &right = in.right;

@@ -170,6 +170,12 @@ void Output::open_for_writing() {
     case OutputPathKind::regular:
       break;
   }
+  if (options_.streamed) {
+    fd_ = ::open(path_.target.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd_ < 0) throw Error("cannot open for writing: " + os_reason(errno), where());
+    owns_fd_ = true;
+    return;
+  }
   // A hidden temporary beside the target (same file system, so the rename is atomic).
   struct stat old {};
   const bool replacing = ::stat(path_.target.c_str(), &old) == 0 && S_ISREG(old.st_mode);

@@ -89,6 +89,10 @@ struct OutputOptions {
   // The option of an input this output may replace on purpose (`ground -o` over its `--rig`):
   // safe, because the input is read before commit() replaces it.
   std::string may_replace_input = {};
+  // Written in place as it is written, also when it is a regular file (`--json-lines FILE`: a
+  // reader follows the records as they come): the file is truncated on the first write and not
+  // replaced at commit(); a run that fails part-way leaves the complete records written so far.
+  bool streamed = false;
 };
 
 class OutputFiles;
