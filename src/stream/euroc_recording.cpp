@@ -88,4 +88,35 @@ std::string euroc_csv_text(const std::vector<std::pair<std::int64_t, std::string
   return text;
 }
 
+EurocRecordingWriter::EurocRecordingWriter(OutputFiles& outputs,
+                                           const std::filesystem::path& directory,
+                                           const std::string& option)
+    : outputs_(outputs), directory_(directory), option_(option) {
+  // Each level declared, so that a failed run removes every folder it created.
+  outputs_.add_directory(directory_, option_);
+  for (const char* camera : {"cam0", "cam1"}) {
+    outputs_.add_directory(directory_ / camera, option_);
+    outputs_.add_directory(directory_ / camera / "data", option_);
+  }
+  csv_left_ = &outputs_.add((directory_ / "cam0" / "data.csv").string(), option_);
+  csv_right_ = &outputs_.add((directory_ / "cam1" / "data.csv").string(), option_);
+}
+
+void EurocRecordingWriter::add_pair(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right) {
+  SG_EXPECTS(listed_.empty() || t_ns > listed_.back().first);
+  const std::string name = std::to_string(t_ns) + ".png";
+  for (const auto& [camera, image] : {std::pair{"cam0", &left}, std::pair{"cam1", &right}})
+    outputs_
+        .add((directory_ / camera / "data" / name).string(), option_,
+             {.format = OutputFormat::image})
+        .write_image(*image);
+  listed_.emplace_back(t_ns, name);
+}
+
+void EurocRecordingWriter::finish() {
+  const std::string text = euroc_csv_text(listed_);
+  csv_left_->write(text);
+  csv_right_->write(text);
+}
+
 }  // namespace stereoguide::stream

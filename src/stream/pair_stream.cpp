@@ -373,7 +373,7 @@ std::unique_ptr<PairStream> open_recording(const SourceSpec& spec) {
       tl, tr, static_cast<std::int64_t>(std::llround(spec.pair_tolerance_s * 1e9)));
   std::vector<ImageListStream::Entry> entries;
   for (const auto& [i, j] : pairing.pairs)
-    entries.push_back({left[i].path, right[j].path, static_cast<double>(left[i].t_ns) * 1e-9});
+    entries.push_back({left[i].path, right[j].path, static_cast<double>(left[i].t_ns) / 1e9});
   std::vector<std::string> notes;
   if (pairing.unmatched_left || pairing.unmatched_right)
     notes.push_back(std::to_string(pairing.unmatched_left) + " left and " +

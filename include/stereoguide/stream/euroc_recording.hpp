@@ -9,9 +9,12 @@
 // frame on one side costs that frame only.
 #include <cstdint>
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "stereoguide/core/output_files.hpp"
 
 namespace stereoguide::stream {
 
@@ -37,7 +40,26 @@ TimestampPairing pair_by_timestamp(const std::vector<std::int64_t>& left_ns,
                                    const std::vector<std::int64_t>& right_ns,
                                    std::int64_t tolerance_ns);
 
-// Writes DIR/camN/data.csv for `images` (file names only; the images themselves are the caller's).
+// The text of a camera's data.csv listing `images` (timestamp, file name in data/).
 std::string euroc_csv_text(const std::vector<std::pair<std::int64_t, std::string>>& images);
+
+// Writes a recording through a command's OutputFiles (core/output_files.hpp): the folders are
+// declared now, each pair's images are staged as they are added (PNG, lossless), the two
+// data.csv files on finish(); all of it appears at the command's commit().
+class EurocRecordingWriter {
+ public:
+  EurocRecordingWriter(OutputFiles& outputs, const std::filesystem::path& directory,
+                       const std::string& option);
+  // Precondition: t_ns increases from call to call.
+  void add_pair(std::int64_t t_ns, const cv::Mat& left, const cv::Mat& right);
+  void finish();
+
+ private:
+  OutputFiles& outputs_;
+  std::filesystem::path directory_;
+  std::string option_;
+  Output *csv_left_, *csv_right_;
+  std::vector<std::pair<std::int64_t, std::string>> listed_;
+};
 
 }  // namespace stereoguide::stream
