@@ -120,3 +120,37 @@ TEST(StreamSourcesCli, BadSourcesAreClearErrors) {
 
 }  // namespace
 }  // namespace stereoguide::testing
+
+namespace stereoguide::testing {
+namespace {
+
+// SIGTERM mid-stream: the run ends after the pair in hand, exit 0, every written line complete,
+// and the summary says it was stopped.
+TEST(StreamSourcesCli, SigtermEndsTheRunWithCompleteRecords) {
+  ScratchDir dir;
+  make_sequence(dir, 1, -1);
+  for (int k = 1; k < 300; ++k) {  // a long stream of one pair, linked, not copied
+    fs::create_symlink(dir / "l_0.png", dir / ("l_" + std::to_string(k) + ".png"));
+    fs::create_symlink(dir / "r_0.png", dir / ("r_" + std::to_string(k) + ".png"));
+  }
+  const fs::path out = dir / "live.jsonl", err = dir / "err.txt", rc = dir / "rc.txt";
+  // Run by std::system's sh; killed once the first record is there (the handler is in place). Built
+  // with a stream: GCC 12's -Wrestrict misfires on a long chain of std::string +.
+  std::ostringstream command;
+  command << "'" << SG_CLI_PATH << "' stairs --rig '" << (dir / "scene/rig.yaml").string()
+          << "' --left '" << (dir / "l_*.png").string() << "' --right '"
+          << (dir / "r_*.png").string() << "' --json-lines '" << out.string() << "' 2>'"
+          << err.string() << "' & pid=$!; i=0; while [ ! -s '" << out.string()
+          << "' ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i+1)); done; "
+          << "kill -TERM $pid; wait $pid; echo $? >'" << rc.string() << "'";
+  ASSERT_EQ(std::system(command.str().c_str()), 0);
+  EXPECT_EQ(read_all(rc), "0\n") << read_all(err);
+  const auto records = json_lines(read_all(out));  // throws on a partial line
+  EXPECT_GE(records.size(), 1u);
+  EXPECT_LT(records.size(), 300u);
+  for (std::size_t k = 0; k < records.size(); ++k) EXPECT_EQ(records[k]["frame"], k);
+  EXPECT_NE(read_all(err).find("stopped on request"), std::string::npos) << read_all(err);
+}
+
+}  // namespace
+}  // namespace stereoguide::testing
