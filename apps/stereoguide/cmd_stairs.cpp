@@ -8,6 +8,7 @@
 #include "stereoguide/camera/rig_formats.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/usage_error.hpp"
+#include "stereoguide/navigation/stair_track.hpp"
 #include "stereoguide/stairs/stair_detector.hpp"
 #include "stereoguide/stairs/stair_json.hpp"
 
@@ -39,7 +40,7 @@ void add_stairs_command(CLI::App& app) {
   struct Args {
     std::string rig, overlay, hsv_low, hsv_high;
     SourceArgs source;
-    bool no_off_plane = false;
+    bool no_off_plane = false, track = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--rig", args->rig, "Rig file (with ground_plane; see `stereoguide ground`)")
@@ -55,6 +56,10 @@ void add_stairs_command(CLI::App& app) {
                   "Stair colour, upper HSV bound H,S,V (default 90,255,255)");
   cmd->add_flag("--no-off-plane-check", args->no_off_plane,
                 "Do not require the colour region to stand off the floor");
+  cmd->add_flag("--track", args->track,
+                "Stream from a standing head: keep one stair estimate over the stream (step-wise "
+                "averaging); each record gets `track` (distance_m, yaw_deg, sigma_distance_m, "
+                "outcome, accepted) besides the frame's own measurement");
   cmd->callback([args] {
     const SourceArgs& src = args->source;
     // Outputs checked before any work (core/output_files.hpp), staged, committed together.
@@ -76,12 +81,30 @@ void add_stairs_command(CLI::App& app) {
     if (!args->hsv_high.empty()) options.hsv_high = parse_hsv(args->hsv_high, "--hsv-high");
     stairs::validate_colour_range(options.hsv_low, options.hsv_high, "--hsv-low/--hsv-high");
     options.require_off_plane = !args->no_off_plane;
+    if (args->track && single)
+      throw UsageError("keeps an estimate over a stream: give a stream source", "--track");
     if (!single) {
       const StereoRig rig = load_rig(args->rig);
       check_floor_rig(rig, args->rig);
+      std::optional<navigation::StandingStairTrack> track;
+      if (args->track) track.emplace(*rig.ground);
+      nlohmann::json tracked = nullptr;  // the filtered stair so far (null before the first)
       run_stream_command(src, rig, json, [&](const robot::StereoFrame& f) {
         const auto obs = stairs::detect_stairs(rig, f.left, f.right, options);
-        return Measurement{stairs::stair_observation_json(obs), obs.found};
+        Measurement m{stairs::stair_observation_json(obs), obs.found};
+        if (!track) return m;
+        if (obs.found && !obs.partial) {
+          const auto& ends = obs.combined.endpoints_left_m;
+          const auto t = track->update(ends[0], ends[1], obs.uncertainty.distance_m);
+          tracked = {{"distance_m", t.distance_m},
+                     {"yaw_deg", t.yaw_deg},
+                     {"sigma_distance_m", t.sigma_distance_m ? nlohmann::json(*t.sigma_distance_m)
+                                                             : nlohmann::json(nullptr)},
+                     {"outcome", navigation::to_string(t.outcome)},
+                     {"accepted", t.accepted}};
+        }
+        m.record["track"] = tracked;
+        return m;
       });
       outputs.commit();
       return;

@@ -84,3 +84,36 @@ TEST(WalkRecordingCli, DroppedRightFrameIsSkippedNotShifted) {
 
 }  // namespace
 }  // namespace stereoguide::testing
+
+namespace stereoguide::testing {
+namespace {
+
+// --track on a standing head (a walk of 0 m: the same view, fresh noise on each frame): one
+// filtered estimate, fused from every frame, at the true distance.
+TEST(WalkRecordingCli, TrackFusesAStandingHeadsFrames) {
+  ScratchDir dir;
+  const fs::path rec = dir / "stand";
+  auto r = run_cli({"sim", "render", "--scene", (kScenes / "default_stairs.yaml").string(),
+                    "--walk", "--frames", "5", "--walk-m", "0", "--out", rec.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli(
+      {"stairs", "--rig", (rec / "rig.yaml").string(), "--recording", rec.string(), "--track"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream out(r.out);
+  const auto records = json_lines(out);
+  ASSERT_EQ(records.size(), 5u);
+  const auto& last = records.back()["track"];
+  ASSERT_TRUE(last.is_object()) << records.back();
+  EXPECT_EQ(last["accepted"], 5);
+  EXPECT_NEAR(last["distance_m"].get<double>(), 2.0, 0.01 * 2.0);
+  EXPECT_NEAR(last["yaw_deg"].get<double>(), 0.0, 1.0);
+  EXPECT_TRUE(last["sigma_distance_m"].is_number());
+  // One pair has nothing to track.
+  r = run_cli({"stairs", "--rig", (rec / "rig.yaml").string(), "--left",
+               (rec / "cam0/data/0.png").string(), "--right", (rec / "cam1/data/0.png").string(),
+               "--track"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+}
+
+}  // namespace
+}  // namespace stereoguide::testing

@@ -12,6 +12,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/output_files.hpp"
 #include "stereoguide/stream/euroc_recording.hpp"
 #include "stereoguide/stream/stereo_split.hpp"
 #include "stereoguide/stream/stream_runner.hpp"
@@ -252,6 +253,35 @@ TEST(EurocRecording, StreamPairsMatchingTimestampsNeverShifted) {
   }
   ASSERT_EQ(s->notes().size(), 1u);
   EXPECT_NE(s->notes()[0].find("1 left and 0 right"), std::string::npos) << s->notes()[0];
+}
+
+TEST(EurocRecording, WriterRoundTripsThroughTheStream) {
+  ScratchDir dir;
+  {
+    OutputFiles outputs;
+    EurocRecordingWriter writer(outputs, dir / "rec", "--out");
+    for (int k = 0; k < 3; ++k)
+      writer.add_pair(1'000 + k * 33'333'333LL, frame_image(k, 0), frame_image(k, 1));
+    writer.finish();
+    outputs.commit();
+  }
+  auto s = open_pair_stream({.recording = (dir / "rec").string(), .image_size = kSize});
+  const auto pairs = read_all(*s);
+  ASSERT_EQ(pairs.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(pairs[k].images) << pairs[k].images.message();
+    EXPECT_EQ(frame_of(pairs[k].images->left, 0), k);
+    EXPECT_EQ(frame_of(pairs[k].images->right, 1), k);
+    EXPECT_NEAR(*pairs[k].t_s, (1'000 + k * 33'333'333LL) / 1e9, 1e-12);
+  }
+  EXPECT_TRUE(s->notes().empty());
+  // A writer whose command fails before commit leaves nothing behind.
+  {
+    OutputFiles outputs;
+    EurocRecordingWriter writer(outputs, dir / "failed", "--out");
+    writer.add_pair(0, frame_image(0, 0), frame_image(0, 1));
+  }
+  EXPECT_FALSE(fs::exists(dir / "failed"));
 }
 
 TEST(EurocRecording, MalformedCsvNamesTheLine) {
