@@ -31,7 +31,7 @@ sg_fuzzer(fuzz_ball_frames SOURCES fuzz_ball_frames.cpp DEPS sg_ball)
 # The command line: every command's options and checks, the commands themselves not run.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/stereoguide/*.cpp)
 list(FILTER cli_srcs EXCLUDE REGEX "/main\\.cpp$")
-sg_fuzzer(fuzz_cli_args SOURCES fuzz_cli_args.cpp ${cli_srcs} DEPS sg_report CLI11::CLI11)
+sg_fuzzer(fuzz_cli_args SOURCES fuzz_cli_args.cpp ${cli_srcs} DEPS sg_report sg_stream CLI11::CLI11)
 target_include_directories(fuzz_cli_args PRIVATE ${PROJECT_SOURCE_DIR}/apps/stereoguide)
 target_compile_definitions(fuzz_cli_args PRIVATE SG_VERSION="${PROJECT_VERSION}")
 
