@@ -325,9 +325,9 @@ void check_single_yaml_document(std::string_view text, const std::string& file) 
                       ": a FileStorage file holds one YAML document",
                   file);
     if (!content) {
-      if (row.find_first_not_of(' ') != std::string_view::npos &&
-          row[row.find_first_not_of(' ')] == '%')
-        continue;  // a directive (%YAML:1.0)
+      // A directive (%YAML:1.0) only before `---`: after it, FileStorage parses what follows as
+      // the root, wherever it starts.
+      if (!started && row[row.find_first_not_of(' ')] == '%') continue;
       if (marker(row, "---")) {
         if (started) throw Error("a second `---`" + at + " before any key", file);
         started = true;

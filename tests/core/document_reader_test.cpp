@@ -112,6 +112,8 @@ TEST(DocumentReader, RefusesYamlStreamsOnWhichFileStorageNeverReturns) {
       {"%YAML:1.0\na: 1\n... -\n", "a second YAML document (line 3)"},
       {"%YAML:1.0\na: 1\n---\n-\n", "a second YAML document (line 3)"},
       {"%YAML:1.0\n---\n---\na: 1\n", "a second `---` (line 3) before any key"},
+      {"%YAML:1.\n---\n %:0\nn---\ne",
+       "first key must start a line of its own at column 0 (line 3)"},
       {std::string("%YAML:1.0\na: 1\n\0\n", 17), "byte 0 on line 3: not a text file"},
   };
   for (const auto& [text, message] : refused)
