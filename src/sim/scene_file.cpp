@@ -210,10 +210,16 @@ cv::Mat matrix_node(const Reader& r, const cv::FileNode& n, const std::string& p
     std::vector<double> v;
     int i = 0;
     for (const auto& e : n) v.push_back(r.number(e, path + "[" + std::to_string(i++) + "]"));
+    // An empty list would reach cv::Mat::reshape, which throws on an empty matrix (fuzz finding).
+    if (v.empty())
+      r.fail("is an empty list, expected " + std::to_string(rows * cols) + " numbers", path);
     m = cv::Mat(v, true).reshape(1, 1);
   } else if (n.isMap()) {
     // Its data read as written and checked against its dt (no saturation to 8 bits, …).
-    m = read_file_storage_matrix(n, r.file() + ":" + path).reshape(1, 1).clone();
+    const cv::Mat data = read_file_storage_matrix(n, r.file() + ":" + path);
+    if (data.empty())
+      r.fail("has no data, expected " + std::to_string(rows * cols) + " numbers", path);
+    m = data.reshape(1, 1).clone();
   } else {
     r.fail("must be a matrix (a list of numbers or !!opencv-matrix)", path);
   }

@@ -162,6 +162,13 @@ TEST(SceneFile, MalformedScenesNameFileAndKey) {
                "camera.look_at_m");
   expect_error(head + kRig + kCamera + "rig_file: other.yaml\n", "rig");  // both rig forms
   expect_error("{ \"camera\": 3 ", "bad.json", ".json");                  // unparsable JSON
+  // Empty matrices reached cv::Mat::reshape, whose cv::Exception escaped (fuzz_scene_reader).
+  for (const char* empty :
+       {"M1: []", "M1: !!opencv-matrix { rows: 0, cols: 0, dt: d, data: [] }"}) {
+    std::string rig = kRig;
+    rig.replace(rig.find("M1: [600, 0, 319.5, 0, 600, 239.5, 0, 0, 1]"), 43, empty);
+    expect_error(head + rig + kCamera, "rig.M1");
+  }
 }
 
 // Inputs the reader once let through: a repeated key (FileStorage reads the first, the second was
