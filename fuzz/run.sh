@@ -3,9 +3,12 @@
 # and prints each target's executions and coverage. A crash, leak, timeout or sanitizer finding
 # fails the run and leaves the input in $WORK/NAME/ (make it a regression test: fuzz/README.md).
 # Usage: fuzz/run.sh BIN_DIR SECONDS [TARGET...]
+# FUZZ_SEED (default 1) fixes libFuzzer's random seed, so that CI's short runs explore the same way
+# on every machine and a finding reproduces; FUZZ_SEED=0 lets libFuzzer pick one (exploration).
 set -euo pipefail
 bin=$(cd "${1:?bin dir}" && pwd)  # absolute: each target runs inside its scratch folder
 seconds=${2:-30}
+seed=${FUZZ_SEED:-1}
 shift 2 || true
 here=$(cd "$(dirname "$0")" && pwd)
 targets=("$@")
@@ -20,7 +23,7 @@ for t in "${targets[@]}"; do
   log="$work/$t/log"
   # New inputs go to the scratch corpus; the committed seeds are read only.
   if (cd "$work/$t" && "$bin/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-        -print_final_stats=1 -artifact_prefix="$work/$t/findings/" \
+        -print_final_stats=1 -seed="$seed" -artifact_prefix="$work/$t/findings/" \
         "$work/$t/corpus" "$here/corpus/$t") >"$log" 2>&1; then
     result=ok
   else
