@@ -47,25 +47,36 @@ double median(std::vector<double> v) {
   return 0.5 * (v[n] + *std::max_element(v.begin(), v.begin() + n));
 }
 
+cv::Mat grey(const cv::Mat& bgr, const cv::Rect& rect) {
+  cv::Mat out;
+  cv::cvtColor(bgr(rect), out, cv::COLOR_BGR2GRAY);
+  return out;
+}
+
 // The 2-D NCC match of the left patch around q in the right window; none below min_correlation or
-// when either patch is flat (no texture, no evidence).
-std::optional<Eigen::Vector2d> match_in_window(const cv::Mat& left_grey, const cv::Mat& right_grey,
+// when either patch is flat (no texture, no evidence). Only the patch and the window are converted
+// to grey. `interior_rows`: the best match must not lie on the window's first or last row (a peak
+// there may be the slope of one outside the window).
+std::optional<Eigen::Vector2d> match_in_window(const cv::Mat& left_bgr, const cv::Mat& right_bgr,
                                                const Eigen::Vector2d& q, const cv::Rect& window,
-                                               const StereoConsistencyOptions& o) {
+                                               const StereoConsistencyOptions& o,
+                                               bool interior_rows) {
   const int h = o.half_window_px;
   const cv::Rect patch(static_cast<int>(std::lround(q.x())) - h,
                        static_cast<int>(std::lround(q.y())) - h, 2 * h + 1, 2 * h + 1);
-  if ((patch & cv::Rect(0, 0, left_grey.cols, left_grey.rows)) != patch) return std::nullopt;
+  if ((patch & cv::Rect(0, 0, left_bgr.cols, left_bgr.rows)) != patch) return std::nullopt;
   if (window.width < patch.width + 2 || window.height < patch.height + 2) return std::nullopt;
+  const cv::Mat left_patch = grey(left_bgr, patch);
   cv::Scalar mean, stddev;
-  cv::meanStdDev(left_grey(patch), mean, stddev);
+  cv::meanStdDev(left_patch, mean, stddev);
   if (stddev[0] < 2.0) return std::nullopt;
   cv::Mat score;
-  cv::matchTemplate(right_grey(window), left_grey(patch), score, cv::TM_CCOEFF_NORMED);
+  cv::matchTemplate(grey(right_bgr, window), left_patch, score, cv::TM_CCOEFF_NORMED);
   double best;
   cv::Point at;
   cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
   if (!(best >= o.min_correlation)) return std::nullopt;
+  if (interior_rows && (at.y == 0 || at.y == score.rows - 1)) return std::nullopt;
   auto s = [&](int x, int y) {
     return static_cast<double>(
         score.at<float>(std::clamp(y, 0, score.rows - 1), std::clamp(x, 0, score.cols - 1)));
@@ -102,9 +113,8 @@ StereoConsistency check_stereo_consistency(const StereoRig& rig, const cv::Mat& 
                                            const std::vector<double>& expected_depth_m,
                                            const StereoConsistencyOptions& options) {
   StereoConsistency out;
-  const int h = options.half_window_px, r = options.search_rows_px;
+  const int h = options.half_window_px;
   const cv::Rect image(0, 0, right_bgr.cols, right_bgr.rows);
-  cv::Mat left_grey, right_grey;  // converted once, only where windows fall
   std::vector<double> errors;
   for (std::size_t i = 0; i < corners_px.size(); ++i) {
     CornerCheck check{.left_px = corners_px[i], .right_px = {}, .epipolar_error_px = {}};
@@ -118,16 +128,20 @@ StereoConsistency check_stereo_consistency(const StereoRig& rig, const cv::Mat& 
           u_lo = std::min(u_lo, q.x()), u_hi = std::max(u_hi, q.x());
           v_lo = std::min(v_lo, q.y()), v_hi = std::max(v_hi, q.y());
         }
-        const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(std::floor(u_lo)) - h - 2,
-                                                   static_cast<int>(std::floor(v_lo)) - h - r),
-                                         cv::Point(static_cast<int>(std::ceil(u_hi)) + h + 3,
-                                                   static_cast<int>(std::ceil(v_hi)) + h + r + 1)) &
-                                image;
-        if (left_grey.empty()) {
-          cv::cvtColor(left_bgr, left_grey, cv::COLOR_BGR2GRAY);
-          cv::cvtColor(right_bgr, right_grey, cv::COLOR_BGR2GRAY);
-        }
-        check.right_px = match_in_window(left_grey, right_grey, corners_px[i], window, options);
+        const auto window = [&](int rows) {
+          return cv::Rect(cv::Point(static_cast<int>(std::floor(u_lo)) - h - 2,
+                                    static_cast<int>(std::floor(v_lo)) - h - rows),
+                          cv::Point(static_cast<int>(std::ceil(u_hi)) + h + 3,
+                                    static_cast<int>(std::ceil(v_hi)) + h + rows + 1)) &
+                 image;
+        };
+        // A pair that fits its rig matches within a pixel of the curve: a narrow band first, and
+        // the whole ±search_rows_px only when the band holds no clear peak inside it.
+        check.right_px = match_in_window(left_bgr, right_bgr, corners_px[i],
+                                         window(options.narrow_rows_px), options, true);
+        if (!check.right_px)
+          check.right_px = match_in_window(left_bgr, right_bgr, corners_px[i],
+                                           window(options.search_rows_px), options, false);
         if (check.right_px) {
           check.epipolar_error_px = distance_to_polyline(curve, *check.right_px);
           errors.push_back(*check.epipolar_error_px);

@@ -18,8 +18,11 @@
 namespace stereoguide::stairs {
 
 struct StereoConsistencyOptions {
-  int half_window_px = 10;       // 21×21 patches: a corner and its two edges
-  int search_rows_px = 48;       // across the epipolar curve, each way
+  int half_window_px = 10;  // 21×21 patches: a corner and its two edges
+  int search_rows_px = 48;  // across the epipolar curve, each way
+  // Searched first: a fitting pair's match lies within it, so the wide search runs only for a
+  // pair that does not fit (or a corner without a clear match near its curve).
+  int narrow_rows_px = 6;
   double min_correlation = 0.8;  // a weaker best match is no evidence either way
   // Median epipolar error over the matched corners: above warn_px the JSON carries a warning,
   // above max_px (with at least two corners matched) the stair is not reported as found. The
