@@ -4,6 +4,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "cli_outputs.hpp"
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/usage_error.hpp"
 #include "stereoguide/stream/stream_runner.hpp"
@@ -110,6 +111,23 @@ Output& add_stream_output(OutputFiles& outputs, const SourceArgs& a) {
         "--json/--json-lines");
   if (!a.json_lines.empty()) return outputs.add(a.json_lines, "--json-lines", {.streamed = true});
   return outputs.add(a.json.empty() ? "-" : a.json, "--json");
+}
+
+PerceptionFiles add_perception_files(OutputFiles& outputs, const std::string& rig_spec,
+                                     const SourceArgs& src, const std::string& overlay_path) {
+  const bool single = is_single_pair(src);
+  if (single) {
+    add_stereo_inputs(outputs, rig_spec, src.left, src.right);
+  } else {
+    add_rig_input(outputs, rig_spec);
+    add_source_inputs(outputs, src);
+    if (!overlay_path.empty())
+      throw UsageError("takes one pair (two image files); a stream has no single overlay",
+                       "--overlay");
+  }
+  Output* overlay = add_image_output(outputs, overlay_path, "--overlay");
+  Output& json = single ? add_json_output(outputs, src.json) : add_stream_output(outputs, src);
+  return {.single_pair = single, .overlay = overlay, .json = json};
 }
 
 void run_stream_command(const SourceArgs& a, const StereoRig& rig, Output& out,

@@ -40,6 +40,17 @@ void add_source_inputs(OutputFiles& outputs, const SourceArgs& args);
 // stdout. Throws UsageError when both are given.
 Output& add_stream_output(OutputFiles& outputs, const SourceArgs& args);
 
+// Every file a perception command on any source touches, declared before any work: the rig and
+// the source's inputs, the overlay (one pair only: a stream has none, a UsageError) and the JSON —
+// one object for a single pair, JSON Lines for a stream.
+struct PerceptionFiles {
+  bool single_pair;
+  Output* overlay;  // null when not asked for
+  Output& json;
+};
+PerceptionFiles add_perception_files(OutputFiles& outputs, const std::string& rig_spec,
+                                     const SourceArgs& source, const std::string& overlay_path);
+
 // What a command does with one usable pair: its JSON keys, and whether it found something.
 struct Measurement {
   nlohmann::json record;

@@ -5,7 +5,6 @@
 #include "stereoguide/camera/rig_file.hpp"
 #include "stereoguide/camera/rig_formats.hpp"
 #include "stereoguide/core/error.hpp"
-#include "stereoguide/core/usage_error.hpp"
 #include "stereoguide/obstacles/obstacle_json.hpp"
 #include "stereoguide/obstacles/off_plane_segmentation.hpp"
 
@@ -33,18 +32,10 @@ void add_obstacles_command(CLI::App& app) {
     const SourceArgs& src = args->source;
     // Outputs checked before any work (core/output_files.hpp), staged, committed together.
     OutputFiles outputs;
-    const bool single = is_single_pair(src);
-    if (single) {
-      add_stereo_inputs(outputs, args->rig, src.left, src.right);
-    } else {
-      add_rig_input(outputs, args->rig);
-      add_source_inputs(outputs, src);
-      if (!args->overlay.empty())
-        throw UsageError("takes one pair (two image files); a stream has no single overlay",
-                         "--overlay");
-    }
-    Output* overlay = add_image_output(outputs, args->overlay, "--overlay");
-    Output& json = single ? add_json_output(outputs, src.json) : add_stream_output(outputs, src);
+    const PerceptionFiles files = add_perception_files(outputs, args->rig, src, args->overlay);
+    const bool single = files.single_pair;
+    Output* overlay = files.overlay;
+    Output& json = files.json;
     obstacles::OffPlaneOptions o;
     o.min_area_px = args->min_area_px;
     if (!single) {

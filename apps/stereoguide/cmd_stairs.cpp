@@ -64,18 +64,10 @@ void add_stairs_command(CLI::App& app) {
     const SourceArgs& src = args->source;
     // Outputs checked before any work (core/output_files.hpp), staged, committed together.
     OutputFiles outputs;
-    const bool single = is_single_pair(src);
-    if (single) {
-      add_stereo_inputs(outputs, args->rig, src.left, src.right);
-    } else {
-      add_rig_input(outputs, args->rig);
-      add_source_inputs(outputs, src);
-      if (!args->overlay.empty())
-        throw UsageError("takes one pair (two image files); a stream has no single overlay",
-                         "--overlay");
-    }
-    Output* overlay = add_image_output(outputs, args->overlay, "--overlay");
-    Output& json = single ? add_json_output(outputs, src.json) : add_stream_output(outputs, src);
+    const PerceptionFiles files = add_perception_files(outputs, args->rig, src, args->overlay);
+    const bool single = files.single_pair;
+    Output* overlay = files.overlay;
+    Output& json = files.json;
     stairs::StairOptions options;
     if (!args->hsv_low.empty()) options.hsv_low = parse_hsv(args->hsv_low, "--hsv-low");
     if (!args->hsv_high.empty()) options.hsv_high = parse_hsv(args->hsv_high, "--hsv-high");

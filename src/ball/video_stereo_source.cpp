@@ -5,29 +5,15 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <opencv2/core/utils/logger.hpp>
 #include <utility>
 
 #include "stereoguide/core/error.hpp"
+#include "stereoguide/core/quiet_opencv_log.hpp"
 
 namespace stereoguide::ball {
 namespace {
 
 enum class SourceKind { camera, images, video };
-
-// OpenCV's backends log every failed attempt (GStreamer, CV_IMAGES, V4L2: a dozen lines) before
-// isOpened() says no; our own error names the problem, so they are silenced while opening.
-class QuietOpenCvLog {
- public:
-  QuietOpenCvLog()
-      : previous_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {}
-  ~QuietOpenCvLog() { cv::utils::logging::setLogLevel(previous_); }
-  QuietOpenCvLog(const QuietOpenCvLog&) = delete;
-  QuietOpenCvLog& operator=(const QuietOpenCvLog&) = delete;
-
- private:
-  cv::utils::logging::LogLevel previous_;
-};
 
 SourceKind kind_of(const std::string& s, const char* option) {
   if (s.empty())

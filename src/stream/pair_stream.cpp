@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -13,6 +12,7 @@
 
 #include "stereoguide/core/error.hpp"
 #include "stereoguide/core/file_glob.hpp"
+#include "stereoguide/core/quiet_opencv_log.hpp"
 #include "stereoguide/stream/euroc_recording.hpp"
 #include "stereoguide/stream/stereo_split.hpp"
 
@@ -29,20 +29,6 @@ double ms_since(Clock::time_point start) {
 std::string size_text(cv::Size s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
-
-// OpenCV's backends log every failed attempt before isOpened() says no; our error names the
-// problem, so they are silenced while opening.
-class QuietOpenCvLog {
- public:
-  QuietOpenCvLog()
-      : previous_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {}
-  ~QuietOpenCvLog() { cv::utils::logging::setLogLevel(previous_); }
-  QuietOpenCvLog(const QuietOpenCvLog&) = delete;
-  QuietOpenCvLog& operator=(const QuietOpenCvLog&) = delete;
-
- private:
-  cv::utils::logging::LogLevel previous_;
-};
 
 enum class SourceKind { camera, images, video };
 
